@@ -1,0 +1,28 @@
+# nongauss: the study of Starck, Aghanim & Forni (2004), regenerated.
+# Run it with `snakemake --cores 2` (profiles/default is picked up by itself).
+
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+# common.smk checks the config first (messages that name the key and its range)
+include: "workflow/rules/common.smk"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/sky.smk"
+include: "workflow/rules/analyse.smk"
+include: "workflow/rules/tables.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        smk_final_targets(),

@@ -1,0 +1,4 @@
+cores: 2
+scheduler: greedy
+printshellcmds: false
+rerun-incomplete: true

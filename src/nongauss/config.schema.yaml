@@ -1,0 +1,131 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: nongauss study configuration
+description: >
+  Every key of the study, with its type, range and default. The defaults are the
+  study of Starck, Aghanim & Forni (2004); config/config.yaml spells them out.
+  Unknown keys are errors, so a typo'd key never goes silently unused.
+type: object
+additionalProperties: false
+properties:
+  map:
+    description: Geometry of the simulated flat-sky maps (periodic torus).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_pixels:
+        description: Side of the square maps, in pixels.
+        type: integer
+        minimum: 64
+        maximum: 8192
+        default: 500
+      pixel_arcmin:
+        description: Pixel side, in arcminutes.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 60
+        default: 1.5
+  realisations:
+    description: Number of CMB (and KSZ) realisations, and hence of each mixture.
+    type: integer
+    minimum: 2
+    maximum: 100000
+    default: 100
+  root_seed:
+    description: Root of every SeedSequence; the spawn key is the output's identity.
+    type: integer
+    minimum: 0
+    default: 20040109
+  alphas:
+    description: Mixing ratios alpha of D2 and D3 (power fraction of the inflationary CMB).
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items:
+      type: number
+      minimum: 0
+      maximum: 1
+    default: [0.82]
+  boundary:
+    description: >
+      Boundary mode of every transform: mirror (numpy 'reflect', the 2004 code),
+      edge (repeat the edge sample, today's Sparse2D) or periodic (exact on the torus).
+    type: string
+    enum: [mirror, edge, periodic]
+    default: mirror
+  cosmology:
+    description: WMAP first-year power-law LCDM (Spergel et al. 2003), for CAMB and the cluster model.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      h:
+        description: Hubble parameter H0 / (100 km/s/Mpc).
+        type: number
+        minimum: 0.3
+        maximum: 1.2
+        default: 0.72
+      ombh2:
+        description: Physical baryon density Omega_b h^2.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        default: 0.024
+      omch2:
+        description: Physical cold dark matter density Omega_c h^2.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.116
+      tau:
+        description: Optical depth to reionisation.
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.166
+      ns:
+        description: Scalar spectral index.
+        type: number
+        minimum: 0.8
+        maximum: 1.2
+        default: 0.99
+      sigma8:
+        description: Amplitude of matter fluctuations; A_s is tuned to give it.
+        type: number
+        minimum: 0.3
+        maximum: 1.5
+        default: 0.9
+      t_cmb:
+        description: CMB temperature today, in kelvin.
+        type: number
+        minimum: 2.0
+        maximum: 3.0
+        default: 2.725
+      lmax:
+        description: Largest multipole of the CAMB spectrum (the map's Nyquist l must not exceed it).
+        type: integer
+        minimum: 500
+        maximum: 20000
+        default: 8000
+      lensed:
+        description: Use the lensed scalar C_l instead of the unlensed ones.
+        type: boolean
+        default: false
+  transforms:
+    description: One section per multi-scale transform (shared/specs/transforms.md).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      atrous:
+        description: Isotropic a trous wavelet (starlet), spec section 1.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          n_scales:
+            description: Number of detail bands J (the coarse plane is not analysed).
+            type: integer
+            minimum: 1
+            maximum: 10
+            default: 5

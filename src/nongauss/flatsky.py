@@ -1,0 +1,76 @@
+"""Flat-sky geometry on the periodic torus: multipole grids and power spectra.
+
+Conventions (shared/specs/simulations.md §1): a map of N_0 × N_1 pixels of side
+dx radians has the multipole grid ℓ = 2π·fftfreq(N, dx) along each axis; for a
+map whose spectrum is C_ℓ, ⟨|FFT(T)_k|²⟩ = N_0·N_1·C(|ℓ_k|)/dx².
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["binned_power_spectrum", "check_map", "ell_modulus", "pixel_radians"]
+
+
+def pixel_radians(pixel_arcmin: float) -> float:
+    """Pixel side in radians."""
+    if not pixel_arcmin > 0:
+        raise ValueError(f"pixel_arcmin must be > 0, got {pixel_arcmin!r}")
+    return math.radians(pixel_arcmin / 60.0)
+
+
+def check_map(image: object, name: str = "image", min_shape: int = 1) -> np.ndarray:
+    """Return ``image`` as a float64 2-D array, or raise a ValueError naming the problem.
+
+    Refuses arrays that are not 2-D, hold NaN or infinite pixels, or are smaller
+    than ``min_shape`` pixels along either axis.
+    """
+    array = np.asarray(image)
+    if array.ndim != 2:
+        raise ValueError(f"{name} must be a 2-D array, got shape {array.shape}")
+    if not np.issubdtype(array.dtype, np.number) or np.iscomplexobj(array):
+        raise ValueError(f"{name} must hold real numbers, got dtype {array.dtype}")
+    array = array.astype(np.float64, copy=False)
+    if not np.all(np.isfinite(array)):
+        bad = int(np.count_nonzero(~np.isfinite(array)))
+        raise ValueError(f"{name} has {bad} NaN or infinite pixels")
+    if min(array.shape) < min_shape:
+        raise ValueError(
+            f"{name} of shape {array.shape} is too small: expected at least "
+            f"{min_shape} pixels along each axis"
+        )
+    return array
+
+
+def ell_modulus(shape: tuple[int, int], pixel_arcmin: float, real: bool = True) -> np.ndarray:
+    """|ℓ| on the FFT grid of a map of ``shape`` (``rfft2`` layout when ``real``)."""
+    dx = pixel_radians(pixel_arcmin)
+    ell_0 = 2 * np.pi * np.fft.fftfreq(shape[0], dx)
+    ell_1 = 2 * np.pi * (np.fft.rfftfreq(shape[1], dx) if real else np.fft.fftfreq(shape[1], dx))
+    return np.hypot(ell_0[:, None], ell_1[None, :])
+
+
+def binned_power_spectrum(
+    image: np.ndarray, pixel_arcmin: float, bin_edges: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Band-averaged C_ℓ of a periodic map (μK² if the map is in μK).
+
+    Returns ``(ell_mean, cl, n_modes)`` per bin ``[edge_i, edge_{i+1})``, where
+    ``cl = ⟨|FFT(T)|²⟩·dx²/(N_0 N_1)`` over the full-plane modes in the bin and
+    ``n_modes`` counts them (cosmic variance of a bin: C_ℓ·sqrt(2/n_modes),
+    halved in n because T is real).
+    """
+    image = check_map(image)
+    dx = pixel_radians(pixel_arcmin)
+    power = np.abs(np.fft.fft2(image)) ** 2 * dx**2 / image.size
+    ell = ell_modulus(image.shape, pixel_arcmin, real=False)
+    index = np.digitize(ell.ravel(), bin_edges) - 1
+    valid = (index >= 0) & (index < len(bin_edges) - 1)
+    n_bins = len(bin_edges) - 1
+    counts = np.bincount(index[valid], minlength=n_bins).astype(float)
+    sums = np.bincount(index[valid], weights=power.ravel()[valid], minlength=n_bins)
+    ell_sums = np.bincount(index[valid], weights=ell.ravel()[valid], minlength=n_bins)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return ell_sums / counts, sums / counts, counts

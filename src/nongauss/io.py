@@ -1,0 +1,229 @@
+"""HDF5 files of the study: maps, per-map statistics and the kurtosis table.
+
+Layouts (documented in the README, "What lands in results/"):
+
+- map file: dataset ``map`` (float32, chunked, gzip 4 + shuffle, μK) with
+  provenance attributes (``root_seed`` as text, ``spawn_key``,
+  ``config_digest``, ``nongauss_version``, ``units``, ``pixel_arcmin``);
+- per-map statistics: one column per dataset at the root (``dataset``,
+  ``alpha``, ``realisation``, ``transform``, ``band``, ``kurtosis``,
+  ``skewness``, ``n_coefficients``);
+- kurtosis table: ``/<group>/<transform>/<band>`` with per-realisation
+  ``realisation``, ``kurtosis``, ``skewness``, ``n_coefficients`` and the
+  summary attributes ``kurtosis_mean``, ``kurtosis_std``, ``skewness_mean``,
+  ``skewness_std``, ``n_realisations``.
+
+Every write goes to a temporary file beside the target and is renamed into
+place, so a killed job never leaves a file that looks complete. No time stamps
+are written: the same data give the same bytes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from nongauss import __version__
+
+__all__ = [
+    "STATS_COLUMNS",
+    "atomic_h5",
+    "read_kurtosis_table",
+    "read_map",
+    "read_stats",
+    "write_kurtosis_table",
+    "write_map",
+    "write_stats",
+]
+
+STATS_COLUMNS: tuple[str, ...] = (
+    "dataset",
+    "alpha",
+    "realisation",
+    "transform",
+    "band",
+    "kurtosis",
+    "skewness",
+    "n_coefficients",
+)
+_TEXT_COLUMNS = {"dataset", "transform", "band"}
+_SUMMARY_ATTRS = (
+    "kurtosis_mean",
+    "kurtosis_std",
+    "skewness_mean",
+    "skewness_std",
+    "n_realisations",
+)
+
+
+class CorruptFileError(OSError):
+    """An input HDF5 file cannot be read; the message names it and the remedy."""
+
+
+@contextlib.contextmanager
+def atomic_h5(path: str | os.PathLike[str]) -> Iterator[Any]:
+    """Open an HDF5 file for writing that appears at ``path`` only once complete."""
+    import h5py
+
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    temporary = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+    try:
+        with h5py.File(temporary, "w", track_order=True) as handle:
+            yield handle
+        os.replace(temporary, target)
+    finally:
+        temporary.unlink(missing_ok=True)
+
+
+def _set_attrs(node: Any, attrs: Mapping[str, Any]) -> None:
+    for key, value in attrs.items():
+        node.attrs[key] = value
+
+
+def write_map(path: str | os.PathLike[str], image: np.ndarray, attrs: Mapping[str, Any]) -> None:
+    """Store a map as float32 (chunked, gzip 4, shuffle) with provenance attributes."""
+    with atomic_h5(path) as handle:
+        data = handle.create_dataset(
+            "map",
+            data=np.asarray(image, dtype=np.float32),
+            chunks=True,
+            compression="gzip",
+            compression_opts=4,
+            shuffle=True,
+        )
+        _set_attrs(data, {"units": "uK", "nongauss_version": __version__, **attrs})
+
+
+def _open_for_reading(path: str | os.PathLike[str], what: str, remedy: str | None):
+    import h5py
+
+    try:
+        return h5py.File(path, "r")
+    except OSError as error:
+        hint = f"; regenerate it with: {remedy}" if remedy else ""
+        raise CorruptFileError(f"cannot read {what} {os.fspath(path)!r} ({error}){hint}") from None
+
+
+def read_map(
+    path: str | os.PathLike[str], remedy: str | None = None
+) -> tuple[np.ndarray, dict[str, Any]]:
+    """A stored map as float64 and its attributes."""
+    with _open_for_reading(path, "map file", remedy) as handle:
+        data = handle["map"]
+        return np.asarray(data[...], dtype=np.float64), dict(data.attrs)
+
+
+def write_stats(
+    path: str | os.PathLike[str], frame: pd.DataFrame, attrs: Mapping[str, Any]
+) -> None:
+    """Store a per-map statistics table (columns :data:`STATS_COLUMNS`)."""
+    missing = set(STATS_COLUMNS) - set(frame.columns)
+    if missing:
+        raise ValueError(f"statistics table lacks columns {sorted(missing)}")
+    with atomic_h5(path) as handle:
+        for column in STATS_COLUMNS:
+            values = frame[column].to_numpy()
+            if column in _TEXT_COLUMNS:
+                values = values.astype("S")
+            elif column in {"realisation", "n_coefficients"}:
+                values = values.astype(np.int64)
+            else:
+                values = values.astype(np.float64)
+            handle.create_dataset(column, data=values)
+        _set_attrs(handle, {"nongauss_version": __version__, **attrs})
+
+
+def read_stats(path: str | os.PathLike[str], remedy: str | None = None) -> pd.DataFrame:
+    """A per-map statistics table written by :func:`write_stats`."""
+    with _open_for_reading(path, "statistics file", remedy) as handle:
+        try:
+            columns = {name: handle[name][...] for name in STATS_COLUMNS}
+        except (KeyError, OSError) as error:
+            hint = f"; regenerate it with: {remedy}" if remedy else ""
+            raise CorruptFileError(
+                f"statistics file {os.fspath(path)!r} is incomplete ({error}){hint}"
+            ) from None
+    for name in _TEXT_COLUMNS:
+        columns[name] = columns[name].astype(str)
+    return pd.DataFrame(columns)
+
+
+def write_kurtosis_table(
+    path: str | os.PathLike[str],
+    summary: pd.DataFrame,
+    per_map: pd.DataFrame,
+    attrs: Mapping[str, Any],
+) -> None:
+    """Write ``results/tables/kurtosis.h5`` (layout in the module docstring).
+
+    ``summary`` has one row per (group, transform, band) with the summary
+    columns; ``per_map`` the per-realisation rows with a ``group`` column.
+    """
+    with atomic_h5(path) as handle:
+        _set_attrs(handle, {"nongauss_version": __version__, **attrs})
+        by_band = per_map.groupby(["group", "transform", "band"], sort=False)
+        for row in summary.itertuples(index=False):
+            node = handle.create_group(f"{row.group}/{row.transform}/{row.band}")
+            rows = by_band.get_group((row.group, row.transform, row.band)).sort_values(
+                "realisation"
+            )
+            node.create_dataset("realisation", data=rows["realisation"].to_numpy(np.int64))
+            for column in ("kurtosis", "skewness"):
+                node.create_dataset(column, data=rows[column].to_numpy(np.float64))
+            node.create_dataset("n_coefficients", data=rows["n_coefficients"].to_numpy(np.int64))
+            _set_attrs(node, {name: getattr(row, name) for name in _SUMMARY_ATTRS})
+            node.attrs["n_realisations"] = np.int64(row.n_realisations)
+
+
+def read_kurtosis_table(path: str | os.PathLike[str]) -> pd.DataFrame:
+    """The summary rows of a kurtosis table: group, transform, band and the summaries."""
+    rows = []
+    with _open_for_reading(path, "kurtosis table", "snakemake --cores 2") as handle:
+
+        def visit(name: str, node: Any) -> None:
+            if "kurtosis_mean" in node.attrs:
+                group, transform, band = name.rsplit("/", 2)
+                rows.append(
+                    {"group": group, "transform": transform, "band": band}
+                    | {key: node.attrs[key].item() for key in _SUMMARY_ATTRS}
+                )
+
+        handle.visititems(visit)
+    return pd.DataFrame(rows)
+
+
+def write_spectrum(path: str | os.PathLike[str], spectrum: Any, attrs: Mapping[str, Any]) -> None:
+    """Cache a :class:`~nongauss.sims.spectrum.CMBSpectrum` (ℓ, C_ℓ in μK², float64)."""
+    with atomic_h5(path) as handle:
+        handle.create_dataset("ell", data=spectrum.ell)
+        handle.create_dataset("cl_tt", data=spectrum.cl_tt)
+        _set_attrs(
+            handle,
+            {
+                "units": "uK^2",
+                "scalar_amplitude": spectrum.scalar_amplitude,
+                "sigma8": spectrum.sigma8,
+                "nongauss_version": __version__,
+                **attrs,
+            },
+        )
+
+
+def read_spectrum(path: str | os.PathLike[str], remedy: str | None = None) -> Any:
+    """A cached CMB spectrum written by :func:`write_spectrum`."""
+    from nongauss.sims.spectrum import CMBSpectrum
+
+    with _open_for_reading(path, "spectrum file", remedy) as handle:
+        return CMBSpectrum(
+            ell=handle["ell"][...],
+            cl_tt=handle["cl_tt"][...],
+            scalar_amplitude=float(handle.attrs["scalar_amplitude"]),
+            sigma8=float(handle.attrs["sigma8"]),
+        )

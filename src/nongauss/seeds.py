@@ -1,0 +1,51 @@
+"""The one place that turns an output's identity into a random generator.
+
+Every draw of the study comes from ``SeedSequence(root_seed, spawn_key=key)``
+where ``key`` names what is being drawn (component, realisation), never the
+job order or a file path: the same config gives the same bytes whatever the
+number of cores (shared/specs/simulations.md, preamble).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["STREAM_CODES", "generator", "spawn_key"]
+
+#: Integer code of each random stream; a twin's key also carries the code of
+#: the dataset it is the twin of. Never renumber: it would change every map.
+STREAM_CODES: dict[str, int] = {
+    "cmb": 1,
+    "ksz": 2,
+    "cs": 3,
+    "d1": 11,
+    "d2": 12,
+    "d3": 13,
+    "twin": 100,
+}
+
+
+def spawn_key(stream: str, *indices: int) -> tuple[int, ...]:
+    """The spawn key of stream ``stream`` (a name of :data:`STREAM_CODES`).
+
+    >>> spawn_key("cmb", 7)
+    (1, 7)
+    >>> spawn_key("twin", STREAM_CODES["d2"], 7)
+    (100, 12, 7)
+    """
+    if stream not in STREAM_CODES:
+        raise ValueError(
+            f"unknown random stream {stream!r}: expected one of {sorted(STREAM_CODES)}"
+        )
+    for index in indices:
+        if int(index) != index or index < 0:
+            raise ValueError(f"spawn-key indices must be integers >= 0, got {index!r}")
+    return (STREAM_CODES[stream], *(int(i) for i in indices))
+
+
+def generator(root_seed: int, stream: str, *indices: int) -> np.random.Generator:
+    """``default_rng(SeedSequence(root_seed, spawn_key=spawn_key(stream, *indices)))``."""
+    if int(root_seed) != root_seed or root_seed < 0:
+        raise ValueError(f"root_seed must be an integer >= 0, got {root_seed!r}")
+    sequence = np.random.SeedSequence(int(root_seed), spawn_key=spawn_key(stream, *indices))
+    return np.random.default_rng(sequence)

@@ -1,0 +1,228 @@
+"""The study's settings: one typed object, read from a config dict.
+
+The single home of every default and every allowed range is the JSON schema
+``nongauss/config.schema.yaml`` (the workflow validates against the same file
+through ``workflow/schemas/config.schema.yaml``). This module fills the schema's
+defaults, validates, adds the checks that involve several keys, and freezes the
+result into small dataclasses. Config errors are :class:`ConfigError`, whose
+message names the key, its value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+from dataclasses import dataclass
+from functools import cache
+from importlib import resources
+from typing import Any
+
+__all__ = [
+    "ConfigError",
+    "Settings",
+    "complete_config",
+    "config_digest",
+    "default_config",
+    "load_config_file",
+    "load_schema",
+    "settings_from_config",
+]
+
+
+class ConfigError(ValueError):
+    """A configuration value is missing, of the wrong type or out of range."""
+
+
+@cache
+def _schema_text() -> str:
+    return resources.files("nongauss").joinpath("config.schema.yaml").read_text()
+
+
+def load_schema() -> dict[str, Any]:
+    """The config schema as a dict (a fresh copy each call)."""
+    import yaml
+
+    return yaml.safe_load(_schema_text())
+
+
+def _fill_defaults(instance: dict[str, Any], schema: dict[str, Any]) -> None:
+    """Fill missing keys of ``instance`` (in place) from the schema's defaults."""
+    for key, sub in schema.get("properties", {}).items():
+        if key not in instance and "default" in sub:
+            instance[key] = copy.deepcopy(sub["default"])
+        if isinstance(instance.get(key), dict) and sub.get("type") == "object":
+            _fill_defaults(instance[key], sub)
+
+
+def _key_path(path: Any) -> str:
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else part)
+    return text or "<top level>"
+
+
+def _describe(error: Any) -> str:
+    """One sentence naming the key, the value and what the schema allows."""
+    key = _key_path(error.absolute_path)
+    sub = error.schema if isinstance(error.schema, dict) else {}
+    value = error.instance
+    if error.validator == "additionalProperties":
+        allowed = ", ".join(sorted(sub.get("properties", {})))
+        return f"config key {key!r}: {error.message}; allowed keys are: {allowed}"
+    bounds = []
+    if "minimum" in sub:
+        bounds.append(f">= {sub['minimum']}")
+    if "exclusiveMinimum" in sub:
+        bounds.append(f"> {sub['exclusiveMinimum']}")
+    if "maximum" in sub:
+        bounds.append(f"<= {sub['maximum']}")
+    if "exclusiveMaximum" in sub:
+        bounds.append(f"< {sub['exclusiveMaximum']}")
+    if error.validator in {
+        "minimum",
+        "maximum",
+        "exclusiveMinimum",
+        "exclusiveMaximum",
+    }:
+        expected = "a value " + " and ".join(bounds)
+    elif error.validator == "enum":
+        expected = "one of " + ", ".join(map(repr, sub["enum"]))
+    elif error.validator == "type":
+        expected = f"of type {sub['type']}" + (f" ({' and '.join(bounds)})" if bounds else "")
+    else:
+        expected = error.message
+    return f"config key {key!r} = {value!r} is invalid: expected {expected}"
+
+
+def complete_config(config: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Return a copy of ``config`` with the schema's defaults filled in, validated.
+
+    Raises :class:`ConfigError` naming the first offending key.
+    """
+    import jsonschema
+
+    filled = copy.deepcopy(config) if config else {}
+    if not isinstance(filled, dict):
+        raise ConfigError(f"the config must be a mapping of keys, got {type(config)}")
+    schema = load_schema()
+    _fill_defaults(filled, schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(filled), key=lambda e: list(e.absolute_path))
+    if errors:
+        raise ConfigError(_describe(errors[0]))
+    _check_consistency(filled)
+    return filled
+
+
+def default_config() -> dict[str, Any]:
+    """The study's config with every default of the schema (the paper's study)."""
+    return complete_config({})
+
+
+def load_config_file(path: str) -> dict[str, Any]:
+    """Read a YAML config file and complete it (see :func:`complete_config`)."""
+    import yaml
+
+    try:
+        with open(path) as handle:
+            raw = yaml.safe_load(handle) or {}
+    except OSError as error:
+        raise ConfigError(f"cannot read config file {path!r}: {error}") from None
+    return complete_config(raw)
+
+
+def min_map_pixels(config: dict[str, Any]) -> int:
+    """Smallest map side that leaves statistics for the largest transform scale.
+
+    À trous (spec §1): scale J drops a frame of 2^J pixels; we ask for at
+    least as many interior pixels as the frame is wide, per side.
+    """
+    n_scales = config["transforms"]["atrous"]["n_scales"]
+    return 4 * 2**n_scales
+
+
+def _check_consistency(config: dict[str, Any]) -> None:
+    n_pixels = config["map"]["n_pixels"]
+    needed = min_map_pixels(config)
+    if n_pixels < needed:
+        raise ConfigError(
+            f"config key 'map.n_pixels' = {n_pixels} is too small for the largest "
+            f"transform scale (transforms.atrous.n_scales = "
+            f"{config['transforms']['atrous']['n_scales']}): expected >= {needed}"
+        )
+    nyquist = math.pi / math.radians(config["map"]["pixel_arcmin"] / 60.0)
+    lmax = config["cosmology"]["lmax"]
+    if lmax < nyquist:
+        raise ConfigError(
+            f"config key 'cosmology.lmax' = {lmax} is below the map's Nyquist "
+            f"multipole {nyquist:.0f} (map.pixel_arcmin = "
+            f"{config['map']['pixel_arcmin']}): expected >= {math.ceil(nyquist)}"
+        )
+
+
+def config_digest(section: Any) -> str:
+    """SHA-256 (hex, 16 characters) of a config section in canonical JSON."""
+    text = json.dumps(section, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class MapGeometry:
+    """A square periodic flat-sky map: side in pixels and pixel size."""
+
+    n_pixels: int
+    pixel_arcmin: float
+
+    @property
+    def pixel_radians(self) -> float:
+        return math.radians(self.pixel_arcmin / 60.0)
+
+
+@dataclass(frozen=True)
+class Cosmology:
+    """Flat ΛCDM parameters (shared/specs/simulations.md §1)."""
+
+    h: float
+    ombh2: float
+    omch2: float
+    tau: float
+    ns: float
+    sigma8: float
+    t_cmb: float
+    lmax: int
+    lensed: bool
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The whole study's settings, validated.
+
+    Build it with :func:`settings_from_config`; ``config`` keeps the completed
+    dict so that sections can be digested or passed on unchanged.
+    """
+
+    map: MapGeometry
+    realisations: int
+    root_seed: int
+    alphas: tuple[float, ...]
+    boundary: str
+    cosmology: Cosmology
+    atrous_scales: int
+    config: dict[str, Any]
+
+
+def settings_from_config(config: dict[str, Any] | None = None) -> Settings:
+    """Validate ``config`` (defaults filled from the schema) into :class:`Settings`."""
+    full = complete_config(config)
+    return Settings(
+        map=MapGeometry(**full["map"]),
+        realisations=full["realisations"],
+        root_seed=full["root_seed"],
+        alphas=tuple(full["alphas"]),
+        boundary=full["boundary"],
+        cosmology=Cosmology(**full["cosmology"]),
+        atrous_scales=full["transforms"]["atrous"]["n_scales"],
+        config=full,
+    )

@@ -1,0 +1,73 @@
+"""The primary CMB temperature power spectrum, from CAMB (simulations.md §1)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from nongauss.settings import Cosmology
+
+__all__ = ["CMBSpectrum", "compute_cmb_spectrum"]
+
+#: A_s giving σ8 ≈ 0.9 for the WMAP-1 cosmology; the first CAMB run starts here
+#: and the amplitude is then rescaled exactly (σ8² ∝ A_s in linear theory).
+_PIVOT_AS = 2.567e-9
+
+
+@dataclass(frozen=True)
+class CMBSpectrum:
+    """C_ℓ^TT in μK² for ℓ = 0..lmax, with the amplitude that produced it."""
+
+    ell: np.ndarray
+    cl_tt: np.ndarray
+    scalar_amplitude: float
+    sigma8: float
+
+    def at(self, ell: np.ndarray) -> np.ndarray:
+        """C(ℓ) interpolated linearly in ℓ; zero for ℓ < 2 and above lmax."""
+        values = np.interp(ell, self.ell, self.cl_tt, left=0.0, right=0.0)
+        return np.where(ell < 2, 0.0, values)
+
+
+def _camb_params(cosmology: Cosmology, scalar_amplitude: float):
+    import camb
+
+    params = camb.CAMBparams()
+    params.set_cosmology(
+        H0=100 * cosmology.h,
+        ombh2=cosmology.ombh2,
+        omch2=cosmology.omch2,
+        tau=cosmology.tau,
+        mnu=0.0,
+        num_massive_neutrinos=0,
+        omk=0.0,
+        TCMB=cosmology.t_cmb,
+    )
+    params.InitPower.set_params(As=scalar_amplitude, ns=cosmology.ns)
+    params.set_for_lmax(cosmology.lmax, lens_potential_accuracy=1 if cosmology.lensed else 0)
+    params.set_matter_power(redshifts=[0.0], kmax=10.0)
+    return params
+
+
+def compute_cmb_spectrum(cosmology: Cosmology) -> CMBSpectrum:
+    """Run CAMB for ``cosmology`` with A_s tuned so that σ8 equals ``cosmology.sigma8``.
+
+    Unlensed scalar C_ℓ by default, lensed when ``cosmology.lensed``; μK².
+    """
+    import camb
+
+    trial = camb.get_results(_camb_params(cosmology, _PIVOT_AS))
+    amplitude = _PIVOT_AS * (cosmology.sigma8 / trial.get_sigma8_0()) ** 2
+    results = camb.get_results(_camb_params(cosmology, amplitude))
+    if cosmology.lensed:
+        cls = results.get_lensed_scalar_cls(CMB_unit="muK", raw_cl=True, lmax=cosmology.lmax)
+    else:
+        cls = results.get_unlensed_scalar_cls(CMB_unit="muK", raw_cl=True, lmax=cosmology.lmax)
+    ell = np.arange(cls.shape[0], dtype=np.float64)
+    return CMBSpectrum(
+        ell=ell,
+        cl_tt=np.ascontiguousarray(cls[:, 0], dtype=np.float64),
+        scalar_amplitude=float(amplitude),
+        sigma8=float(results.get_sigma8_0()),
+    )

@@ -1,0 +1,61 @@
+"""What every transform returns, and the rules shared by all of them.
+
+A :class:`Band` is one named band of a multi-scale transform: its ``label``
+as the paper prints it ("3" for an à trous scale, "1,3" for an OWT band) and
+the 1-D float64 array of exactly the coefficients that enter the statistics,
+after the border rule (paper §2.6, shared/specs/transforms.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["BOUNDARY_MODES", "Band", "border_frame", "pad"]
+
+#: Boundary modes (transforms.md, conventions) and the numpy ``pad`` mode of each.
+BOUNDARY_MODES: dict[str, str] = {
+    "mirror": "reflect",
+    "edge": "edge",
+    "periodic": "wrap",
+}
+
+
+@dataclass(frozen=True)
+class Band:
+    """One band of a transform: its paper label and the coefficients used in statistics."""
+
+    label: str
+    coefficients: np.ndarray
+
+    def __post_init__(self) -> None:
+        if self.coefficients.ndim != 1:
+            raise ValueError(f"band {self.label!r}: coefficients must be 1-D")
+
+
+def check_boundary(boundary: str) -> str:
+    """Return the numpy pad mode of ``boundary`` or raise naming the allowed modes."""
+    try:
+        return BOUNDARY_MODES[boundary]
+    except KeyError:
+        raise ValueError(
+            f"boundary must be one of {sorted(BOUNDARY_MODES)}, got {boundary!r}"
+        ) from None
+
+
+def pad(array: np.ndarray, width: int, boundary: str, axis: int) -> np.ndarray:
+    """Pad ``array`` by ``width`` samples on both sides of ``axis`` by the boundary mode."""
+    widths = [(0, 0)] * array.ndim
+    widths[axis] = (width, width)
+    return np.pad(array, widths, mode=check_boundary(boundary))
+
+
+def border_frame(plane: np.ndarray, width: int) -> np.ndarray:
+    """The coefficients of ``plane`` at distance >= ``width`` from every edge, flattened."""
+    if 2 * width >= min(plane.shape):
+        raise ValueError(
+            f"a border frame of {width} pixels leaves nothing of a band of shape {plane.shape}"
+        )
+    inner = plane[width : plane.shape[0] - width, width : plane.shape[1] - width]
+    return np.ascontiguousarray(inner, dtype=np.float64).ravel()

@@ -1,0 +1,69 @@
+"""CMB synthesis against its known answers (shared/specs/simulations.md §1)."""
+
+import numpy as np
+import pytest
+
+from nongauss.flatsky import binned_power_spectrum, ell_modulus
+from nongauss.seeds import generator
+from nongauss.sims import expected_pixel_variance, simulate, synthesise_cmb
+
+N_MAPS = 24
+N_PIXELS = 256
+PIXEL_ARCMIN = 1.5
+
+
+@pytest.fixture(scope="module")
+def cmb_maps(cmb_spectrum):
+    return np.stack(
+        [
+            synthesise_cmb(cmb_spectrum, N_PIXELS, PIXEL_ARCMIN, generator(1, "cmb", i))
+            for i in range(N_MAPS)
+        ]
+    )
+
+
+def test_spectrum_is_the_wmap1_model(cmb_spectrum, study_settings):
+    assert cmb_spectrum.sigma8 == pytest.approx(0.9, rel=1e-3)
+    assert cmb_spectrum.scalar_amplitude == pytest.approx(2.567e-9, rel=0.01)
+    # The spec's known answer for the 500x500, 1.5' map: 10513 uK^2 (200 maps: 10521 +- 50).
+    variance = expected_pixel_variance(cmb_spectrum, 500, 1.5)
+    assert variance == pytest.approx(10513, abs=100)
+
+
+def test_mean_pixel_variance_within_three_standard_errors(cmb_maps, cmb_spectrum):
+    variances = cmb_maps.var(axis=(1, 2))
+    expected = expected_pixel_variance(cmb_spectrum, N_PIXELS, PIXEL_ARCMIN)
+    standard_error = variances.std(ddof=1) / np.sqrt(N_MAPS)
+    assert abs(variances.mean() - expected) < 3 * standard_error
+
+
+def test_band_averaged_spectrum_matches_input_within_cosmic_variance(cmb_maps, cmb_spectrum):
+    edges = np.geomspace(100, 7200, 16)
+    measured = np.mean([binned_power_spectrum(m, PIXEL_ARCMIN, edges)[1] for m in cmb_maps], axis=0)
+    ell = ell_modulus((N_PIXELS, N_PIXELS), PIXEL_ARCMIN, real=False).ravel()
+    index = np.digitize(ell, edges) - 1
+    inside = (index >= 0) & (index < len(edges) - 1)
+    input_cl = cmb_spectrum.at(ell)
+    expected = np.bincount(index[inside], input_cl[inside], len(edges) - 1)
+    n_modes = np.bincount(index[inside], minlength=len(edges) - 1)
+    expected /= n_modes
+    # A real map has n_modes/2 independent complex modes per bin, each |T_k|^2 exponential.
+    sigma = expected / np.sqrt(n_modes / 2 * N_MAPS)
+    pulls = (measured - expected) / sigma
+    assert np.all(np.abs(pulls) < 4), pulls
+    assert np.mean(pulls**2) < 2.5
+
+
+def test_simulate_is_deterministic_and_differs_between_realisations(cmb_spectrum):
+    config = {"map": {"n_pixels": 128}}
+    first = simulate("cmb", 3, config, spectrum=cmb_spectrum)
+    assert np.array_equal(first, simulate("cmb", 3, config, spectrum=cmb_spectrum))
+    assert not np.allclose(first, simulate("cmb", 4, config, spectrum=cmb_spectrum))
+    assert first.shape == (128, 128)
+    assert first.dtype == np.float64
+    assert abs(first.mean()) < 1e-9  # the l = 0 mode is zero
+
+
+def test_unknown_component_is_refused(cmb_spectrum):
+    with pytest.raises(ValueError, match="component must be one of"):
+        simulate("dust", 0, spectrum=cmb_spectrum)

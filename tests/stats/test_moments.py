@@ -1,0 +1,43 @@
+"""Population moments: known answers within their standard errors."""
+
+import numpy as np
+import pytest
+
+from nongauss.stats import excess_kurtosis, moments, skewness
+
+N = 400_000
+
+
+def test_gaussian_samples_have_zero_excess_kurtosis_and_skewness():
+    x = np.random.default_rng(5).standard_normal(N)
+    assert abs(excess_kurtosis(x)) < 4 * np.sqrt(24 / N)
+    assert abs(skewness(x)) < 4 * np.sqrt(6 / N)
+
+
+def test_laplace_samples_have_excess_kurtosis_three():
+    x = np.random.default_rng(6).laplace(size=N)
+    # Var of the sample kurtosis of a Laplace law: (mu8/mu4^2 ... ) ~ 900/N; 4 sigma.
+    assert excess_kurtosis(x) == pytest.approx(3.0, abs=4 * np.sqrt(900 / N))
+
+
+def test_exponential_skewness_is_two():
+    x = np.random.default_rng(7).exponential(size=N)
+    assert skewness(x) == pytest.approx(2.0, abs=0.05)
+
+
+def test_population_moments_by_hand():
+    x = np.array([0.0, 0.0, 0.0, 4.0])
+    # mean 1, deviations -1,-1,-1,3: m2 = 3, m3 = 6, m4 = 21
+    skew, kurt = moments(x)
+    assert skew == pytest.approx(6 / 3**1.5)
+    assert kurt == pytest.approx(21 / 9 - 3)
+
+
+def test_float32_input_is_accumulated_in_float64():
+    x = (np.random.default_rng(8).standard_normal(N) + 1e4).astype(np.float32)
+    assert moments(x) == pytest.approx(moments(x.astype(np.float64)), abs=1e-9)
+
+
+def test_constant_sample_is_refused():
+    with pytest.raises(ValueError, match="zero variance"):
+        moments(np.ones(10))

@@ -1,0 +1,47 @@
+import numpy as np
+import pandas as pd
+import pytest
+
+from nongauss.stats import summarise
+
+
+def _per_map(rows):
+    return pd.DataFrame(
+        rows,
+        columns=[
+            "dataset",
+            "alpha",
+            "realisation",
+            "transform",
+            "band",
+            "kurtosis",
+            "skewness",
+            "n_coefficients",
+        ],
+    )
+
+
+def test_means_and_scatters_by_hand():
+    frame = _per_map(
+        [
+            ("cmb", np.nan, 0, "atrous", "1", 1.0, 0.0, 10),
+            ("cmb", np.nan, 1, "atrous", "1", 3.0, 2.0, 10),
+            ("d2", 0.82, 0, "atrous", "1", 5.0, 1.0, 10),
+            ("d2", 0.82, 1, "atrous", "1", 9.0, 1.0, 10),
+            ("d2", 0.9, 0, "atrous", "1", 0.0, 1.0, 10),
+            ("d2", 0.9, 1, "atrous", "1", 2.0, 1.0, 10),
+        ]
+    )
+    summary = summarise(frame).set_index("group")
+    assert list(summary.index) == ["cmb", "d2/alpha_0.82", "d2/alpha_0.9"]
+    assert summary.loc["cmb", "kurtosis_mean"] == 2.0
+    assert summary.loc["cmb", "kurtosis_std"] == pytest.approx(np.sqrt(2.0))
+    assert summary.loc["d2/alpha_0.82", "kurtosis_mean"] == 7.0
+    assert summary.loc["d2/alpha_0.82", "skewness_std"] == 0.0
+    assert summary.loc["d2/alpha_0.9", "n_realisations"] == 2
+
+
+def test_duplicate_realisations_are_refused():
+    row = ("cmb", np.nan, 0, "atrous", "1", 1.0, 0.0, 10)
+    with pytest.raises(ValueError, match="realisation 0 of cmb/atrous/1 appears more than once"):
+        summarise(_per_map([row, row]))

@@ -1,0 +1,63 @@
+import pytest
+import yaml
+
+from nongauss.settings import (
+    ConfigError,
+    complete_config,
+    default_config,
+    settings_from_config,
+)
+
+
+def test_study_config_is_the_schema_defaults(repo):
+    # config/config.yaml spells out the paper's study; the schema holds the same defaults.
+    with open(repo / "config" / "config.yaml") as handle:
+        study = yaml.safe_load(handle)
+    assert complete_config(study) == default_config()
+
+
+def test_tiny_config_is_valid(repo):
+    with open(repo / "config" / "tiny.yaml") as handle:
+        settings = settings_from_config(yaml.safe_load(handle))
+    assert settings.map.n_pixels == 128
+    assert settings.realisations == 3
+
+
+def test_workflow_schema_is_the_package_schema(repo):
+    workflow_schema = repo / "workflow" / "schemas" / "config.schema.yaml"
+    package_schema = repo / "src" / "nongauss" / "config.schema.yaml"
+    assert workflow_schema.read_text() == package_schema.read_text()
+
+
+@pytest.mark.parametrize(
+    ("config", "key", "expected"),
+    [
+        ({"alphas": [1.5]}, "alphas[0]", "<= 1"),
+        ({"alphas": [-0.1]}, "alphas[0]", ">= 0"),
+        ({"realisations": -3}, "realisations", ">= 2"),
+        ({"map": {"n_pixels": 100.5}}, "map.n_pixels", "integer"),
+        ({"boundary": "zero"}, "boundary", "'mirror'"),
+        ({"map": {"pixel_arcmin": 0}}, "map.pixel_arcmin", "> 0"),
+    ],
+)
+def test_bad_values_name_the_key_and_the_range(config, key, expected):
+    with pytest.raises(ConfigError) as caught:
+        complete_config(config)
+    message = str(caught.value)
+    assert repr(key) in message
+    assert expected in message
+
+
+def test_unknown_key_is_an_error():
+    with pytest.raises(ConfigError, match="realizations"):
+        complete_config({"realizations": 10})
+
+
+def test_map_too_small_for_largest_scale():
+    with pytest.raises(ConfigError, match=r"'map.n_pixels' = 64 is too small.*expected >= 128"):
+        complete_config({"map": {"n_pixels": 64}})
+
+
+def test_lmax_below_nyquist():
+    with pytest.raises(ConfigError, match="'cosmology.lmax' = 6000"):
+        complete_config({"cosmology": {"lmax": 6000}})

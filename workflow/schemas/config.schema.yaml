@@ -1,0 +1,1 @@
+../../src/nongauss/config.schema.yaml
