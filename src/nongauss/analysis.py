@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from nongauss.flatsky import check_map
@@ -11,7 +12,7 @@ from nongauss.settings import Settings, settings_from_config
 from nongauss.stats.moments import moments
 from nongauss.transforms.atrous import atrous
 
-__all__ = ["TRANSFORM_NAMES", "analyse_map", "transform_bands"]
+__all__ = ["TRANSFORM_NAMES", "analyse_map", "analyse_with_twin", "transform_bands"]
 
 #: The transforms of the study, in the paper's order of tables.
 TRANSFORM_NAMES: tuple[str, ...] = ("atrous",)
@@ -54,3 +55,20 @@ def analyse_map(image: Any, settings: Settings | dict | None = None) -> pd.DataF
                 }
             )
     return pd.DataFrame(rows)
+
+
+def analyse_with_twin(
+    image: Any, rng: np.random.Generator, settings: Settings | dict | None = None
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """:func:`analyse_map` of ``image`` and of its Gaussian twin drawn with ``rng``.
+
+    The twin (:func:`nongauss.sims.mixtures.gaussian_twin`) has exactly the map's
+    2-D power spectrum and goes through the same transforms and boundary mode
+    (paper §4.2).
+    """
+    from nongauss.sims.mixtures import gaussian_twin
+
+    if not isinstance(settings, Settings):
+        settings = settings_from_config(settings)
+    image = check_map(image)
+    return analyse_map(image, settings), analyse_map(gaussian_twin(image, rng), settings)

@@ -129,3 +129,91 @@ properties:
             minimum: 1
             maximum: 10
             default: 5
+  ksz:
+    description: Kinetic SZ of galaxy clusters (shared/specs/simulations.md section 2).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      gas_fraction:
+        description: Gas mass fraction f_gas of the clusters (the map's power scales as its square).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.1
+      mass_min:
+        description: Smallest cluster mass, Msun/h.
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e+13
+      mass_max:
+        description: Largest cluster mass, Msun/h (above mass_min).
+        type: number
+        exclusiveMinimum: 0
+        default: 5.0e+15
+      z_min:
+        description: Smallest cluster redshift.
+        type: number
+        exclusiveMinimum: 0
+        default: 0.01
+      z_max:
+        description: Largest cluster redshift (above z_min).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 20
+        default: 5.0
+      mass_function:
+        description: Halo mass function (colossus press74 or sheth99).
+        type: string
+        enum: [press_schechter, sheth_tormen]
+        default: press_schechter
+      core_ratio:
+        description: Concentration p = R_vir / r_c of the beta-model gas.
+        type: number
+        exclusiveMinimum: 1
+        maximum: 100
+        default: 10
+  strings:
+    description: Cosmic strings, Kaiser-Stebbins segment model (simulations.md section 3).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_maps:
+        description: Number of string maps; mixture i uses string map i mod n_maps (the paper had 3).
+        type: integer
+        minimum: 1
+        maximum: 100000
+        default: 3
+      per_hubble_volume:
+        description: Strings per Hubble volume N_H.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 10
+      speed:
+        description: String speed v, in units of c (gamma v = 0.75 for 0.6).
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.6
+      g_mu:
+        description: String tension G mu (sets the maps' amplitude before any normalisation).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e-03
+        default: 1.0e-6
+      ramp_pixels:
+        description: Full width, in pixels, of the anti-aliasing ramp across each step.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.5
+      normalisation:
+        description: >
+          cmb_variance: one factor for the whole string ensemble so that its mean pixel
+          variance equals the expected CMB pixel variance (the paper's alpha convention);
+          g_mu: use the maps as simulated for g_mu.
+        type: string
+        enum: [cmb_variance, g_mu]
+        default: cmb_variance

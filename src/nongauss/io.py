@@ -227,3 +227,18 @@ def read_spectrum(path: str | os.PathLike[str], remedy: str | None = None) -> An
             scalar_amplitude=float(handle.attrs["scalar_amplitude"]),
             sigma8=float(handle.attrs["sigma8"]),
         )
+
+
+def write_scalars(path: str | os.PathLike[str], values: Mapping[str, Any]) -> None:
+    """A small HDF5 file of named scalars stored as root attributes."""
+    with atomic_h5(path) as handle:
+        _set_attrs(handle, {"nongauss_version": __version__, **values})
+
+
+def read_scalars(path: str | os.PathLike[str], remedy: str | None = None) -> dict[str, Any]:
+    """The attributes written by :func:`write_scalars`."""
+    with _open_for_reading(path, "file", remedy) as handle:
+        return {
+            key: value.item() if hasattr(value, "item") else value
+            for key, value in handle.attrs.items()
+        }

@@ -19,6 +19,9 @@ from functools import cache
 from importlib import resources
 from typing import Any
 
+MASS_FUNCTIONS: tuple[str, ...] = ("press_schechter", "sheth_tormen")
+STRING_NORMALISATIONS: tuple[str, ...] = ("cmb_variance", "g_mu")
+
 __all__ = [
     "ConfigError",
     "Settings",
@@ -144,6 +147,10 @@ def min_map_pixels(config: dict[str, Any]) -> int:
 
 
 def _check_consistency(config: dict[str, Any]) -> None:
+    try:
+        KSZParameters(**config["ksz"])
+    except ValueError as error:
+        raise ConfigError(f"config key {error}") from None
     n_pixels = config["map"]["n_pixels"]
     needed = min_map_pixels(config)
     if n_pixels < needed:
@@ -196,6 +203,67 @@ class Cosmology:
 
 
 @dataclass(frozen=True)
+class KSZParameters:
+    """Cluster-population settings (config section ``ksz``, simulations.md §2)."""
+
+    gas_fraction: float
+    mass_min: float  # M⊙/h
+    mass_max: float
+    z_min: float
+    z_max: float
+    mass_function: str
+    core_ratio: float  # p = R_vir / r_c
+    #: Resolution of the (z, ln M) grid of expected counts (numerical, not physics).
+    n_z: int = 120
+    n_mass: int = 60
+
+    def __post_init__(self) -> None:
+        if not self.gas_fraction > 0:
+            raise ValueError(f"ksz.gas_fraction must be > 0, got {self.gas_fraction}")
+        if not 0 < self.mass_min < self.mass_max:
+            raise ValueError(
+                f"ksz.mass_min ({self.mass_min:g}) must be > 0 and below ksz.mass_max "
+                f"({self.mass_max:g})"
+            )
+        if not 0 < self.z_min < self.z_max:
+            raise ValueError(
+                f"ksz.z_min ({self.z_min}) must be > 0 and below ksz.z_max ({self.z_max})"
+            )
+        if self.mass_function not in MASS_FUNCTIONS:
+            raise ValueError(
+                f"ksz.mass_function must be one of {list(MASS_FUNCTIONS)}, "
+                f"got {self.mass_function!r}"
+            )
+
+
+@dataclass(frozen=True)
+class StringParameters:
+    """String-network settings (config section ``strings``, simulations.md §3)."""
+
+    per_hubble_volume: float
+    speed: float  # units of c
+    g_mu: float
+    #: Full width of the linear ramp across the step, pixels. 0.5 reproduces the
+    #: spec's slope ℓ^-0.86 of ℓ(ℓ+1)C_ℓ (2000 < ℓ < 6000); a 1-pixel ramp gives ℓ^-1.2.
+    ramp_pixels: float
+    z_last_scattering: float = 1089.0
+
+    def __post_init__(self) -> None:
+        if not self.per_hubble_volume > 0:
+            raise ValueError(f"strings.per_hubble_volume must be > 0, got {self.per_hubble_volume}")
+        if not 0 < self.speed < 1:
+            raise ValueError(f"strings.speed must lie in (0, 1) (units of c), got {self.speed}")
+        if not self.ramp_pixels > 0:
+            raise ValueError(f"strings.ramp_pixels must be > 0, got {self.ramp_pixels}")
+        if not self.g_mu > 0:
+            raise ValueError(f"strings.g_mu must be > 0, got {self.g_mu}")
+
+    @property
+    def gamma_v(self) -> float:
+        return self.speed / math.sqrt(1 - self.speed**2)
+
+
+@dataclass(frozen=True)
 class Settings:
     """The whole study's settings, validated.
 
@@ -209,6 +277,10 @@ class Settings:
     alphas: tuple[float, ...]
     boundary: str
     cosmology: Cosmology
+    ksz: KSZParameters
+    strings: StringParameters
+    n_string_maps: int
+    string_normalisation: str
     atrous_scales: int
     config: dict[str, Any]
 
@@ -216,6 +288,7 @@ class Settings:
 def settings_from_config(config: dict[str, Any] | None = None) -> Settings:
     """Validate ``config`` (defaults filled from the schema) into :class:`Settings`."""
     full = complete_config(config)
+    strings = {k: v for k, v in full["strings"].items() if k not in {"n_maps", "normalisation"}}
     return Settings(
         map=MapGeometry(**full["map"]),
         realisations=full["realisations"],
@@ -223,6 +296,10 @@ def settings_from_config(config: dict[str, Any] | None = None) -> Settings:
         alphas=tuple(full["alphas"]),
         boundary=full["boundary"],
         cosmology=Cosmology(**full["cosmology"]),
+        ksz=KSZParameters(**full["ksz"]),
+        strings=StringParameters(**strings),
+        n_string_maps=full["strings"]["n_maps"],
+        string_normalisation=full["strings"]["normalisation"],
         atrous_scales=full["transforms"]["atrous"]["n_scales"],
         config=full,
     )

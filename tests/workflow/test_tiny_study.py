@@ -46,29 +46,79 @@ def tiny_run(repo, tmp_path_factory):
 def test_kurtosis_table_structure(tiny_run):
     with open(tiny_run / "config" / "tiny.yaml") as handle:
         n_realisations = yaml.safe_load(handle)["realisations"]
+    groups = {
+        "cmb": n_realisations,
+        "ksz": n_realisations,
+        "cs": 3,
+        "d1": n_realisations,
+        "g1": n_realisations,
+        "d2/alpha_0.82": n_realisations,
+        "g2/alpha_0.82": n_realisations,
+        "d3/alpha_0.82": n_realisations,
+        "g3/alpha_0.82": n_realisations,
+    }
     with h5py.File(tiny_run / "results" / "tables" / "kurtosis.h5") as table:
-        assert "cmb" in table
-        bands = table["cmb/atrous"]
-        assert list(bands) == ["1", "2", "3", "4", "5"]
-        for band in bands.values():
-            assert band["kurtosis"].shape == (n_realisations,)
-            assert np.all(np.isfinite(band["kurtosis"][...]))
-            assert np.array_equal(band["realisation"][...], np.arange(n_realisations))
-            assert band.attrs["n_realisations"] == n_realisations
-            mean = band["kurtosis"][...].mean()
-            assert band.attrs["kurtosis_mean"] == pytest.approx(mean)
-            assert np.isfinite(band.attrs["skewness_std"])
+        for group, count in groups.items():
+            bands = table[f"{group}/atrous"]
+            assert list(bands) == ["1", "2", "3", "4", "5"]
+            for band in bands.values():
+                assert band["kurtosis"].shape == (count,)
+                assert np.all(np.isfinite(band["kurtosis"][...]))
+                assert np.array_equal(band["realisation"][...], np.arange(count))
+                assert band.attrs["n_realisations"] == count
+                mean = band["kurtosis"][...].mean()
+                assert band.attrs["kurtosis_mean"] == pytest.approx(mean)
+                assert np.isfinite(band.attrs["skewness_std"])
+        # The clusters are non-Gaussian at the finest scale, their mixture's twin is not.
+        assert table["ksz/atrous/1"].attrs["kurtosis_mean"] > 3
+        assert abs(table["g1/atrous/1"].attrs["kurtosis_mean"]) < 0.5
 
 
 def test_every_job_left_a_log_and_a_benchmark(tiny_run):
-    logs = {p.parent.name for p in (tiny_run / "results" / "logs").rglob("*.log")}
-    benchmarks = {
-        p.relative_to(tiny_run / "results" / "benchmarks").parts[0]
-        for p in (tiny_run / "results" / "benchmarks").rglob("*.tsv")
+    rules = {
+        "cmb_spectrum",
+        "simulate",
+        "string_normalisation",
+        "analyse_component",
+        "analyse_d1",
+        "analyse_mixture",
+        "kurtosis_table",
+        "fig1_maps",
+        "fig2_spectra",
     }
-    rules = {"cmb_spectrum", "simulate_cmb", "analyse_component", "kurtosis_table"}
-    assert rules <= benchmarks
-    assert {"cmb_spectrum", "simulate_cmb", "kurtosis_table"} <= logs
+    for kind, suffix in (("logs", "*.log"), ("benchmarks", "*.tsv")):
+        top = tiny_run / "results" / kind
+        assert {p.relative_to(top).parts[0] for p in top.rglob(suffix)} == rules
+    # 3 CMB + 3 KSZ + 3 string maps, each simulated and analysed by its own job.
+    assert len(list((tiny_run / "results" / "benchmarks" / "simulate").rglob("*.tsv"))) == 9
+
+
+def test_figures_are_pngs(tiny_run):
+    for name in ("fig1_maps", "fig2_spectra"):
+        path = tiny_run / "results" / "figures" / f"{name}.png"
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def scheduled_jobs(folder: Path, *configfiles: str) -> dict[str, int]:
+    """The dry run's job counts per rule."""
+    result = run_snakemake(folder, "-n", "--configfile", *configfiles)
+    counts, inside = {}, False
+    for line in result.stdout.splitlines():
+        if line.startswith("Job stats:"):
+            inside, counts = True, {}
+            continue
+        fields = line.split()
+        if inside and len(fields) == 2 and fields[1].isdigit() and fields[0] != "total":
+            counts[fields[0]] = int(fields[1])
+        elif inside and counts and not fields:
+            inside = False
+    return counts
+
+
+def test_adding_an_alpha_runs_only_its_mixtures(tiny_run):
+    (tiny_run / "config" / "two_alphas.yaml").write_text("alphas: [0.82, 0.9]\n")
+    jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", "config/two_alphas.yaml")
+    assert jobs == {"analyse_mixture": 2 * 3, "kurtosis_table": 1, "all": 1}
 
 
 def test_second_run_does_nothing(tiny_run):

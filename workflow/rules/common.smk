@@ -5,6 +5,7 @@ import os
 
 from snakemake.exceptions import WorkflowError
 
+from nongauss.datasets import alpha_label
 from nongauss.settings import ConfigError, complete_config, config_digest
 
 try:
@@ -13,14 +14,28 @@ except ConfigError as error:
     raise WorkflowError(f"invalid configuration: {error}") from None
 config.update(STUDY)
 
-N_REALISATIONS = STUDY["realisations"]
-REALISATIONS = [f"{i:04d}" for i in range(N_REALISATIONS)]
-
+ENV = "../envs/nongauss.yaml"
 RESULTS = "results"
+
+
+def smk_realisations(count):
+    """Realisation numbers as they appear in paths: 0000, 0001, ..."""
+    return [f"{i:04d}" for i in range(count)]
+
+
+REALISATIONS = smk_realisations(STUDY["realisations"])
+STRING_MAPS = smk_realisations(STUDY["strings"]["n_maps"])
+ALPHAS = [alpha_label(alpha) for alpha in STUDY["alphas"]]
+COMPONENT_REALISATIONS = {"cmb": REALISATIONS, "ksz": REALISATIONS, "cs": STRING_MAPS}
+
 SPECTRUM = f"{RESULTS}/spectrum/cmb_cl.h5"
 COMPONENT_MAP = f"{RESULTS}/maps/{{component}}/{{realisation}}.h5"
+STRING_NORMALISATION = f"{RESULTS}/maps/cs/normalisation.h5"
 COMPONENT_STATS = f"{RESULTS}/stats/{{component}}/{{realisation}}.h5"
+D1_STATS = f"{RESULTS}/stats/d1/{{realisation}}.h5"
+ALPHA_STATS = f"{RESULTS}/stats/{{mixture}}/alpha_{{alpha}}/{{realisation}}.h5"
 KURTOSIS_TABLE = f"{RESULTS}/tables/kurtosis.h5"
+FIGURE = f"{RESULTS}/figures/{{name}}.png"
 
 
 def smk_job_file(kind, suffix, rule_name, wildcards):
@@ -39,27 +54,74 @@ def smk_benchmark(rule_name, *wildcards):
     return smk_job_file("benchmarks", ".tsv", rule_name, wildcards)
 
 
-# Config sections each kind of job depends on, passed as params so that editing
-# a section reruns exactly the jobs that use it.
-SKY_CONFIG = {key: STUDY[key] for key in ("map", "root_seed", "cosmology")}
-ANALYSIS_CONFIG = {key: STUDY[key] for key in ("map", "boundary", "transforms")}
-SKY_DIGEST = config_digest(SKY_CONFIG)
-ANALYSIS_DIGEST = config_digest(ANALYSIS_CONFIG)
+def smk_section(*keys):
+    """The config sections a job depends on, as one dict (passed as params)."""
+    return {key: STUDY[key] for key in keys}
 
-ANALYSED_COMPONENTS = ["cmb"]
-ENV = "../envs/nongauss.yaml"
+
+# Config sections each kind of job depends on, passed as params so that editing
+# a section reruns exactly the jobs that use it (workflow.md, rerun behaviour).
+SKY_SECTIONS = {
+    "cmb": ("map", "root_seed", "cosmology"),
+    "ksz": ("map", "root_seed", "cosmology", "ksz"),
+    "cs": ("map", "root_seed", "cosmology", "strings"),
+}
+NORMALISATION_CONFIG = smk_section("map", "cosmology", "strings")
+ANALYSIS_CONFIG = smk_section("map", "root_seed", "boundary", "transforms")
+
+
+def smk_sky_config(wildcards):
+    return smk_section(*SKY_SECTIONS[wildcards.component])
+
+
+def smk_sky_inputs(wildcards):
+    return {"spectrum": SPECTRUM} if wildcards.component == "cmb" else {}
+
+
+def smk_string_map(realisation):
+    """The string map used by mixture realisation `realisation` (i mod n_maps)."""
+    index = int(realisation) % STUDY["strings"]["n_maps"]
+    return COMPONENT_MAP.format(component="cs", realisation=f"{index:04d}")
+
+
+def smk_mixture_files(mixture, realisation):
+    """Component maps (and string normalisation) that a mixture realisation is made of."""
+    inputs = {"cmb": COMPONENT_MAP.format(component="cmb", realisation=realisation)}
+    if mixture in {"d1", "d3"}:
+        inputs["ksz"] = COMPONENT_MAP.format(component="ksz", realisation=realisation)
+    if mixture in {"d2", "d3"}:
+        inputs["cs"] = smk_string_map(realisation)
+        inputs["normalisation"] = STRING_NORMALISATION
+    return inputs
+
+
+def smk_mixture_inputs(wildcards):
+    """Inputs of a mixture job; {mixture} is d1 when the rule has no such wildcard."""
+    return smk_mixture_files(getattr(wildcards, "mixture", "d1"), wildcards.realisation)
 
 
 wildcard_constraints:
     component="cmb|ksz|cs",
+    mixture="d2|d3",
     realisation=r"\d{4}",
+    alpha=r"[0-9.]+",
+    name=r"[a-z0-9_]+",
 
 
-def smk_component_stats():
-    return expand(
-        COMPONENT_STATS, component=ANALYSED_COMPONENTS, realisation=REALISATIONS
+def smk_all_stats():
+    """Every per-map statistics file of the study."""
+    files = []
+    for component, realisations in COMPONENT_REALISATIONS.items():
+        files += expand(COMPONENT_STATS, component=component, realisation=realisations)
+    files += expand(D1_STATS, realisation=REALISATIONS)
+    files += expand(
+        ALPHA_STATS, mixture=["d2", "d3"], alpha=ALPHAS, realisation=REALISATIONS
     )
+    return files
+
+
+FIGURES = ["fig1_maps", "fig2_spectra"]
 
 
 def smk_final_targets():
-    return [KURTOSIS_TABLE]
+    return [KURTOSIS_TABLE] + expand(FIGURE, name=FIGURES)

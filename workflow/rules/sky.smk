@@ -15,20 +15,40 @@ rule cmb_spectrum:
         "../scripts/cmb_spectrum.py"
 
 
-rule simulate_cmb:
-    """One Gaussian CMB realisation {realisation} on the periodic torus."""
+rule simulate:
+    """One map of {component} (cmb, ksz or cs), realisation {realisation}."""
     input:
-        spectrum=SPECTRUM,
+        unpack(smk_sky_inputs),
     output:
-        COMPONENT_MAP.replace("{component}", "cmb"),
+        COMPONENT_MAP,
     log:
-        smk_log("simulate_cmb", "realisation"),
+        smk_log("simulate", "component", "realisation"),
     benchmark:
-        smk_benchmark("simulate_cmb", "realisation")
+        smk_benchmark("simulate", "component", "realisation")
     conda:
         ENV
     params:
-        sky=SKY_CONFIG,
-        digest=SKY_DIGEST,
+        sky=smk_sky_config,
+        digest=lambda wildcards: config_digest(smk_sky_config(wildcards)),
     script:
-        "../scripts/simulate_cmb.py"
+        "../scripts/simulate.py"
+
+
+rule string_normalisation:
+    """One factor for the whole string ensemble (its mean variance = the CMB's)."""
+    input:
+        spectrum=SPECTRUM,
+        strings=expand(COMPONENT_MAP, component="cs", realisation=STRING_MAPS),
+    output:
+        STRING_NORMALISATION,
+    log:
+        smk_log("string_normalisation"),
+    benchmark:
+        smk_benchmark("string_normalisation")
+    conda:
+        ENV
+    params:
+        sky=NORMALISATION_CONFIG,
+        digest=config_digest(NORMALISATION_CONFIG),
+    script:
+        "../scripts/string_normalisation.py"

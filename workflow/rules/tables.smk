@@ -1,7 +1,7 @@
 rule kurtosis_table:
     """Means and scatters over realisations of every band's kurtosis and skewness."""
     input:
-        smk_component_stats(),
+        smk_all_stats(),
     output:
         KURTOSIS_TABLE,
     log:

@@ -13,18 +13,27 @@ import numpy as np
 from nongauss.seeds import generator
 from nongauss.settings import Settings, settings_from_config
 from nongauss.sims.cmb import expected_pixel_variance, synthesise_cmb
+from nongauss.sims.ksz import synthesise_ksz
+from nongauss.sims.mixtures import gaussian_twin, mix, string_map_index, string_normalisation
 from nongauss.sims.spectrum import CMBSpectrum, compute_cmb_spectrum
+from nongauss.sims.strings import synthesise_strings
 
 __all__ = [
     "SIMULATED_COMPONENTS",
     "CMBSpectrum",
     "compute_cmb_spectrum",
     "expected_pixel_variance",
+    "gaussian_twin",
+    "mix",
     "simulate",
+    "string_map_index",
+    "string_normalisation",
     "synthesise_cmb",
+    "synthesise_ksz",
+    "synthesise_strings",
 ]
 
-SIMULATED_COMPONENTS: tuple[str, ...] = ("cmb",)
+SIMULATED_COMPONENTS: tuple[str, ...] = ("cmb", "ksz", "cs")
 
 
 def simulate(
@@ -33,17 +42,25 @@ def simulate(
     config: Settings | dict[str, Any] | None = None,
     spectrum: CMBSpectrum | None = None,
 ) -> np.ndarray:
-    """One map of ``component`` in μK (float64), realisation number ``seed``.
+    """One map of ``component`` ("cmb", "ksz" or "cs") in μK (float64), realisation ``seed``.
 
     The generator is ``SeedSequence(root_seed, spawn_key=(component, seed))``
     (see :mod:`nongauss.seeds`), so a map is fixed by the config and its number.
-    ``config`` overrides the study's settings; ``spectrum`` reuses a computed
-    CAMB spectrum (otherwise CAMB runs, ~3 s).
+    ``config`` overrides the study's settings. For "cmb", ``spectrum`` reuses a
+    computed CAMB spectrum (otherwise CAMB runs, ~3 s). A "cs" map is in μK for
+    the configured ``strings.g_mu``; the study's default normalisation (one factor
+    for the whole string ensemble, :func:`string_normalisation`) is applied when
+    the mixtures are made.
     """
     settings = config if isinstance(config, Settings) else settings_from_config(config)
     if component not in SIMULATED_COMPONENTS:
         raise ValueError(f"component must be one of {SIMULATED_COMPONENTS}, got {component!r}")
     rng = generator(settings.root_seed, component, seed)
+    geometry = (settings.map.n_pixels, settings.map.pixel_arcmin)
+    if component == "ksz":
+        return synthesise_ksz(settings.cosmology, settings.ksz, *geometry, rng)
+    if component == "cs":
+        return synthesise_strings(settings.cosmology, settings.strings, *geometry, rng)
     if spectrum is None:
         spectrum = compute_cmb_spectrum(settings.cosmology)
-    return synthesise_cmb(spectrum, settings.map.n_pixels, settings.map.pixel_arcmin, rng)
+    return synthesise_cmb(spectrum, *geometry, rng)

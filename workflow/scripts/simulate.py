@@ -1,4 +1,4 @@
-"""Rule simulate_cmb: one Gaussian CMB realisation, stored as float32 HDF5."""
+"""Rule simulate: one map of a sky component, stored as float32 HDF5 with provenance."""
 
 import sys
 
@@ -9,19 +9,21 @@ from nongauss.seeds import spawn_key
 from nongauss.settings import settings_from_config
 from nongauss.sims import simulate
 
-settings = settings_from_config(snakemake.params.sky)
+component = snakemake.wildcards.component
 realisation = int(snakemake.wildcards.realisation)
-spectrum = read_spectrum(
-    snakemake.input.spectrum, remedy="snakemake --cores 2 --forcerun cmb_spectrum"
-)
-image = simulate("cmb", realisation, settings, spectrum=spectrum)
+settings = settings_from_config(snakemake.params.sky)
+spectrum = None
+if component == "cmb":
+    spectrum = read_spectrum(snakemake.input.spectrum, remedy="snakemake --forcerun cmb_spectrum")
+image = simulate(component, realisation, settings, spectrum=spectrum)
 write_map(
     snakemake.output[0],
     image,
     {
-        "component": "cmb",
+        "component": component,
+        "realisation": realisation,
         "root_seed": str(settings.root_seed),
-        "spawn_key": spawn_key("cmb", realisation),
+        "spawn_key": spawn_key(component, realisation),
         "config_digest": snakemake.params.digest,
         "pixel_arcmin": settings.map.pixel_arcmin,
     },

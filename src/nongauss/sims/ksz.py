@@ -1,0 +1,316 @@
+"""Kinetic Sunyaev-Zel'dovich effect of galaxy clusters (simulations.md §2).
+
+The model of Aghanim et al. (2001) in its standard form: Press-Schechter (or
+Sheth-Tormen) halo counts per (z, ln M) cell, Poisson-drawn, uniform positions on
+the torus; isothermal β = 2/3 gas truncated at the Bryan-Norman virial radius with
+core radius R_vir/p; a Gaussian line-of-sight velocity of linear-theory scatter;
+ΔT = −T_CMB τ v_r/c. Clusters are painted in bins of angular core size: each
+bin's clusters are deposited by cloud-in-cell and convolved with the bin's
+profile by FFT, so the map conserves every cluster's integrated optical depth.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+import scipy.fft
+
+from nongauss.settings import Cosmology, KSZParameters
+from nongauss.sims import cosmo as constants
+from nongauss.sims.cosmo import colossus_cosmology
+
+__all__ = [
+    "ClusterCatalogue",
+    "ClusterModel",
+    "KSZParameters",
+    "cluster_model",
+    "draw_clusters",
+    "paint_profiles",
+    "synthesise_ksz",
+]
+
+_MASS_FUNCTION_MODELS = {"press_schechter": "press74", "sheth_tormen": "sheth99"}
+_ELECTRON_MU = 1.14  # mean mass per electron, in proton masses (spec §2)
+
+
+@dataclass(frozen=True)
+class ClusterModel:
+    """Expected counts per (z, ln M) cell of one map and the tables to build clusters.
+
+    Masses in M⊙/h, distances in Mpc/h (comoving unless said), velocities km/s.
+    """
+
+    z_edges: np.ndarray
+    ln_mass_edges: np.ndarray
+    expected_counts: np.ndarray  # (n_z, n_mass) for the whole map
+    z_table: np.ndarray  # fine grid for the per-cluster interpolations below
+    comoving_distance: np.ndarray  # Mpc/h
+    hubble: np.ndarray  # H(z), km/s/Mpc
+    omega_m: np.ndarray  # Ω_m(z)
+    velocity_factor: np.ndarray  # a·H·f·D / (h √3), km/s per Mpc/h of σ_{-1}
+    ln_mass_table: np.ndarray
+    sigma_minus1: np.ndarray  # σ_{-1}(R_L(M)) at z = 0, Mpc/h
+    h: float
+    t_cmb_uk: float
+
+    @property
+    def mean_count(self) -> float:
+        return float(self.expected_counts.sum())
+
+
+def _sigma_minus1(cosmo, radii: np.ndarray) -> np.ndarray:
+    """σ_{-1}(R) = sqrt(∫ P(k) W²(kR) dk / 2π²), top-hat W, z = 0 (Mpc/h).
+
+    colossus's ``sigma(R, j=-1)`` silently returns σ_0 (spec §2), so we integrate.
+    """
+    ln_k = np.linspace(math.log(1e-5), math.log(1e2), 4000)
+    k = np.exp(ln_k)
+    power = cosmo.matterPowerSpectrum(k, 0.0)
+    x = k[None, :] * radii[:, None]
+    window = 3.0 * (np.sin(x) - x * np.cos(x)) / x**3
+    integrand = power[None, :] * window**2 * k[None, :]  # dk = k dln k
+    return np.sqrt(np.trapezoid(integrand, ln_k, axis=1) / (2 * np.pi**2))
+
+
+@cache
+def cluster_model(
+    cosmology: Cosmology, parameters: KSZParameters, map_solid_angle: float
+) -> ClusterModel:
+    """The deterministic part of the cluster population of a map of ``map_solid_angle`` sr."""
+    from colossus.cosmology import cosmology as colossus
+    from colossus.lss import mass_function
+
+    cosmo = colossus_cosmology(cosmology)
+    colossus.setCurrent(cosmo)
+    h = cosmology.h
+    z_edges = np.linspace(parameters.z_min, parameters.z_max, parameters.n_z + 1)
+    ln_mass_edges = np.linspace(
+        math.log(parameters.mass_min), math.log(parameters.mass_max), parameters.n_mass + 1
+    )
+    z_mid = 0.5 * (z_edges[1:] + z_edges[:-1])
+    mass_mid = np.exp(0.5 * (ln_mass_edges[1:] + ln_mass_edges[:-1]))
+    model = _MASS_FUNCTION_MODELS[parameters.mass_function]
+    dn_dlnm = np.array(
+        [
+            mass_function.massFunction(mass_mid, z, mdef="fof", model=model, q_out="dndlnM")
+            for z in z_mid
+        ]
+    )  # (Mpc/h)^-3; a loop over redshift cells, not clusters
+    distance = cosmo.comovingDistance(z_max=z_mid)  # Mpc/h
+    volume_per_z_sr = distance**2 * constants.C_KM_S / cosmo.Hz(z_mid) * h  # (Mpc/h)^3
+    expected = (
+        map_solid_angle
+        * dn_dlnm
+        * volume_per_z_sr[:, None]
+        * np.diff(z_edges)[:, None]
+        * np.diff(ln_mass_edges)[None, :]
+    )
+
+    z_table = np.linspace(parameters.z_min, parameters.z_max, 2000)
+    growth = cosmo.growthFactor(z_table)
+    growth_rate = -(1 + z_table) * cosmo.growthFactor(z_table, derivative=1) / growth
+    hubble = cosmo.Hz(z_table)
+    velocity_factor = hubble * growth_rate * growth / (1 + z_table) / h / math.sqrt(3.0)
+
+    ln_mass_table = np.linspace(ln_mass_edges[0], ln_mass_edges[-1], 200)
+    rho_m0 = cosmo.rho_m(0.0) * 1e9  # (M⊙/h)/(Mpc/h)^3; colossus gives per kpc^3
+    lagrangian_radius = (3 * np.exp(ln_mass_table) / (4 * np.pi * rho_m0)) ** (1 / 3)
+    return ClusterModel(
+        z_edges=z_edges,
+        ln_mass_edges=ln_mass_edges,
+        expected_counts=expected,
+        z_table=z_table,
+        comoving_distance=cosmo.comovingDistance(z_max=z_table),
+        hubble=hubble,
+        omega_m=cosmo.Om(z_table),
+        velocity_factor=velocity_factor,
+        ln_mass_table=ln_mass_table,
+        sigma_minus1=_sigma_minus1(cosmo, lagrangian_radius),
+        h=h,
+        t_cmb_uk=cosmology.t_cmb * 1e6,
+    )
+
+
+def velocity_dispersion(model: ClusterModel, mass: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Linear-theory line-of-sight velocity scatter σ_v(M, z) in km/s (spec §2)."""
+    sigma = np.interp(np.log(mass), model.ln_mass_table, model.sigma_minus1)
+    return np.interp(z, model.z_table, model.velocity_factor) * sigma
+
+
+@dataclass(frozen=True)
+class ClusterCatalogue:
+    """The clusters of one map: positions in pixels, angular core radius, signal."""
+
+    mass: np.ndarray  # M⊙/h
+    z: np.ndarray
+    x: np.ndarray  # pixel coordinates along axis 0 and 1, in [0, N)
+    y: np.ndarray
+    core_radius: np.ndarray  # angular core radius θ_c, radians
+    tau_integral: np.ndarray  # ∫τ dΩ = σ_T N_e / D_A², sr
+    velocity: np.ndarray  # line-of-sight velocity, km/s (positive: receding)
+
+
+def draw_clusters(
+    model: ClusterModel,
+    parameters: KSZParameters,
+    n_pixels: int,
+    rng: np.random.Generator,
+) -> ClusterCatalogue:
+    """Poisson counts per cell, uniform (z, ln M) within a cell and on the map."""
+    counts = rng.poisson(model.expected_counts).ravel()
+    cells = np.repeat(np.arange(counts.size), counts)
+    iz, im = np.divmod(cells, model.expected_counts.shape[1])
+    n = cells.size
+    z = model.z_edges[iz] + rng.random(n) * np.diff(model.z_edges)[iz]
+    ln_mass = model.ln_mass_edges[im] + rng.random(n) * np.diff(model.ln_mass_edges)[im]
+    mass = np.exp(ln_mass)
+    x = rng.random(n) * n_pixels
+    y = rng.random(n) * n_pixels
+    sigma_v = velocity_dispersion(model, mass, z)
+    velocity = rng.standard_normal(n) * sigma_v
+
+    h = model.h
+    hubble = np.interp(z, model.z_table, model.hubble)
+    omega_m = np.interp(z, model.z_table, model.omega_m)
+    delta_vir = 18 * np.pi**2 + 82 * (omega_m - 1) - 39 * (omega_m - 1) ** 2  # Bryan-Norman
+    rho_crit = 3 * hubble**2 / (8 * np.pi * constants.G_MPC_KMS2_MSUN)  # M⊙/Mpc^3
+    mass_msun = mass / h
+    r_vir = (3 * mass_msun / (4 * np.pi * delta_vir * rho_crit)) ** (1 / 3)  # physical Mpc
+    angular_distance = np.interp(z, model.z_table, model.comoving_distance) / h / (1 + z)
+    n_electrons = (
+        parameters.gas_fraction
+        * mass_msun
+        * constants.MSUN_KG
+        / (_ELECTRON_MU * constants.PROTON_MASS_KG)
+    )
+    tau_integral = constants.SIGMA_T_M2 * n_electrons / (angular_distance * constants.MPC_M) ** 2
+    return ClusterCatalogue(
+        mass=mass,
+        z=z,
+        x=x,
+        y=y,
+        core_radius=r_vir / parameters.core_ratio / angular_distance,
+        tau_integral=tau_integral,
+        velocity=velocity,
+    )
+
+
+def beta_profile(x: np.ndarray, core_ratio: float) -> np.ndarray:
+    """Projected β = 2/3 optical depth at x = b/r_c, truncated at x = p, up to a factor.
+
+    τ(x) ∝ arctan(sqrt((p² − x²)/(1 + x²))) / sqrt(1 + x²) (spec §2).
+    """
+    p2 = core_ratio**2
+    inside = x * x < p2
+    ratio = np.where(inside, (p2 - x * x) / (1 + x * x), 0.0)
+    return np.arctan(np.sqrt(ratio)) / np.sqrt(1 + x * x)
+
+
+@cache
+def _profile_fourier(shape: tuple[int, int], core_pixels: float, core_ratio: float) -> np.ndarray:
+    """rfft2 of a unit-sum pixelised profile of core radius ``core_pixels``, centred at 0.
+
+    Sub-pixel sampling resolves cores smaller than a pixel; the profile wraps on the torus.
+    """
+    reach = min(int(math.ceil(core_ratio * core_pixels)) + 1, max(shape) // 2)
+    sub = int(np.clip(math.ceil(4.0 / core_pixels), 1, 16))
+    offsets = (np.arange(sub) + 0.5) / sub - 0.5
+    grid = np.arange(-reach, reach + 1)
+    fine = (grid[:, None] + offsets[None, :]).ravel()
+    radius = np.hypot(fine[:, None], fine[None, :]) / core_pixels
+    values = beta_profile(radius, core_ratio)
+    size = grid.size
+    stamp = values.reshape(size, sub, size, sub).sum(axis=(1, 3))
+    stamp /= stamp.sum()
+    kernel = np.zeros(shape)
+    rows = np.mod(grid, shape[0])
+    cols = np.mod(grid, shape[1])
+    np.add.at(kernel, (rows[:, None], cols[None, :]), stamp)
+    return scipy.fft.rfft2(kernel)
+
+
+def _cloud_in_cell(
+    shape: tuple[int, int], x: np.ndarray, y: np.ndarray, weights: np.ndarray
+) -> np.ndarray:
+    """Deposit weights at continuous pixel positions on the torus; the sum is conserved."""
+    x0 = np.floor(x)
+    y0 = np.floor(y)
+    fx = x - x0
+    fy = y - y0
+    i0 = x0.astype(np.int64) % shape[0]
+    k0 = y0.astype(np.int64) % shape[1]
+    i1 = (i0 + 1) % shape[0]
+    k1 = (k0 + 1) % shape[1]
+    index = np.concatenate(
+        [i0 * shape[1] + k0, i1 * shape[1] + k0, i0 * shape[1] + k1, i1 * shape[1] + k1]
+    )
+    share = np.concatenate([(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy]) * np.tile(
+        weights, 4
+    )
+    return np.bincount(index, weights=share, minlength=shape[0] * shape[1]).reshape(shape)
+
+
+def paint_profiles(
+    shape: tuple[int, int],
+    x: np.ndarray,
+    y: np.ndarray,
+    core_pixels: np.ndarray,
+    weights: np.ndarray,
+    core_ratio: float,
+    bin_ratio: float = 1.1,
+) -> np.ndarray:
+    """Sum of truncated β profiles of total ``weights`` at (x, y) on a periodic grid.
+
+    Profiles whose truncation radius is below half a pixel are deposited as points;
+    the others are grouped in logarithmic bins of core radius (width ``bin_ratio``),
+    each bin deposited by cloud-in-cell and convolved by FFT with the profile of the
+    bin's geometric-mean core radius. ``painted.sum() == weights.sum()`` to rounding.
+    """
+    points = core_ratio * core_pixels < 0.5
+    total = _cloud_in_cell(shape, x[points], y[points], weights[points])
+    resolved = ~points
+    if not resolved.any():
+        return total
+    log_core = np.log(core_pixels[resolved])
+    step = math.log(bin_ratio)
+    # Bins anchored at one pixel, so the same bin has the same profile in every map.
+    bins = np.floor(log_core / step).astype(np.int64)
+    fourier = np.zeros((shape[0], shape[1] // 2 + 1), dtype=np.complex128)
+    xr, yr, wr = x[resolved], y[resolved], weights[resolved]
+    order = np.argsort(bins, kind="stable")
+    bins_sorted = bins[order]
+    boundaries = np.flatnonzero(np.diff(bins_sorted)) + 1
+    # One deposit and one FFT per occupied bin (a few tens), never one per cluster.
+    for chunk in np.split(order, boundaries):
+        bin_index = bins[chunk[0]]
+        core = math.exp((bin_index + 0.5) * step)
+        deposit = _cloud_in_cell(shape, xr[chunk], yr[chunk], wr[chunk])
+        fourier += scipy.fft.rfft2(deposit) * _profile_fourier(shape, core, core_ratio)
+    return total + scipy.fft.irfft2(fourier, s=shape)
+
+
+def synthesise_ksz(
+    cosmology: Cosmology,
+    parameters: KSZParameters,
+    n_pixels: int,
+    pixel_arcmin: float,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """One KSZ map in μK (float64, ``n_pixels`` square, periodic)."""
+    dx = math.radians(pixel_arcmin / 60)
+    model = cluster_model(cosmology, parameters, (n_pixels * dx) ** 2)
+    clusters = draw_clusters(model, parameters, n_pixels, rng)
+    # ΔT summed over a cluster's pixels: −T_CMB (v/c) ∫τ dΩ / Ω_pixel.
+    weights = -model.t_cmb_uk * clusters.velocity / constants.C_KM_S * clusters.tau_integral
+    weights /= dx**2
+    return paint_profiles(
+        (n_pixels, n_pixels),
+        clusters.x,
+        clusters.y,
+        clusters.core_radius / dx,
+        weights,
+        parameters.core_ratio,
+    )

@@ -1,0 +1,74 @@
+"""Mixtures D1, D2, D3 and their Gaussian twins (paper §4.2, simulations.md §4)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.fft
+
+__all__ = ["gaussian_twin", "mix", "string_map_index", "string_normalisation"]
+
+
+def string_map_index(realisation: int, n_string_maps: int) -> int:
+    """The string map k = i mod n_cs used by mixture realisation i (the paper: 3 maps)."""
+    return realisation % n_string_maps
+
+
+def string_normalisation(string_variances: np.ndarray, cmb_variance: float) -> float:
+    """One factor for the whole string ensemble: its mean pixel variance becomes the CMB's.
+
+    Never map by map (simulations.md §3): the factor is
+    sqrt(cmb_variance / mean(string_variances)).
+    """
+    variances = np.asarray(string_variances, dtype=np.float64)
+    if variances.size == 0 or not np.all(variances > 0):
+        raise ValueError("string normalisation needs at least one string map of variance > 0")
+    return math.sqrt(cmb_variance / variances.mean())
+
+
+def mix(
+    mixture: str,
+    cmb: np.ndarray,
+    ksz: np.ndarray | None = None,
+    strings: np.ndarray | None = None,
+    alpha: float | None = None,
+) -> np.ndarray:
+    """D1 = CMB + KSZ; D2 = √α CMB + √(1−α) CS; D3 = √α CMB + √(1−α) CS + KSZ.
+
+    ``strings`` is the (already normalised) string map; all maps in μK, float64.
+    """
+    cmb = np.asarray(cmb, dtype=np.float64)
+    if mixture == "d1":
+        if ksz is None:
+            raise ValueError("d1 needs the ksz map")
+        return cmb + ksz
+    if mixture not in {"d2", "d3"}:
+        raise ValueError(f"mixture must be 'd1', 'd2' or 'd3', got {mixture!r}")
+    if strings is None or alpha is None:
+        raise ValueError(f"{mixture} needs the string map and alpha")
+    if not 0.0 <= alpha <= 1.0:
+        raise ValueError(f"alpha must lie in [0, 1], got {alpha}")
+    image = math.sqrt(alpha) * cmb + math.sqrt(1.0 - alpha) * np.asarray(strings, np.float64)
+    if mixture == "d3":
+        if ksz is None:
+            raise ValueError("d3 needs the ksz map")
+        image += ksz
+    return image
+
+
+def gaussian_twin(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """A Gaussian field with exactly the 2-D periodogram of ``image`` (phase randomisation).
+
+    G = irfft2(|rfft2(D)|·e^{iφ}) with φ the phases of the FFT of a fresh white-noise
+    map, so that Hermitian symmetry holds; the ℓ = 0 coefficient is kept as it is.
+    The whole 2-D periodogram is kept, anisotropy included (simulations.md §4).
+    """
+    image = np.asarray(image, dtype=np.float64)
+    spectrum = scipy.fft.rfft2(image)
+    noise = scipy.fft.rfft2(rng.standard_normal(image.shape))
+    modulus = np.abs(noise)
+    phases = np.divide(noise, modulus, out=np.ones_like(noise), where=modulus > 0)
+    twin = np.abs(spectrum) * phases
+    twin[0, 0] = spectrum[0, 0]
+    return scipy.fft.irfft2(twin, s=image.shape)

@@ -1,0 +1,164 @@
+"""Cosmic strings: the Kaiser-Stebbins segment model (simulations.md §3).
+
+Time slices double from last scattering to today. In slice k (time t_k, redshift
+z_k, comoving distance D_k), the number of straight string segments is Poisson
+with mean N_H·V_shell/ℓ_H³, ℓ_H = c·t_k·(1+z_k) the comoving Hubble length and
+V_shell the comoving volume of the map's light-cone shell between D_{k+1} and D_k.
+Each segment has an isotropic direction ŝ, a velocity v along a direction v̂
+uniform in the plane ⊥ ŝ, and imprints a step of height
+A = 8πGμ·γv·ẑ·(v̂ × ŝ)·T_CMB across its projection (half-length ½ℓ_H|ŝ_⊥|/D,
+half-width ½ℓ_H/D), tapered linearly to zero at the half-width (a tent) with a
+one-pixel ramp across the step. Maps are periodic.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+from nongauss.settings import Cosmology, StringParameters
+from nongauss.sims import cosmo as constants
+from nongauss.sims.cosmo import colossus_cosmology
+
+__all__ = ["StringParameters", "StringSlices", "string_slices", "synthesise_strings"]
+
+_MAX_STAMP_ELEMENTS = 4_000_000  # per batch of segments, to bound memory
+
+
+@dataclass(frozen=True)
+class StringSlices:
+    """Per time slice: mean segment count, Hubble length and distance (Mpc)."""
+
+    time_gyr: np.ndarray
+    redshift: np.ndarray
+    distance: np.ndarray
+    hubble_length: np.ndarray
+    mean_count: np.ndarray
+
+
+@cache
+def string_slices(
+    cosmology: Cosmology, parameters: StringParameters, map_solid_angle: float
+) -> StringSlices:
+    """Time slices t_k = 2^k t_ls up to today, and the mean number of strings in each."""
+    cosmo = colossus_cosmology(cosmology, interpolation=False)
+    z_grid = np.concatenate([[0.0], np.geomspace(1e-4, parameters.z_last_scattering, 400)])
+    age = cosmo.age(z_grid)  # Gyr, decreasing with z; smooth enough for 400 nodes
+    t_ls, t_0 = age[-1], age[0]
+    n_slices = int(math.floor(math.log2(t_0 / t_ls))) + 1
+    times = t_ls * 2.0 ** np.arange(n_slices)
+    edges = np.append(times, t_0)
+    redshift = np.interp(edges, age[::-1], z_grid[::-1])
+    distance = (
+        np.array([cosmo.comovingDistance(z_min=0.0, z_max=z) for z in redshift]) / cosmology.h
+    )  # Mpc; a loop over ~16 slices
+    hubble_length = constants.MPC_PER_GYR_C * times * (1 + redshift[:-1])
+    volume = map_solid_angle / 3 * (distance[:-1] ** 3 - distance[1:] ** 3)
+    return StringSlices(
+        time_gyr=times,
+        redshift=redshift[:-1],
+        distance=distance[:-1],
+        hubble_length=hubble_length,
+        mean_count=parameters.per_hubble_volume * volume / hubble_length**3,
+    )
+
+
+def _draw_segments(
+    slices: StringSlices,
+    parameters: StringParameters,
+    n_pixels: int,
+    dx: float,
+    t_cmb_uk: float,
+    rng: np.random.Generator,
+):
+    counts = rng.poisson(slices.mean_count)
+    slice_of = np.repeat(np.arange(counts.size), counts)
+    n = slice_of.size
+    # Isotropic direction ŝ, velocity direction uniform in the plane ⊥ ŝ.
+    s = rng.standard_normal((n, 3))
+    s /= np.linalg.norm(s, axis=1, keepdims=True)
+    helper = np.where(np.abs(s[:, 2:3]) < 0.9, [[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]])
+    e1 = np.cross(s, helper)
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e2 = np.cross(s, e1)
+    phase = rng.random(n) * 2 * np.pi
+    v = np.cos(phase)[:, None] * e1 + np.sin(phase)[:, None] * e2
+    amplitude = 8 * np.pi * parameters.g_mu * parameters.gamma_v * np.cross(v, s)[:, 2] * t_cmb_uk
+    s_perp = np.hypot(s[:, 0], s[:, 1])
+    along = s[:, :2] / np.maximum(s_perp, 1e-12)[:, None]
+    scale = slices.hubble_length[slice_of] / slices.distance[slice_of] / dx  # ℓ_H/D, pixels
+    half_length = 0.5 * scale * s_perp
+    half_width = 0.5 * scale
+    # Shrink a segment whose extent would not fit on the torus.
+    shrink = np.minimum(1.0, 0.5 * n_pixels / (half_length + half_width))
+    centre = rng.random((n, 2)) * n_pixels
+    return slice_of, centre, along, half_length * shrink, half_width * shrink, amplitude
+
+
+def _paint_batch(image, centre, along, half_length, half_width, amplitude, reach, ramp_pixels):
+    n_pixels = image.shape[0]
+    offsets = np.arange(-reach, reach + 1)
+    base = np.floor(centre).astype(np.int64)
+    frac = centre - base
+    # Offsets of each stamp pixel from the exact centre: (n, m, m) per axis.
+    d0 = offsets[None, :, None] - frac[:, 0, None, None]
+    d1 = offsets[None, None, :] - frac[:, 1, None, None]
+    u = d0 * along[:, 0, None, None] + d1 * along[:, 1, None, None]
+    w = -d0 * along[:, 1, None, None] + d1 * along[:, 0, None, None]
+    hw = half_width[:, None, None]
+    tent = np.clip(1 - np.abs(w) / hw, 0.0, None)
+    step = np.clip(w / (0.5 * ramp_pixels), -1.0, 1.0)  # anti-aliasing ramp
+    inside = np.abs(u) <= half_length[:, None, None]
+    values = 0.5 * amplitude[:, None, None] * step * tent * inside
+    rows = (base[:, 0, None, None] + offsets[None, :, None]) % n_pixels
+    cols = (base[:, 1, None, None] + offsets[None, None, :]) % n_pixels
+    index = np.broadcast_to(rows * n_pixels + cols, values.shape)
+    image += np.bincount(index.ravel(), weights=values.ravel(), minlength=image.size).reshape(
+        image.shape
+    )
+
+
+def synthesise_strings(
+    cosmology: Cosmology,
+    parameters: StringParameters,
+    n_pixels: int,
+    pixel_arcmin: float,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """One cosmic-string map in μK for the configured Gμ (float64, periodic)."""
+    dx = math.radians(pixel_arcmin / 60)
+    slices = string_slices(cosmology, parameters, (n_pixels * dx) ** 2)
+    slice_of, centre, along, half_length, half_width, amplitude = _draw_segments(
+        slices, parameters, n_pixels, dx, cosmology.t_cmb * 1e6, rng
+    )
+    image = np.zeros((n_pixels, n_pixels))
+    # Stamps are squares of side 2·reach + 1; segments are grouped by slice and by
+    # reach (steps of 25 %) and painted in memory-bounded batches: a loop over a few
+    # dozen groups, never over segments.
+    extent = np.maximum(
+        np.abs(along[:, 0]) * half_length + np.abs(along[:, 1]) * half_width,
+        np.abs(along[:, 1]) * half_length + np.abs(along[:, 0]) * half_width,
+    )
+    reach = np.minimum(np.ceil(extent).astype(np.int64) + 1, (n_pixels - 1) // 2)
+    group = slice_of * 1000 + np.ceil(np.log(reach) / np.log(1.25)).astype(np.int64)
+    order = np.argsort(group, kind="stable")
+    boundaries = np.flatnonzero(np.diff(group[order])) + 1
+    for members in np.split(order, boundaries):
+        group_reach = int(reach[members].max())
+        per_batch = max(1, _MAX_STAMP_ELEMENTS // (2 * group_reach + 1) ** 2)
+        for start in range(0, members.size, per_batch):
+            batch = members[start : start + per_batch]
+            _paint_batch(
+                image,
+                centre[batch],
+                along[batch],
+                half_length[batch],
+                half_width[batch],
+                amplitude[batch],
+                group_reach,
+                parameters.ramp_pixels,
+            )
+    return image

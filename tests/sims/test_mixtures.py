@@ -1,0 +1,69 @@
+"""Mixtures and Gaussian twins (paper §4.2, simulations.md §4)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from nongauss.settings import ConfigError, settings_from_config
+from nongauss.sims import gaussian_twin, mix, simulate, string_map_index, string_normalisation
+from nongauss.transforms import atrous
+
+
+def test_mixtures_by_hand():
+    cmb, ksz, cs = np.full((4, 4), 4.0), np.full((4, 4), 1.0), np.full((4, 4), 9.0)
+    np.testing.assert_allclose(mix("d1", cmb, ksz), 5.0)
+    alpha = 0.64
+    np.testing.assert_allclose(mix("d2", cmb, strings=cs, alpha=alpha), 0.8 * 4 + 0.6 * 9)
+    np.testing.assert_allclose(mix("d3", cmb, ksz, cs, alpha), 0.8 * 4 + 0.6 * 9 + 1)
+    with pytest.raises(ValueError, match="needs the string map"):
+        mix("d2", cmb, ksz)
+    with pytest.raises(ValueError, match=r"alpha must lie in \[0, 1\]"):
+        mix("d3", cmb, ksz, cs, 1.5)
+
+
+def test_string_map_of_a_realisation_and_the_ensemble_factor():
+    assert [string_map_index(i, 3) for i in range(7)] == [0, 1, 2, 0, 1, 2, 0]
+    assert string_normalisation(np.array([1.0, 3.0]), 8.0) == pytest.approx(2.0)
+    with pytest.raises(ValueError):
+        string_normalisation(np.array([]), 1.0)
+
+
+def test_twin_has_the_same_periodogram_and_new_phases():
+    image = simulate("ksz", 0, {"map": {"n_pixels": 128}})
+    twin = gaussian_twin(image, np.random.default_rng(3))
+    original = np.fft.rfft2(image)
+    new = np.fft.rfft2(twin)
+    np.testing.assert_allclose(
+        np.abs(new), np.abs(original), rtol=1e-8, atol=1e-10 * np.abs(original).max()
+    )
+    assert new[0, 0] == pytest.approx(original[0, 0])
+    phase_change = np.angle(new[1:, 1:] / original[1:, 1:])
+    assert np.std(phase_change) > 1.5  # uniform phases have std pi/sqrt(3) = 1.81
+
+
+def test_twin_of_a_non_gaussian_map_has_zero_atrous_kurtosis():
+    image = simulate("ksz", 1, {"map": {"n_pixels": 256}})
+    assert atrous(image)[0].coefficients.size > 0
+    kurtosis = np.array(
+        [
+            [_kurt(b.coefficients) for b in atrous(gaussian_twin(image, np.random.default_rng(s)))]
+            for s in range(10)
+        ]
+    )
+    original = np.array([_kurt(b.coefficients) for b in atrous(image)])
+    assert original[0] > 10  # the clusters themselves are strongly non-Gaussian
+    mean = kurtosis.mean(axis=0)
+    error = kurtosis.std(axis=0, ddof=1) / math.sqrt(len(kurtosis))
+    assert np.all(np.abs(mean) < 4 * error + 0.02), (mean, error)
+
+
+def _kurt(values):
+    from nongauss.stats import excess_kurtosis
+
+    return excess_kurtosis(values)
+
+
+def test_alpha_outside_unit_interval_names_the_key():
+    with pytest.raises(ConfigError, match=r"'alphas\[1\]'"):
+        settings_from_config({"alphas": [0.82, 1.01]})
