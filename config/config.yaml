@@ -17,6 +17,35 @@ cosmology:             # WMAP first year, power-law LCDM (Spergel et al. 2003)
   t_cmb: 2.725         # K
   lmax: 8000
   lensed: false        # unlensed scalar C_l as in the paper
-transforms:
-  atrous:
+transforms:            # the keys are the arguments of nongauss.transforms.<name>
+  owt:                 # decimated bi-orthogonal 7/9 wavelet
+    n_scales: 5
+    wavelet: rbio4.4   # the reference 7/9 bank (7-tap analysis low-pass)
+  atrous:              # isotropic a trous wavelet (starlet)
     n_scales: 5        # detail bands J; the coarse plane is not analysed
+  ridgelet:            # local ridgelets, one transform per block size
+    block_sizes: [16, 32]
+    overlap: true      # step ceil(B/2)
+    normalise: true    # MAD renormalisation per (scale, direction, position)
+    exclude_border: true
+  curvelet:            # starlet planes through local ridgelets (blocks 17, 33, 33, 65, 65)
+    n_scales: 5
+    min_block_size: 16
+    overlap: true
+    normalise: true
+    exclude_border: true
+ksz:                   # kinetic SZ of galaxy clusters (Press-Schechter, beta model)
+  gas_fraction: 0.1
+  mass_min: 1.0e+13    # Msun/h
+  mass_max: 5.0e+15    # Msun/h
+  z_min: 0.01
+  z_max: 5.0
+  mass_function: press_schechter   # or sheth_tormen
+  core_ratio: 10       # p = R_vir / r_c
+strings:               # cosmic strings, Kaiser-Stebbins segments
+  n_maps: 3            # the paper's 3 maps; mixture i uses map i mod n_maps
+  per_hubble_volume: 10
+  speed: 0.6           # units of c (gamma v = 0.75)
+  g_mu: 1.0e-06
+  ramp_pixels: 0.5     # anti-aliasing ramp across each step
+  normalisation: cmb_variance      # one factor for the ensemble; or g_mu

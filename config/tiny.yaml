@@ -1,6 +1,7 @@
-# A tiny study for tests and a first try: 128x128 maps, 3 realisations (< 1 minute).
+# A tiny study for tests and a first try: 256x256 maps (the smallest that every
+# default transform accepts: 5 OWT levels need 224), 3 realisations, under a minute.
 map:
-  n_pixels: 128
+  n_pixels: 256
   pixel_arcmin: 1.5
 realisations: 3
 root_seed: 20040109

@@ -19,7 +19,7 @@ def test_study_config_is_the_schema_defaults(repo):
 def test_tiny_config_is_valid(repo):
     with open(repo / "config" / "tiny.yaml") as handle:
         settings = settings_from_config(yaml.safe_load(handle))
-    assert settings.map.n_pixels == 128
+    assert settings.map.n_pixels == 256
     assert settings.realisations == 3
 
 
@@ -54,8 +54,10 @@ def test_unknown_key_is_an_error():
 
 
 def test_map_too_small_for_largest_scale():
-    with pytest.raises(ConfigError, match=r"'map.n_pixels' = 64 is too small.*expected >= 128"):
-        complete_config({"map": {"n_pixels": 64}})
+    with pytest.raises(
+        ConfigError, match=r"'map.n_pixels' = 200 is too small.*owt.*expected >= 224"
+    ):
+        complete_config({"map": {"n_pixels": 200}})
 
 
 def test_lmax_below_nyquist():

@@ -10,19 +10,43 @@ import pandas as pd
 from nongauss.flatsky import check_map
 from nongauss.settings import Settings, settings_from_config
 from nongauss.stats.moments import moments
-from nongauss.transforms.atrous import atrous
+from nongauss.transforms import Band, atrous, curvelet, owt, ridgelet
 
-__all__ = ["TRANSFORM_NAMES", "analyse_map", "analyse_with_twin", "transform_bands"]
+__all__ = ["analyse_map", "analyse_with_twin", "transform_bands", "transform_names"]
 
-#: The transforms of the study, in the paper's order of tables.
-TRANSFORM_NAMES: tuple[str, ...] = ("atrous",)
+#: The transforms of the study, in the order of the paper's tables; the ridgelet
+#: appears once per block size as "ridgelet<B>".
+TRANSFORM_ORDER: tuple[str, ...] = ("owt", "atrous", "ridgelet", "curvelet")
 
 
-def transform_bands(image: Any, settings: Settings | None = None) -> dict[str, list]:
-    """Every transform of the study on ``image``: {transform name: list of Band}."""
+def transform_names(settings: Settings | None = None) -> list[str]:
+    """Table names of the configured transforms: owt, atrous, ridgelet16, ridgelet32, curvelet."""
+    settings = settings or settings_from_config()
+    block_sizes = settings.transforms["ridgelet"]["block_sizes"]
+    return ["owt", "atrous", *(f"ridgelet{b}" for b in block_sizes), "curvelet"]
+
+
+def transform_bands(image: Any, settings: Settings | None = None) -> dict[str, list[Band]]:
+    """Every transform of the study on ``image``: {table name: list of Band}.
+
+    The keyword arguments of each transform are its config section
+    (``settings.transforms``), the boundary mode is ``settings.boundary``.
+    """
     settings = settings or settings_from_config()
     image = check_map(image)
-    return {"atrous": atrous(image, n_scales=settings.atrous_scales, boundary=settings.boundary)}
+    options = settings.transforms
+    boundary = settings.boundary
+    ridgelet_options = {k: v for k, v in options["ridgelet"].items() if k != "block_sizes"}
+    bands = {
+        "owt": owt(image, **options["owt"], boundary=boundary),
+        "atrous": atrous(image, **options["atrous"], boundary=boundary),
+    }
+    for block_size in options["ridgelet"]["block_sizes"]:
+        bands[f"ridgelet{block_size}"] = ridgelet(
+            image, block_size=block_size, **ridgelet_options, boundary=boundary
+        )
+    bands["curvelet"] = curvelet(image, **options["curvelet"], boundary=boundary)
+    return bands
 
 
 def analyse_map(image: Any, settings: Settings | dict | None = None) -> pd.DataFrame:
@@ -36,8 +60,9 @@ def analyse_map(image: Any, settings: Settings | dict | None = None) -> pd.DataF
 
     Returns
     -------
-    DataFrame with columns ``transform``, ``band``, ``kurtosis``, ``skewness``,
-    ``n_coefficients``, one row per band in the paper's order.
+    DataFrame with columns ``transform`` ("owt", "atrous", "ridgelet16",
+    "ridgelet32", "curvelet"), ``band`` (the paper's label), ``kurtosis``,
+    ``skewness``, ``n_coefficients``, one row per band in the paper's order.
     """
     if not isinstance(settings, Settings):
         settings = settings_from_config(settings)

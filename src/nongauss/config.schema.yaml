@@ -112,13 +112,29 @@ properties:
         type: boolean
         default: false
   transforms:
-    description: One section per multi-scale transform (shared/specs/transforms.md).
+    description: One section per multi-scale transform (shared/specs/transforms.md); keys are the transforms' own arguments.
     type: object
     additionalProperties: false
     default: {}
     properties:
+      owt:
+        description: Decimated bi-orthogonal wavelet, spec section 2 (table name "owt").
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          n_scales:
+            description: Number of levels J (three detail bands each).
+            type: integer
+            minimum: 1
+            maximum: 10
+            default: 5
+          wavelet:
+            description: PyWavelets name; rbio4.4 is the reference 7/9 bank (7-tap analysis low-pass).
+            type: string
+            default: rbio4.4
       atrous:
-        description: Isotropic a trous wavelet (starlet), spec section 1.
+        description: Isotropic a trous wavelet (starlet), spec section 1 (table name "atrous").
         type: object
         additionalProperties: false
         default: {}
@@ -129,6 +145,64 @@ properties:
             minimum: 1
             maximum: 10
             default: 5
+      ridgelet:
+        description: Local ridgelet transform, spec section 3 (table names "ridgelet<B>").
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          block_sizes:
+            description: Block sides B, one transform each (the paper - 16 and 32).
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items:
+              type: integer
+              minimum: 8
+              maximum: 512
+            default: [16, 32]
+          overlap:
+            description: Blocks overlap by half (step ceil(B/2)); false gives step B.
+            type: boolean
+            default: true
+          normalise:
+            description: Divide each coefficient by the MAD of its (scale, direction, position) over blocks.
+            type: boolean
+            default: true
+          exclude_border:
+            description: Leave the first and last block row and column out of the statistics.
+            type: boolean
+            default: true
+      curvelet:
+        description: First-generation curvelets, spec section 4 (table name "curvelet").
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          n_scales:
+            description: Starlet detail planes J analysed by ridgelets.
+            type: integer
+            minimum: 1
+            maximum: 8
+            default: 5
+          min_block_size:
+            description: B_min; plane j uses blocks of B_min 2^floor(j/2) + 1 pixels (17, 33, 33, 65, 65).
+            type: integer
+            minimum: 8
+            maximum: 256
+            default: 16
+          overlap:
+            description: As for the ridgelets.
+            type: boolean
+            default: true
+          normalise:
+            description: MAD renormalisation, independently for each plane j.
+            type: boolean
+            default: true
+          exclude_border:
+            description: As for the ridgelets.
+            type: boolean
+            default: true
   ksz:
     description: Kinetic SZ of galaxy clusters (shared/specs/simulations.md section 2).
     type: object

@@ -99,10 +99,14 @@ def _describe(error: Any) -> str:
     return f"config key {key!r} = {value!r} is invalid: expected {expected}"
 
 
-def complete_config(config: dict[str, Any] | None = None) -> dict[str, Any]:
+def complete_config(
+    config: dict[str, Any] | None = None, check_map_size: bool = True
+) -> dict[str, Any]:
     """Return a copy of ``config`` with the schema's defaults filled in, validated.
 
-    Raises :class:`ConfigError` naming the first offending key.
+    With ``check_map_size`` the map must also fit every configured transform (the
+    workflow's start-up check); simulations alone can do without it. Raises
+    :class:`ConfigError` naming the first offending key.
     """
     import jsonschema
 
@@ -115,7 +119,7 @@ def complete_config(config: dict[str, Any] | None = None) -> dict[str, Any]:
     errors = sorted(validator.iter_errors(filled), key=lambda e: list(e.absolute_path))
     if errors:
         raise ConfigError(_describe(errors[0]))
-    _check_consistency(filled)
+    _check_consistency(filled, check_map_size)
     return filled
 
 
@@ -136,29 +140,58 @@ def load_config_file(path: str) -> dict[str, Any]:
     return complete_config(raw)
 
 
-def min_map_pixels(config: dict[str, Any]) -> int:
-    """Smallest map side that leaves statistics for the largest transform scale.
+def min_map_pixels(config: dict[str, Any]) -> tuple[int, str]:
+    """Smallest map side every configured transform accepts, and the setting that sets it."""
+    from nongauss import geometry
 
-    À trous (spec §1): scale J drops a frame of 2^J pixels; we ask for at
-    least as many interior pixels as the frame is wide, per side.
-    """
-    n_scales = config["transforms"]["atrous"]["n_scales"]
-    return 4 * 2**n_scales
+    transforms = config["transforms"]
+    needs = [
+        (
+            geometry.min_pixels_atrous(transforms["atrous"]["n_scales"]),
+            "transforms.atrous.n_scales",
+        ),
+        (geometry.min_pixels_owt(transforms["owt"]["n_scales"]), "transforms.owt.n_scales"),
+    ]
+    ridgelet = transforms["ridgelet"]
+    needs += [
+        (geometry.min_pixels_blocks(size, ridgelet["overlap"]), "transforms.ridgelet.block_sizes")
+        for size in ridgelet["block_sizes"]
+    ]
+    curvelet = transforms["curvelet"]
+    sizes = geometry.curvelet_block_sizes(curvelet["n_scales"], curvelet["min_block_size"])
+    needs.append(
+        (
+            max(
+                max(geometry.min_pixels_blocks(size, curvelet["overlap"]) for size in sizes),
+                geometry.min_pixels_atrous(curvelet["n_scales"]),
+            ),
+            "transforms.curvelet",
+        )
+    )
+    return max(needs)
 
 
-def _check_consistency(config: dict[str, Any]) -> None:
+def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
     try:
         KSZParameters(**config["ksz"])
     except ValueError as error:
         raise ConfigError(f"config key {error}") from None
     n_pixels = config["map"]["n_pixels"]
-    needed = min_map_pixels(config)
-    if n_pixels < needed:
+    needed, setting = min_map_pixels(config)
+    if check_map_size and n_pixels < needed:
         raise ConfigError(
             f"config key 'map.n_pixels' = {n_pixels} is too small for the largest "
-            f"transform scale (transforms.atrous.n_scales = "
-            f"{config['transforms']['atrous']['n_scales']}): expected >= {needed}"
+            f"transform scale (set by {setting}): expected >= {needed}"
         )
+    try:
+        import pywt
+
+        pywt.Wavelet(config["transforms"]["owt"]["wavelet"])
+    except ValueError:
+        raise ConfigError(
+            f"config key 'transforms.owt.wavelet' = {config['transforms']['owt']['wavelet']!r} "
+            "is not a PyWavelets discrete wavelet (see pywt.wavelist(kind='discrete'))"
+        ) from None
     nyquist = math.pi / math.radians(config["map"]["pixel_arcmin"] / 60.0)
     lmax = config["cosmology"]["lmax"]
     if lmax < nyquist:
@@ -281,13 +314,19 @@ class Settings:
     strings: StringParameters
     n_string_maps: int
     string_normalisation: str
-    atrous_scales: int
+    #: Per transform, the keyword arguments of its function in nongauss.transforms.
+    transforms: dict[str, dict[str, Any]]
     config: dict[str, Any]
 
 
-def settings_from_config(config: dict[str, Any] | None = None) -> Settings:
-    """Validate ``config`` (defaults filled from the schema) into :class:`Settings`."""
-    full = complete_config(config)
+def settings_from_config(
+    config: dict[str, Any] | None = None, check_map_size: bool = True
+) -> Settings:
+    """Validate ``config`` (defaults filled from the schema) into :class:`Settings`.
+
+    ``check_map_size=False`` skips the check that the map fits every transform.
+    """
+    full = complete_config(config, check_map_size)
     strings = {k: v for k, v in full["strings"].items() if k not in {"n_maps", "normalisation"}}
     return Settings(
         map=MapGeometry(**full["map"]),
@@ -300,6 +339,6 @@ def settings_from_config(config: dict[str, Any] | None = None) -> Settings:
         strings=StringParameters(**strings),
         n_string_maps=full["strings"]["n_maps"],
         string_normalisation=full["strings"]["normalisation"],
-        atrous_scales=full["transforms"]["atrous"]["n_scales"],
+        transforms=copy.deepcopy(full["transforms"]),
         config=full,
     )

@@ -137,7 +137,7 @@ def test_one_core_gives_the_same_bytes(repo, tiny_run, tmp_path):
     ("edit", "key"),
     [
         ({"alphas": [1.2]}, "alphas[0]"),
-        ({"map": {"n_pixels": 64, "pixel_arcmin": 1.5}}, "map.n_pixels"),
+        ({"map": {"n_pixels": 200, "pixel_arcmin": 1.5}}, "map.n_pixels"),
         ({"realisations": -1}, "realisations"),
     ],
 )

@@ -8,7 +8,7 @@ from nongauss.io import write_spectrum
 from nongauss.settings import settings_from_config
 from nongauss.sims.spectrum import compute_cmb_spectrum
 
-settings = settings_from_config({"cosmology": snakemake.params.cosmology})
+settings = settings_from_config({"cosmology": snakemake.params.cosmology}, check_map_size=False)
 spectrum = compute_cmb_spectrum(settings.cosmology)
 write_spectrum(snakemake.output[0], spectrum, {"config_digest": snakemake.params.digest})
 print(

@@ -11,7 +11,7 @@ from nongauss.sims import simulate
 
 component = snakemake.wildcards.component
 realisation = int(snakemake.wildcards.realisation)
-settings = settings_from_config(snakemake.params.sky)
+settings = settings_from_config(snakemake.params.sky, check_map_size=False)
 spectrum = None
 if component == "cmb":
     spectrum = read_spectrum(snakemake.input.spectrum, remedy="snakemake --forcerun cmb_spectrum")

@@ -10,7 +10,7 @@ from nongauss.io import read_map, read_spectrum, write_scalars
 from nongauss.settings import settings_from_config
 from nongauss.sims import expected_pixel_variance, string_normalisation
 
-settings = settings_from_config(snakemake.params.sky)
+settings = settings_from_config(snakemake.params.sky, check_map_size=False)
 cmb_variance = expected_pixel_variance(
     read_spectrum(snakemake.input.spectrum), settings.map.n_pixels, settings.map.pixel_arcmin
 )

@@ -52,7 +52,9 @@ def simulate(
     for the whole string ensemble, :func:`string_normalisation`) is applied when
     the mixtures are made.
     """
-    settings = config if isinstance(config, Settings) else settings_from_config(config)
+    if not isinstance(config, Settings):
+        config = settings_from_config(config, check_map_size=False)
+    settings = config
     if component not in SIMULATED_COMPONENTS:
         raise ValueError(f"component must be one of {SIMULATED_COMPONENTS}, got {component!r}")
     rng = generator(settings.root_seed, component, seed)

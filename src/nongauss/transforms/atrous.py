@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from nongauss.flatsky import check_map
+from nongauss.geometry import min_pixels_atrous
 from nongauss.transforms.bands import Band, border_frame, check_boundary, pad
 
 __all__ = ["atrous", "starlet_planes"]
@@ -61,7 +62,7 @@ def atrous(image: np.ndarray, n_scales: int = 5, boundary: str = "mirror") -> li
     n_scales : number of detail bands J (paper: 5); the coarse plane is not returned
     boundary : "mirror" (default), "edge" or "periodic"
     """
-    image = check_map(image, min_shape=2 * 2**n_scales + 1)
+    image = check_map(image, min_shape=min_pixels_atrous(n_scales))
     planes = starlet_planes(image, n_scales, boundary)
     return [
         Band(label=str(j), coefficients=border_frame(plane, 2**j))

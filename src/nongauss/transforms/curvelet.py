@@ -1,0 +1,58 @@
+"""First-generation curvelet transform (paper §2.4, transforms.md §4).
+
+The starlet splits the image into J detail planes (the coarse plane is not
+processed); plane j goes through the local ridgelet transform with blocks of
+B_min·2^floor(j/2) pixels, made odd as in the reference code (17, 33, 33, 65, 65
+for B_min = 16), with its own MAD renormalisation. Band "j,r" holds ridgelet
+scale r (1 finest, the ridgelet coarse scale included) of plane j.
+
+Gaussian fields: the curvelet bands of a Gaussian random field carry a positive
+kurtosis offset of the algorithm's own at the coarse planes (the paper's CMB-only
+Table A1 has K ≈ 0.26 at j = 4, 5); ``tests/transforms/test_curvelet.py`` pins
+the measured value. It is why the study normalises by Gaussian twins.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from nongauss.flatsky import check_map
+from nongauss.geometry import curvelet_block_sizes
+from nongauss.transforms.atrous import starlet_planes
+from nongauss.transforms.bands import Band
+from nongauss.transforms.ridgelet import (
+    block_grid,
+    interior_coefficients,
+    local_ridgelet_scales,
+)
+
+__all__ = ["curvelet", "curvelet_block_sizes"]
+
+
+def curvelet(
+    image: np.ndarray,
+    n_scales: int = 5,
+    min_block_size: int = 16,
+    overlap: bool = True,
+    boundary: str = "mirror",
+    normalise: bool = True,
+    exclude_border: bool = True,
+) -> list[Band]:
+    """Curvelet bands "j,r" in the paper's order (3, 4, 4, 4, 4 of them for J = 5).
+
+    Parameters are those of :func:`nongauss.transforms.ridgelet`, with ``n_scales``
+    starlet detail planes and ``min_block_size`` B_min.
+    """
+    image = check_map(image)
+    sizes = curvelet_block_sizes(n_scales, min_block_size)
+    for size in sizes:  # refuse a too-small map before any work
+        block_grid(image.shape, size, overlap)
+    planes = starlet_planes(image, n_scales, boundary)
+    bands = []
+    for j, (plane, size) in enumerate(zip(planes[:-1], sizes, strict=True), start=1):
+        scales, _ = local_ridgelet_scales(plane, size, overlap, boundary, normalise)
+        bands += [
+            Band(label=f"{j},{r}", coefficients=interior_coefficients(scale, exclude_border))
+            for r, scale in enumerate(scales, start=1)
+        ]
+    return bands

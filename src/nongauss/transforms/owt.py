@@ -1,0 +1,108 @@
+"""Decimated bi-orthogonal 7/9 wavelet transform (OWT), transforms.md §2.
+
+Default wavelet ``rbio4.4`` (analysis low-pass of 7 taps, the reference "7/9"
+bank). Each level filters along axis 1 then axis 0 and recurses on the low-low
+band; the bands are cropped to the reference sizes (low-pass ceil(n/2), high-pass
+floor(n/2) samples), so that the next level extends the cropped band as the
+reference code does. Bands "j,d": d = 1 high-pass along axis 1 (horizontal),
+d = 2 high-pass along axis 0 (vertical), d = 3 diagonal. Border rule: drop the
+coefficients closer than 3 to any edge of the band.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import numpy as np
+
+from nongauss.flatsky import check_map
+from nongauss.geometry import OWT_BORDER, min_pixels_owt
+from nongauss.transforms.bands import Band, border_frame, check_boundary
+
+__all__ = ["owt", "owt_bands"]
+
+_PYWT_MODES = {"mirror": "reflect", "edge": "constant", "periodic": "periodization"}
+
+
+@cache
+def _leading_extra(name: str) -> int:
+    """How many extra leading coefficients pywt's non-periodic modes keep for ``name``.
+
+    Measured once against 'periodization' on a random signal (2 for rbio4.4): the
+    reference's first coefficient is pywt's coefficient of that index.
+    """
+    import pywt
+
+    signal = np.random.default_rng(0).standard_normal(64)
+    reference = pywt.dwt(signal, name, mode="periodization")[0]
+    extended = pywt.dwt(signal, name, mode="reflect")[0]
+    interior = np.arange(12, 20)
+    for shift in range(extended.size - reference.size + 1):
+        if np.allclose(extended[shift + interior], reference[interior]):
+            return shift
+    raise ValueError(f"wavelet {name!r}: cannot align its coefficients with the reference")
+
+
+def _dwt_axis(data: np.ndarray, wavelet, mode: str, axis: int) -> tuple[np.ndarray, np.ndarray]:
+    import pywt
+
+    n = data.shape[axis]
+    low, high = pywt.dwt(data, wavelet, mode=mode, axis=axis)
+    start = 0 if mode == "periodization" else _leading_extra(wavelet.name)
+    low = np.take(low, np.arange(start, start + math.ceil(n / 2)), axis=axis)
+    high = np.take(high, np.arange(start, start + n // 2), axis=axis)
+    return low, high
+
+
+def owt_bands(
+    image: np.ndarray, n_scales: int = 5, wavelet: str = "rbio4.4", boundary: str = "mirror"
+) -> list[dict[int, np.ndarray]]:
+    """Per level j = 1..J the detail planes {1: d1, 2: d2, 3: d3}, before the border rule."""
+    import pywt
+
+    image = check_map(image)
+    check_boundary(boundary)
+    try:
+        basis = pywt.Wavelet(wavelet)
+    except ValueError:
+        raise ValueError(
+            f"unknown wavelet {wavelet!r}: see pywt.wavelist(kind='discrete')"
+        ) from None
+    mode = _PYWT_MODES[boundary]
+    levels = []
+    approximation = image
+    for _ in range(n_scales):  # one iteration per level
+        low_1, high_1 = _dwt_axis(approximation, basis, mode, axis=1)
+        low_low, low_high = _dwt_axis(low_1, basis, mode, axis=0)
+        high_low, high_high = _dwt_axis(high_1, basis, mode, axis=0)
+        levels.append({1: high_low, 2: low_high, 3: high_high})
+        approximation = low_low
+    return levels
+
+
+def owt(
+    image: np.ndarray, n_scales: int = 5, wavelet: str = "rbio4.4", boundary: str = "mirror"
+) -> list[Band]:
+    """OWT bands "1,1" … "J,3" without the 3 coefficients nearest each band edge.
+
+    Parameters
+    ----------
+    image : 2-D array, any shape with at least 7 coefficients per axis at level J
+    n_scales : number of levels J (paper: 5)
+    wavelet : a PyWavelets discrete wavelet (default ``rbio4.4``, the reference 7/9)
+    boundary : "mirror" (pywt 'reflect', default), "edge" ('constant') or "periodic"
+    """
+    image = check_map(image)
+    if n_scales < 1:
+        raise ValueError(f"n_scales must be >= 1, got {n_scales}")
+    if min(image.shape) < min_pixels_owt(n_scales):
+        raise ValueError(
+            f"image of shape {image.shape} is too small for {n_scales} OWT levels: "
+            f"expected at least {min_pixels_owt(n_scales)} pixels along each axis"
+        )
+    return [
+        Band(label=f"{j},{d}", coefficients=border_frame(plane, OWT_BORDER))
+        for j, level in enumerate(owt_bands(image, n_scales, wavelet, boundary), start=1)
+        for d, plane in level.items()
+    ]

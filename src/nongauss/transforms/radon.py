@@ -1,0 +1,200 @@
+"""RectoPolar Radon transform and the 1-D pyramidal wavelet in Fourier space.
+
+What the authors' C++ code computes (transforms.md §3): the 2-D FFT of a B×B
+block sampled along 2B lines through the origin of a pseudo-polar ("linogram")
+grid, B samples each by nearest-neighbour look-up; then, along each line, a
+pyramidal 1-D wavelet transform computed in Fourier space with the cubic
+B-spline scaling function. Index tables depend only on B and are cached.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+import scipy.fft
+
+__all__ = [
+    "RadonTables",
+    "n_ridgelet_scales",
+    "radon_tables",
+    "rectopolar",
+    "rectopolar_reference",
+    "ridgelet_1d",
+    "ridgelet_1d_reference",
+    "ridgelet_matrices",
+    "wavelet_filters",
+]
+
+
+def _round_half_away(values: np.ndarray) -> np.ndarray:
+    return (np.sign(values) * np.floor(np.abs(values) + 0.5)).astype(np.int64)
+
+
+@dataclass(frozen=True)
+class RadonTables:
+    """Where the samples of each direction sit in the centred block FFT.
+
+    ``rows[t, r]`` and ``cols[t, r]`` index ``F`` (zero frequency at ``B//2``);
+    ``valid[t, r]`` is False where the sample falls outside the square (value 0).
+    ``theta[t]`` is the direction of line t, covering [0, π).
+    """
+
+    block_size: int
+    theta: np.ndarray
+    rows: np.ndarray
+    cols: np.ndarray
+    valid: np.ndarray
+    #: The same samples taken from the plain ``fft2`` of the block: the shifts of
+    #: F = fftshift(fft2(ifftshift(X))) become an index offset and a phase, so no
+    #: array is rolled (F[i] = e^{2πi k h/B}·fft(X)[k], k = (i − h) mod B).
+    plain_rows: np.ndarray
+    plain_cols: np.ndarray
+    phase: np.ndarray
+
+
+@cache
+def radon_tables(block_size: int) -> RadonTables:
+    """The RectoPolar index tables for blocks of side ``block_size`` (computed once)."""
+    if block_size < 2:
+        raise ValueError(f"block_size must be >= 2, got {block_size}")
+    size = block_size
+    half = size // 2
+    n_directions = 2 * size
+    theta = np.zeros(n_directions)
+    for t in range(half + 1):  # O(B) table construction, once per block size
+        angle = math.atan(t / half)
+        theta[t] = angle
+        theta[size - t] = math.pi / 2 - angle
+        theta[size + t] = math.pi / 2 + angle
+        if t > 0:
+            theta[2 * size - t] = math.pi - angle
+    t = np.arange(n_directions)
+    u = np.where(t <= half, half, np.where(t <= size + half, (size + 1) // 2 - t + half, -half))
+    v = np.where(t <= half, t, np.where(t <= size + half, half, 2 * size - t))
+    step = 2 * np.hypot(u, v) / size
+    extent = size * step / 2
+    flip = (-extent * np.cos(theta) >= half) & (-extent * np.sin(theta) < half) & (theta != 0)
+    direction_sign = np.where(flip, -1.0, 1.0)
+
+    radius = np.arange(half + 1)
+    rho = direction_sign[:, None] * (radius[None, :] - half) * step[:, None]
+    x = _round_half_away(rho * np.cos(theta)[:, None])
+    y = _round_half_away(rho * np.sin(theta)[:, None])
+    rows = np.zeros((n_directions, size), dtype=np.int64)
+    cols = np.zeros((n_directions, size), dtype=np.int64)
+    valid = np.zeros((n_directions, size), dtype=bool)
+    # T[t, r] = F[h + y, h + x] and T[t, 2h - r] = F[h - y, h - x] (the second pass
+    # skips 2h - r = B, which exists only for odd B).
+    for sign, target in ((1, radius), (-1, 2 * half - radius)):
+        keep = target < size
+        r_index = half + sign * y[:, keep]
+        c_index = half + sign * x[:, keep]
+        inside = (r_index >= 0) & (r_index < size) & (c_index >= 0) & (c_index < size)
+        rows[:, target[keep]] = np.where(inside, r_index, 0)
+        cols[:, target[keep]] = np.where(inside, c_index, 0)
+        valid[:, target[keep]] = inside
+    plain_rows = np.mod(rows - half, size)
+    plain_cols = np.mod(cols - half, size)
+    phase = np.exp(2j * np.pi * (plain_rows + plain_cols) * half / size) * valid
+    return RadonTables(size, theta, rows, cols, valid, plain_rows, plain_cols, phase)
+
+
+def rectopolar(blocks: np.ndarray, blocks_last: bool = False) -> np.ndarray:
+    """Pseudo-polar samples of the centred FFT of each block: (..., 2B, B) complex.
+
+    ``blocks`` is (..., B, B); the samples of F = fftshift(fft2(ifftshift(X))) are
+    gathered from one batched ``fft2`` with the cached tables. With ``blocks_last``
+    ``blocks`` is (n, B, B) and the result is laid out (2B, B, n).
+    """
+    size = blocks.shape[-1]
+    tables = radon_tables(size)
+    spectrum = scipy.fft.fft2(blocks, axes=(-2, -1))
+    if blocks_last:
+        spectrum = np.moveaxis(spectrum, 0, -1)
+        return spectrum[tables.plain_rows, tables.plain_cols] * tables.phase[..., None]
+    return spectrum[..., tables.plain_rows, tables.plain_cols] * tables.phase
+
+
+def rectopolar_reference(blocks: np.ndarray) -> np.ndarray:
+    """:func:`rectopolar` spelt out with the shifts, as transforms.md §3 states it."""
+    tables = radon_tables(blocks.shape[-1])
+    axes = (-2, -1)
+    spectrum = np.fft.fftshift(np.fft.fft2(np.fft.ifftshift(blocks, axes=axes)), axes=axes)
+    return spectrum[..., tables.rows, tables.cols] * tables.valid
+
+
+def n_ridgelet_scales(block_size: int) -> int:
+    """1-D scales including the coarse one: round(ln(0.75·B / ln 2)) (transforms.md §3)."""
+    return int(round(math.log(0.75 * block_size / math.log(2))))
+
+
+def _b3_spline(x: np.ndarray) -> np.ndarray:
+    return (
+        np.abs(x - 2) ** 3
+        - 4 * np.abs(x - 1) ** 3
+        + 6 * np.abs(x) ** 3
+        - 4 * np.abs(x + 1) ** 3
+        + np.abs(x + 2) ** 3
+    ) / 12
+
+
+@cache
+def wavelet_filters(block_size: int) -> tuple[tuple[np.ndarray, np.ndarray, int, int], ...]:
+    """Per 1-D scale s: (G(u_s), H(u_s), N_s, crop start) for a slice of length B."""
+    size = block_size
+    filters = []
+    length = size
+    for scale in range(n_ridgelet_scales(size) - 1):
+        u = 2.0**scale * (np.arange(length) - length // 2)
+        phi = 1.5 * _b3_spline(4 * u / size)
+        phi_2u = 1.5 * _b3_spline(8 * u / size)
+        inside = (-size / 2 <= 2 * u) & (2 * u < size / 2)
+        low = np.divide(phi_2u, phi, out=np.zeros_like(u), where=inside & (phi > 0))
+        filters.append((1.0 - low, low, length, length // 4))
+        length = int(math.ceil(length / 2))
+    filters.append((np.ones(length), np.ones(length), length, 0))
+    return tuple(filters)
+
+
+def _to_real_space(fourier: np.ndarray, length: int, size: int) -> np.ndarray:
+    centred = np.fft.ifftshift(fourier, axes=-1)
+    return np.fft.fftshift(np.fft.ifft(centred, axis=-1), axes=-1) * (length / size)
+
+
+def ridgelet_1d_reference(slices: np.ndarray) -> list[np.ndarray]:
+    """The pyramidal 1-D wavelet of Fourier slices (..., B), step by step (complex).
+
+    transforms.md §3: at scale s, band_s = D·G(u), D ← D·H(u), coefficients
+    fftshift(ifft(ifftshift(band_s)))·N_s/N, then D keeps its centre ceil(N_s/2)
+    samples; the last D is the coarse band. The real part is the ridgelet coefficient.
+    """
+    size = slices.shape[-1]
+    filters = wavelet_filters(size)
+    bands = []
+    current = slices
+    for high, low, length, crop in filters[:-1]:
+        bands.append(_to_real_space(current * high, length, size))
+        current = (current * low)[..., crop : crop + int(math.ceil(length / 2))]
+    bands.append(_to_real_space(current, filters[-1][2], size))
+    return bands
+
+
+@cache
+def ridgelet_matrices(block_size: int) -> tuple[np.ndarray, ...]:
+    """Per 1-D scale, the (B, N_s) complex matrix of the whole linear chain above.
+
+    Filters, crops and the centred inverse FFT are linear in the slice, so
+    band_s = slice @ M_s: built once per block size from the identity.
+    """
+    return tuple(ridgelet_1d_reference(np.eye(block_size, dtype=np.complex128)))
+
+
+def ridgelet_1d(slices: np.ndarray) -> list[np.ndarray]:
+    """Ridgelet coefficients of Fourier slices (..., B): real detail bands, then coarse.
+
+    Band s has ceil(B/2^s) coefficients per slice; one matrix product per scale.
+    """
+    return [np.real(slices @ matrix) for matrix in ridgelet_matrices(slices.shape[-1])]

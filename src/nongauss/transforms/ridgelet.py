@@ -1,0 +1,157 @@
+"""Local ridgelet transform (paper §2.3, transforms.md §3).
+
+The image is cut into B×B blocks (overlapping by default: step ceil(B/2), block
+(a, b) starting at pixel (s·a − floor(B/4), s·b − floor(B/4)), ceil(N/s) blocks
+per axis, pixels outside the image by the boundary mode). Each block goes through
+the RectoPolar Radon transform and the 1-D pyramidal wavelet along its 2B
+directions, all blocks at once. Each coefficient T_i(s, t, r) is divided by the
+MAD of the same (s, t, r) over all blocks (paper §2.6), and the blocks of the
+first and last block row and column are left out of the statistics.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+from nongauss.flatsky import check_map
+from nongauss.geometry import MIN_BLOCK_SIZE, block_step, min_pixels_blocks
+from nongauss.transforms.bands import Band, check_boundary
+from nongauss.transforms.radon import n_ridgelet_scales, rectopolar, ridgelet_matrices
+
+__all__ = ["BlockGrid", "block_grid", "local_ridgelet_scales", "mad", "ridgelet"]
+
+_MAD_SCALE = 0.6745
+
+
+@dataclass(frozen=True)
+class BlockGrid:
+    """Block size, step, first offset and number of blocks along each axis."""
+
+    block_size: int
+    step: int
+    offset: int
+    n_blocks: tuple[int, int]
+
+
+def block_grid(shape: tuple[int, int], block_size: int, overlap: bool = True) -> BlockGrid:
+    """The block layout of an image of ``shape``; raises if two interior blocks do not fit.
+
+    With ``exclude_border`` the first and last block of each axis are dropped, so each
+    axis needs at least four blocks.
+    """
+    if int(block_size) != block_size or block_size < MIN_BLOCK_SIZE:
+        raise ValueError(f"block_size must be an integer >= {MIN_BLOCK_SIZE}, got {block_size!r}")
+    step = block_step(block_size, overlap)
+    offset = block_size // 4 if overlap else 0
+    n_blocks = tuple(math.ceil(n / step) for n in shape)
+    for axis, n in enumerate(shape):
+        if n < min_pixels_blocks(block_size, overlap):
+            raise ValueError(
+                f"image of shape {tuple(shape)} is too small for blocks of {block_size} "
+                f"pixels along axis {axis}: expected at least "
+                f"{min_pixels_blocks(block_size, overlap)} pixels (four blocks of step "
+                f"{step}, two of them interior after the border rule)"
+            )
+    return BlockGrid(int(block_size), step, offset, n_blocks)
+
+
+def extract_blocks(image: np.ndarray, grid: BlockGrid, boundary: str) -> np.ndarray:
+    """All blocks as one (n_blocks_0, n_blocks_1, B, B) array (a strided view, copied)."""
+    mode = check_boundary(boundary)
+    size, step, offset = grid.block_size, grid.step, grid.offset
+    pads = []
+    for n, count in zip(image.shape, grid.n_blocks, strict=True):
+        after = step * (count - 1) - offset + size - n
+        pads.append((offset, max(after, 0)))
+    padded = np.pad(image, pads, mode=mode)
+    windows = np.lib.stride_tricks.sliding_window_view(padded, (size, size))
+    return np.ascontiguousarray(windows[::step, ::step][: grid.n_blocks[0], : grid.n_blocks[1]])
+
+
+def mad(values: np.ndarray, axis: int = 0) -> np.ndarray:
+    """median(|x − median(x)|)/0.6745 along ``axis`` (transforms.md §3)."""
+    centre = np.median(values, axis=axis, keepdims=True)
+    return np.median(np.abs(values - centre), axis=axis) / _MAD_SCALE
+
+
+@cache
+def _stacked_matrix(block_size: int) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
+    """All 1-D scales' matrices side by side (real and imaginary parts) and their widths."""
+    matrices = ridgelet_matrices(block_size)
+    stacked = np.concatenate(matrices, axis=1)
+    widths = tuple(m.shape[1] for m in matrices)
+    return np.ascontiguousarray(stacked.real), np.ascontiguousarray(stacked.imag), widths
+
+
+def local_ridgelet_scales(
+    image: np.ndarray,
+    block_size: int,
+    overlap: bool = True,
+    boundary: str = "mirror",
+    normalise: bool = True,
+) -> tuple[list[np.ndarray], BlockGrid]:
+    """Every 1-D scale (details, then coarse) of the local ridgelet transform.
+
+    Scale s is an array (2B directions, ceil(B/2^s) positions, n_blocks_0, n_blocks_1).
+    All blocks go through one batched FFT, one gather, one matrix product for all
+    scales; with ``normalise`` each coefficient is divided by the MAD of its
+    (scale, direction, position) over all blocks, in one call.
+    """
+    grid = block_grid(image.shape, block_size, overlap)
+    blocks = extract_blocks(image, grid, boundary)
+    n0, n1 = grid.n_blocks
+    # Blocks on the last axis throughout: (2B, B, n) samples, (2B, ΣN_s, n) coefficients,
+    # so that the MAD runs along contiguous memory in one call.
+    samples = rectopolar(blocks.reshape(n0 * n1, block_size, block_size), blocks_last=True)
+    real_part, imaginary_part, widths = _stacked_matrix(block_size)
+    coefficients = real_part.T @ samples.real - imaginary_part.T @ samples.imag
+    by_coefficient = coefficients.reshape(-1, n0 * n1)
+    if normalise:
+        scale = mad(by_coefficient, axis=1)
+        by_coefficient /= np.where(scale > 0, scale, 1.0)[:, None]
+    cube = by_coefficient.reshape(2 * block_size, sum(widths), n0, n1)
+    edges = np.cumsum((0, *widths))
+    scales = [cube[:, start:stop] for start, stop in zip(edges[:-1], edges[1:], strict=True)]
+    return scales, grid
+
+
+def interior_coefficients(scale: np.ndarray, exclude_border: bool) -> np.ndarray:
+    """The coefficients of one scale's non-border blocks, flattened, float64."""
+    if exclude_border:
+        scale = scale[..., 1:-1, 1:-1]
+    return np.ascontiguousarray(scale, dtype=np.float64).ravel()
+
+
+def ridgelet(
+    image: np.ndarray,
+    block_size: int = 16,
+    overlap: bool = True,
+    boundary: str = "mirror",
+    normalise: bool = True,
+    exclude_border: bool = True,
+) -> list[Band]:
+    """Local ridgelet bands "1".."J−1" (detail scales only; r = 1 finest).
+
+    The paper's blocks of 16 give 2 bands, of 32 give 3 (transforms.md §3). Each
+    band holds every coefficient of every non-border block and direction.
+
+    Parameters
+    ----------
+    image : 2-D array, square or rectangular
+    block_size : B, at least 8; the map needs four blocks along each axis
+    overlap : blocks overlap by half (step ceil(B/2)); False gives step B
+    boundary : "mirror" (default), "edge" or "periodic"
+    normalise : divide each coefficient by the MAD of its (scale, direction, position)
+    exclude_border : leave out the first and last block row and column
+    """
+    image = check_map(image)
+    scales, _ = local_ridgelet_scales(image, block_size, overlap, boundary, normalise)
+    n_details = n_ridgelet_scales(block_size) - 1
+    return [
+        Band(label=str(r), coefficients=interior_coefficients(scales[r - 1], exclude_border))
+        for r in range(1, n_details + 1)
+    ]

@@ -1,0 +1,66 @@
+"""analyse_map: every transform together, rectangular maps, Gaussian fields, bad input."""
+
+import numpy as np
+import pytest
+
+import nongauss
+from nongauss.transforms import BOUNDARY_MODES
+
+EXPECTED_BANDS = {"owt": 15, "atrous": 5, "ridgelet16": 2, "ridgelet32": 3, "curvelet": 19}
+
+
+def test_columns_and_band_list():
+    table = nongauss.analyse_map(np.random.default_rng(0).standard_normal((256, 256)))
+    assert list(table.columns) == ["transform", "band", "kurtosis", "skewness", "n_coefficients"]
+    assert list(table["transform"].unique()) == list(EXPECTED_BANDS)
+    assert table.groupby("transform", sort=False).size().to_dict() == EXPECTED_BANDS
+    assert table["kurtosis"].dtype == np.float64
+
+
+def test_every_transform_runs_on_a_rectangular_map():
+    table = nongauss.analyse_map(np.random.default_rng(1).standard_normal((300, 240)))
+    assert table.groupby("transform", sort=False).size().to_dict() == EXPECTED_BANDS
+    assert np.all(np.isfinite(table["kurtosis"]))
+    wide = nongauss.analyse_map(np.random.default_rng(1).standard_normal((240, 300)))
+    assert wide["n_coefficients"].sum() == table["n_coefficients"].sum()
+
+
+def test_a_200_pixel_axis_is_too_short_for_five_owt_levels():
+    with pytest.raises(ValueError, match="too small for 5 OWT levels"):
+        nongauss.analyse_map(np.zeros((300, 200)))
+    # ... and with four levels the 300 x 200 map runs through every transform.
+    table = nongauss.analyse_map(
+        np.random.default_rng(2).standard_normal((300, 200)),
+        {"map": {"n_pixels": 300}, "transforms": {"owt": {"n_scales": 4}}},
+    )
+    assert (table["transform"] == "owt").sum() == 12
+
+
+@pytest.mark.parametrize("boundary", sorted(BOUNDARY_MODES))
+def test_gaussian_field_wavelet_bands_have_zero_kurtosis(boundary):
+    # Bands with at least 500 coefficients; the sample kurtosis of n values is biased
+    # by -6/(n + 1), negligible here.
+    settings = {"map": {"n_pixels": 256}, "boundary": boundary}
+    tables = [
+        nongauss.analyse_map(np.random.default_rng(10 + s).standard_normal((256, 256)), settings)
+        for s in range(10)
+    ]
+    stacked = np.array([t["kurtosis"].to_numpy() for t in tables])
+    first = tables[0]
+    wavelet = first["transform"].isin(["owt", "atrous"]) & (first["n_coefficients"] >= 500)
+    mean = stacked.mean(axis=0)[wavelet]
+    error = stacked.std(axis=0, ddof=1)[wavelet] / np.sqrt(len(tables))
+    assert np.all(np.abs(mean) < 4 * error + 0.01), first[wavelet].assign(mean=mean, error=error)
+
+
+@pytest.mark.parametrize(
+    ("image", "message"),
+    [
+        (np.zeros(500), "2-D"),
+        (np.full((256, 256), np.nan), "NaN or infinite"),
+        (np.array([["a"]]), "real numbers"),
+    ],
+)
+def test_bad_maps_are_refused(image, message):
+    with pytest.raises(ValueError, match=message):
+        nongauss.analyse_map(image)

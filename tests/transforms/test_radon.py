@@ -1,0 +1,67 @@
+"""RectoPolar Radon tables and the 1-D pyramidal wavelet (transforms.md §3)."""
+
+import numpy as np
+import pytest
+
+from nongauss.transforms.radon import (
+    n_ridgelet_scales,
+    radon_tables,
+    rectopolar,
+    rectopolar_reference,
+    ridgelet_1d,
+    ridgelet_1d_reference,
+)
+
+
+@pytest.mark.parametrize("block_size", [16, 17, 32, 33, 65])
+def test_tables_have_2b_directions_covering_zero_to_pi(block_size):
+    tables = radon_tables(block_size)
+    assert tables.theta.shape == (2 * block_size,)
+    assert tables.rows.shape == (2 * block_size, block_size)
+    assert tables.theta[0] == 0.0
+    # Ordered; odd blocks repeat the diagonals (45 and 135 degrees), as the reference does.
+    assert np.all(np.diff(tables.theta) >= 0)
+    assert np.unique(tables.theta).size == 2 * block_size - 2 * (block_size % 2)
+    assert tables.theta[-1] < np.pi
+    assert tables.theta[block_size] == pytest.approx(np.pi / 2)
+    assert tables.valid.mean() > 0.98  # almost every sample falls inside the square
+
+
+def test_tables_are_computed_once():
+    assert radon_tables(16) is radon_tables(16)
+
+
+@pytest.mark.parametrize("block_size", [16, 17, 33])
+def test_fast_paths_equal_the_spec_steps(block_size):
+    blocks = np.random.default_rng(0).standard_normal((7, block_size, block_size))
+    fast = rectopolar(blocks)
+    np.testing.assert_allclose(fast, rectopolar_reference(blocks), atol=1e-10)
+    for ours, theirs in zip(ridgelet_1d(fast), ridgelet_1d_reference(fast), strict=True):
+        np.testing.assert_allclose(ours, theirs.real, atol=1e-12)
+    layout = rectopolar(blocks, blocks_last=True)
+    np.testing.assert_allclose(np.moveaxis(layout, -1, 0), fast, atol=1e-12)
+
+
+def test_number_of_scales_and_band_lengths():
+    assert [n_ridgelet_scales(b) for b in (16, 17, 32, 33, 64, 65)] == [3, 3, 4, 4, 4, 4]
+    bands = ridgelet_1d(np.ones((2, 32), dtype=complex))
+    assert [b.shape[-1] for b in bands] == [32, 16, 8, 4]
+
+
+@pytest.mark.parametrize(
+    ("line", "normal_deg"),
+    [
+        (lambda b: np.eye(b)[:, ::-1], 45.0),  # anti-diagonal x + y = const
+        (lambda b: np.eye(b), 135.0),
+        (lambda b: np.outer(np.ones(b), np.eye(b)[5]), 0.0),  # a column: constant along axis 0
+        (lambda b: np.outer(np.eye(b)[5], np.ones(b)), 90.0),  # a row
+    ],
+)
+def test_a_straight_line_peaks_at_its_direction(line, normal_deg):
+    # The Radon direction of the largest coefficient is the line's normal.
+    block_size = 16
+    tables = radon_tables(block_size)
+    finest = ridgelet_1d(rectopolar(line(block_size)[None].astype(float)))[0][0]
+    direction = np.unravel_index(np.abs(finest).argmax(), finest.shape)[0]
+    step = 180 / (2 * block_size) * 2
+    assert abs(np.degrees(tables.theta[direction]) - normal_deg) <= step

@@ -1,0 +1,91 @@
+"""Local ridgelets: blocks, MAD renormalisation, border rule, bad input (transforms.md §3)."""
+
+import numpy as np
+import pytest
+
+from nongauss.transforms import BOUNDARY_MODES, ridgelet
+from nongauss.transforms.ridgelet import block_grid, extract_blocks, local_ridgelet_scales
+
+
+def test_block_layout_matches_the_spec():
+    grid = block_grid((500, 500), 16)
+    assert (grid.step, grid.offset, grid.n_blocks) == (8, 4, (63, 63))
+    assert block_grid((500, 500), 32).n_blocks == (32, 32)
+    assert block_grid((500, 500), 16, overlap=False).n_blocks == (32, 32)
+    image = np.arange(40 * 40, dtype=float).reshape(40, 40)
+    blocks = extract_blocks(image, block_grid(image.shape, 8), "periodic")
+    # Block (a, b) starts at pixel (4a - 2, 4b - 2), wrapped.
+    np.testing.assert_array_equal(blocks[1, 2], np.roll(image, (-2, -6), axis=(0, 1))[:8, :8])
+
+
+def test_band_counts_and_labels():
+    image = np.random.default_rng(0).standard_normal((200, 200))
+    assert [b.label for b in ridgelet(image, 16)] == ["1", "2"]
+    bands = ridgelet(image, 32)
+    assert [b.label for b in bands] == ["1", "2", "3"]
+    n_interior = (13 - 2) ** 2  # ceil(200/16) = 13 blocks per axis
+    assert [b.coefficients.size for b in bands] == [n_interior * 64 * n for n in (32, 16, 8)]
+    assert bands[0].coefficients.dtype == np.float64
+
+
+def test_mad_renormalised_white_noise_has_median_0_6745_everywhere():
+    image = np.random.default_rng(1).standard_normal((400, 400))
+    scales, _ = local_ridgelet_scales(image, 16)
+    for scale in scales:
+        per_coefficient = np.median(np.abs(scale), axis=(-2, -1))  # over blocks
+        np.testing.assert_allclose(per_coefficient, 0.6745, rtol=0.03)
+    # Why the renormalisation is needed: on a red spectrum the raw coefficients'
+    # size depends strongly on direction and position.
+    frequency = np.hypot(*np.meshgrid(np.fft.fftfreq(400), np.fft.fftfreq(400)))
+    frequency[0, 0] = 1.0
+    red = np.fft.ifft2(np.fft.fft2(image) / frequency**1.5).real
+    raw, _ = local_ridgelet_scales(red, 16, normalise=False)
+    spread = np.median(np.abs(raw[0]), axis=(-2, -1))
+    assert spread.max() / spread.min() > 3
+    normalised, _ = local_ridgelet_scales(red, 16)
+    np.testing.assert_allclose(np.median(np.abs(normalised[0]), axis=(-2, -1)), 0.6745, rtol=0.03)
+
+
+def test_border_blocks_are_excluded_on_request():
+    image = np.random.default_rng(2).standard_normal((200, 200))
+    inner = ridgelet(image, 16)[0].coefficients.size
+    every = ridgelet(image, 16, exclude_border=False)[0].coefficients.size
+    assert inner / every == pytest.approx((25 - 2) ** 2 / 25**2)
+
+
+@pytest.mark.parametrize("boundary", sorted(BOUNDARY_MODES))
+def test_white_noise_kurtosis_is_the_mad_offset_only(boundary):
+    # Dividing by a MAD estimated over n blocks mixes scales: excess kurtosis about
+    # 12 Var(MAD)/MAD^2 = 16.2/n for Gaussian data (measured in this project).
+    from nongauss.stats import excess_kurtosis
+
+    for block_size in (16, 32):
+        values = []
+        for seed in range(6):
+            image = np.random.default_rng(seed).standard_normal((256, 256))
+            values.append(
+                excess_kurtosis(ridgelet(image, block_size, boundary=boundary)[0].coefficients)
+            )
+        n_blocks = np.prod(block_grid((256, 256), block_size).n_blocks)
+        offset = 16.2 / n_blocks
+        error = np.std(values, ddof=1) / np.sqrt(len(values))
+        assert abs(np.mean(values) - offset) < 4 * error + 0.005
+
+
+def test_rectangular_map():
+    bands = ridgelet(np.random.default_rng(3).standard_normal((300, 200)), 16)
+    assert bands[0].coefficients.size == (38 - 2) * (25 - 2) * 32 * 16
+
+
+@pytest.mark.parametrize(
+    ("image", "block_size", "message"),
+    [
+        (np.zeros((10, 10, 3)), 16, "2-D"),
+        (np.where(np.eye(100) > 0, np.inf, 0.0), 16, "NaN or infinite"),
+        (np.zeros((300, 20)), 16, "too small for blocks of 16 pixels along axis 1"),
+        (np.zeros((300, 300)), 4, "block_size must be an integer >= 8"),
+    ],
+)
+def test_bad_input(image, block_size, message):
+    with pytest.raises(ValueError, match=message):
+        ridgelet(image, block_size)
