@@ -4,10 +4,12 @@ import numpy as np
 import pytest
 
 from nongauss.transforms.radon import (
+    direction_matrices,
     n_ridgelet_scales,
     radon_tables,
     rectopolar,
     rectopolar_reference,
+    rectopolar_unphased,
     ridgelet_1d,
     ridgelet_1d_reference,
 )
@@ -38,8 +40,13 @@ def test_fast_paths_equal_the_spec_steps(block_size):
     np.testing.assert_allclose(fast, rectopolar_reference(blocks), atol=1e-10)
     for ours, theirs in zip(ridgelet_1d(fast), ridgelet_1d_reference(fast), strict=True):
         np.testing.assert_allclose(ours, theirs.real, atol=1e-12)
-    layout = rectopolar(blocks, blocks_last=True)
-    np.testing.assert_allclose(np.moveaxis(layout, -1, 0), fast, atol=1e-12)
+    # The workflow's path: unphased samples, blocks last, phase folded into the matrices.
+    real, imaginary, widths = direction_matrices(block_size)
+    unphased = rectopolar_unphased(blocks)
+    folded = real @ unphased.real - imaginary @ unphased.imag  # (2B, ΣN_s, n)
+    direct = np.concatenate(ridgelet_1d(fast), axis=-1)  # (n, 2B, ΣN_s)
+    np.testing.assert_allclose(np.moveaxis(folded, -1, 0), direct, atol=1e-10)
+    assert sum(widths) == direct.shape[-1]
 
 
 def test_number_of_scales_and_band_lengths():

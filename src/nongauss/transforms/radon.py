@@ -22,6 +22,8 @@ __all__ = [
     "radon_tables",
     "rectopolar",
     "rectopolar_reference",
+    "rectopolar_unphased",
+    "direction_matrices",
     "ridgelet_1d",
     "ridgelet_1d_reference",
     "ridgelet_matrices",
@@ -102,20 +104,25 @@ def radon_tables(block_size: int) -> RadonTables:
     return RadonTables(size, theta, rows, cols, valid, plain_rows, plain_cols, phase)
 
 
-def rectopolar(blocks: np.ndarray, blocks_last: bool = False) -> np.ndarray:
+def rectopolar(blocks: np.ndarray) -> np.ndarray:
     """Pseudo-polar samples of the centred FFT of each block: (..., 2B, B) complex.
 
     ``blocks`` is (..., B, B); the samples of F = fftshift(fft2(ifftshift(X))) are
-    gathered from one batched ``fft2`` with the cached tables. With ``blocks_last``
-    ``blocks`` is (n, B, B) and the result is laid out (2B, B, n).
+    gathered from one batched ``fft2`` with the cached tables.
     """
-    size = blocks.shape[-1]
-    tables = radon_tables(size)
+    tables = radon_tables(blocks.shape[-1])
     spectrum = scipy.fft.fft2(blocks, axes=(-2, -1))
-    if blocks_last:
-        spectrum = np.moveaxis(spectrum, 0, -1)
-        return spectrum[tables.plain_rows, tables.plain_cols] * tables.phase[..., None]
     return spectrum[..., tables.plain_rows, tables.plain_cols] * tables.phase
+
+
+def rectopolar_unphased(blocks: np.ndarray) -> np.ndarray:
+    """:func:`rectopolar` without its phase factor, laid out (2B, B, n) for n blocks.
+
+    The phase ``radon_tables(B).phase`` is folded into :func:`direction_matrices`.
+    """
+    tables = radon_tables(blocks.shape[-1])
+    spectrum = np.moveaxis(scipy.fft.fft2(blocks, axes=(-2, -1)), 0, -1)
+    return spectrum[tables.plain_rows, tables.plain_cols]
 
 
 def rectopolar_reference(blocks: np.ndarray) -> np.ndarray:
@@ -190,6 +197,20 @@ def ridgelet_matrices(block_size: int) -> tuple[np.ndarray, ...]:
     band_s = slice @ M_s: built once per block size from the identity.
     """
     return tuple(ridgelet_1d_reference(np.eye(block_size, dtype=np.complex128)))
+
+
+@cache
+def direction_matrices(block_size: int) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
+    """Per direction t, the (ΣN_s, B) matrix from unphased samples to all 1-D scales.
+
+    Real and imaginary parts, (2B, ΣN_s, B) each, and the width N_s of each scale:
+    coefficients[t] = Re(W[t] @ samples[t]) with W[t] = (phase[t] · M)^T.
+    """
+    stacked = np.concatenate(ridgelet_matrices(block_size), axis=1)  # (B, ΣN_s)
+    phase = radon_tables(block_size).phase  # (2B, B)
+    folded = np.swapaxes(phase[:, :, None] * stacked[None, :, :], 1, 2)
+    widths = tuple(m.shape[1] for m in ridgelet_matrices(block_size))
+    return np.ascontiguousarray(folded.real), np.ascontiguousarray(folded.imag), widths
 
 
 def ridgelet_1d(slices: np.ndarray) -> list[np.ndarray]:

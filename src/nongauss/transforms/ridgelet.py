@@ -13,14 +13,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cache
 
 import numpy as np
 
 from nongauss.flatsky import check_map
 from nongauss.geometry import MIN_BLOCK_SIZE, block_step, min_pixels_blocks
 from nongauss.transforms.bands import Band, check_boundary
-from nongauss.transforms.radon import n_ridgelet_scales, rectopolar, ridgelet_matrices
+from nongauss.transforms.radon import direction_matrices, n_ridgelet_scales, rectopolar_unphased
 
 __all__ = ["BlockGrid", "block_grid", "local_ridgelet_scales", "mad", "ridgelet"]
 
@@ -72,19 +71,21 @@ def extract_blocks(image: np.ndarray, grid: BlockGrid, boundary: str) -> np.ndar
     return np.ascontiguousarray(windows[::step, ::step][: grid.n_blocks[0], : grid.n_blocks[1]])
 
 
-def mad(values: np.ndarray, axis: int = 0) -> np.ndarray:
-    """median(|x − median(x)|)/0.6745 along ``axis`` (transforms.md §3)."""
-    centre = np.median(values, axis=axis, keepdims=True)
-    return np.median(np.abs(values - centre), axis=axis) / _MAD_SCALE
+def median_last_axis(values: np.ndarray) -> np.ndarray:
+    """Median along the last axis by one ``np.partition`` (3x faster than ``np.median``)."""
+    n = values.shape[-1]
+    k = n // 2
+    if n % 2:
+        return np.partition(values, k, axis=-1)[..., k]
+    # One kth and a max of the lower half: 4x faster than partitioning at (k - 1, k).
+    part = np.partition(values, k, axis=-1)
+    return 0.5 * (part[..., :k].max(axis=-1) + part[..., k])
 
 
-@cache
-def _stacked_matrix(block_size: int) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
-    """All 1-D scales' matrices side by side (real and imaginary parts) and their widths."""
-    matrices = ridgelet_matrices(block_size)
-    stacked = np.concatenate(matrices, axis=1)
-    widths = tuple(m.shape[1] for m in matrices)
-    return np.ascontiguousarray(stacked.real), np.ascontiguousarray(stacked.imag), widths
+def mad(values: np.ndarray) -> np.ndarray:
+    """median(|x − median(x)|)/0.6745 along the last axis (transforms.md §3)."""
+    centre = median_last_axis(values)
+    return median_last_axis(np.abs(values - centre[..., None])) / _MAD_SCALE
 
 
 def local_ridgelet_scales(
@@ -106,12 +107,12 @@ def local_ridgelet_scales(
     n0, n1 = grid.n_blocks
     # Blocks on the last axis throughout: (2B, B, n) samples, (2B, ΣN_s, n) coefficients,
     # so that the MAD runs along contiguous memory in one call.
-    samples = rectopolar(blocks.reshape(n0 * n1, block_size, block_size), blocks_last=True)
-    real_part, imaginary_part, widths = _stacked_matrix(block_size)
-    coefficients = real_part.T @ samples.real - imaginary_part.T @ samples.imag
+    samples = rectopolar_unphased(blocks.reshape(n0 * n1, block_size, block_size))
+    real_part, imaginary_part, widths = direction_matrices(block_size)
+    coefficients = real_part @ samples.real - imaginary_part @ samples.imag
     by_coefficient = coefficients.reshape(-1, n0 * n1)
     if normalise:
-        scale = mad(by_coefficient, axis=1)
+        scale = mad(by_coefficient)
         by_coefficient /= np.where(scale > 0, scale, 1.0)[:, None]
     cube = by_coefficient.reshape(2 * block_size, sum(widths), n0, n1)
     edges = np.cumsum((0, *widths))
