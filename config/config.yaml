@@ -49,3 +49,6 @@ strings:               # cosmic strings, Kaiser-Stebbins segments
   g_mu: 1.0e-06
   ramp_pixels: 0.5     # anti-aliasing ramp across each step
   normalisation: cmb_variance      # one factor for the ensemble; or g_mu
+statistics:
+  n_bootstrap: 1000    # bootstrap resamples of the realisations (errors of K-normalised, products)
+  component_twins: false   # twins for CMB, KSZ, CS maps too (one more analysis per map)

@@ -291,3 +291,19 @@ properties:
         type: string
         enum: [cmb_variance, g_mu]
         default: cmb_variance
+  statistics:
+    description: The reduction over realisations (paper section 4.2).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_bootstrap:
+        description: Bootstrap resamples of the realisations for the errors of the normalised kurtosis and the products.
+        type: integer
+        minimum: 10
+        maximum: 100000
+        default: 1000
+      component_twins:
+        description: Also give every CMB, KSZ and string map a Gaussian twin, for the components' normalised kurtosis (costs one more analysis per map).
+        type: boolean
+        default: false

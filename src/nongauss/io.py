@@ -11,7 +11,11 @@ Layouts (documented in the README, "What lands in results/"):
 - kurtosis table: ``/<group>/<transform>/<band>`` with per-realisation
   ``realisation``, ``kurtosis``, ``skewness``, ``n_coefficients`` and the
   summary attributes ``kurtosis_mean``, ``kurtosis_std``, ``skewness_mean``,
-  ``skewness_std``, ``n_realisations``.
+  ``skewness_std``, ``n_realisations`` and, where they apply,
+  ``normalised_kurtosis``, ``normalised_kurtosis_error`` (mixtures, and components
+  with twins) and ``kurtosis_over_sigma_gaussian`` (components);
+- products table: ``/<group>/<product>`` with ``band_a``, ``band_b`` (text),
+  ``value`` and ``error`` (float64), one row per pair of bands.
 
 Every write goes to a temporary file beside the target and is renamed into
 place, so a killed job never leaves a file that looks complete. No time stamps
@@ -38,6 +42,8 @@ __all__ = [
     "read_map",
     "read_stats",
     "write_kurtosis_table",
+    "write_products_table",
+    "read_products_table",
     "write_map",
     "write_stats",
 ]
@@ -53,12 +59,16 @@ STATS_COLUMNS: tuple[str, ...] = (
     "n_coefficients",
 )
 _TEXT_COLUMNS = {"dataset", "transform", "band"}
-_SUMMARY_ATTRS = (
+#: Summary attributes of a band in the kurtosis table; the last three only where they apply.
+SUMMARY_COLUMNS: tuple[str, ...] = (
     "kurtosis_mean",
     "kurtosis_std",
     "skewness_mean",
     "skewness_std",
     "n_realisations",
+    "normalised_kurtosis",
+    "normalised_kurtosis_error",
+    "kurtosis_over_sigma_gaussian",
 )
 
 
@@ -80,6 +90,25 @@ def atomic_h5(path: str | os.PathLike[str]) -> Iterator[Any]:
         os.replace(temporary, target)
     finally:
         temporary.unlink(missing_ok=True)
+
+
+def _walk(group: Any, prefix: str = "") -> Iterator[tuple[str, Any]]:
+    """Every subgroup below ``group`` with its path, in the order the groups were written."""
+    import h5py
+
+    for name, node in group.items():
+        if isinstance(node, h5py.Group):
+            path = f"{prefix}{name}"
+            yield path, node
+            yield from _walk(node, path + "/")
+
+
+def _ordered_group(parent: Any, path: str) -> Any:
+    """Create ``path`` below ``parent`` one level at a time, each group keeping write order."""
+    node = parent
+    for name in path.split("/"):
+        node = node[name] if name in node else node.create_group(name, track_order=True)
+    return node
 
 
 def _set_attrs(node: Any, attrs: Mapping[str, Any]) -> None:
@@ -170,7 +199,7 @@ def write_kurtosis_table(
         _set_attrs(handle, {"nongauss_version": __version__, **attrs})
         by_band = per_map.groupby(["group", "transform", "band"], sort=False)
         for row in summary.itertuples(index=False):
-            node = handle.create_group(f"{row.group}/{row.transform}/{row.band}")
+            node = _ordered_group(handle, f"{row.group}/{row.transform}/{row.band}")
             rows = by_band.get_group((row.group, row.transform, row.band)).sort_values(
                 "realisation"
             )
@@ -178,25 +207,26 @@ def write_kurtosis_table(
             for column in ("kurtosis", "skewness"):
                 node.create_dataset(column, data=rows[column].to_numpy(np.float64))
             node.create_dataset("n_coefficients", data=rows["n_coefficients"].to_numpy(np.int64))
-            _set_attrs(node, {name: getattr(row, name) for name in _SUMMARY_ATTRS})
-            node.attrs["n_realisations"] = np.int64(row.n_realisations)
+            for name in summary.columns.difference(["group", "transform", "band"], sort=False):
+                value = getattr(row, name)
+                if name == "n_realisations":
+                    node.attrs[name] = np.int64(value)
+                elif np.isfinite(value):  # a quantity that does not apply is left out
+                    node.attrs[name] = np.float64(value)
 
 
 def read_kurtosis_table(path: str | os.PathLike[str]) -> pd.DataFrame:
     """The summary rows of a kurtosis table: group, transform, band and the summaries."""
     rows = []
     with _open_for_reading(path, "kurtosis table", "snakemake --cores 2") as handle:
-
-        def visit(name: str, node: Any) -> None:
+        for name, node in _walk(handle):
             if "kurtosis_mean" in node.attrs:
                 group, transform, band = name.rsplit("/", 2)
                 rows.append(
                     {"group": group, "transform": transform, "band": band}
-                    | {key: node.attrs[key].item() for key in _SUMMARY_ATTRS}
+                    | {key: value.item() for key, value in node.attrs.items()}
                 )
-
-        handle.visititems(visit)
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows).reindex(columns=["group", "transform", "band", *SUMMARY_COLUMNS])
 
 
 def write_spectrum(path: str | os.PathLike[str], spectrum: Any, attrs: Mapping[str, Any]) -> None:
@@ -242,3 +272,35 @@ def read_scalars(path: str | os.PathLike[str], remedy: str | None = None) -> dic
             key: value.item() if hasattr(value, "item") else value
             for key, value in handle.attrs.items()
         }
+
+
+def write_products_table(
+    path: str | os.PathLike[str], products: pd.DataFrame, attrs: Mapping[str, Any]
+) -> None:
+    """Write ``results/tables/products.h5`` (layout in the module docstring)."""
+    with atomic_h5(path) as handle:
+        _set_attrs(handle, {"nongauss_version": __version__, **attrs})
+        for (group, product), rows in products.groupby(["group", "product"], sort=False):
+            node = _ordered_group(handle, f"{group}/{product}")
+            for column in ("band_a", "band_b"):
+                node.create_dataset(column, data=rows[column].to_numpy().astype("S"))
+            for column in ("value", "error"):
+                node.create_dataset(column, data=rows[column].to_numpy(np.float64))
+
+
+def read_products_table(path: str | os.PathLike[str]) -> pd.DataFrame:
+    """The rows of a products table: group, product, band_a, band_b, value, error."""
+    frames = []
+    with _open_for_reading(path, "products table", "snakemake --cores 2") as handle:
+        for name, node in _walk(handle):
+            if "value" in node:
+                group, product = name.rsplit("/", 1)
+                frame = pd.DataFrame(
+                    {c: node[c][...] for c in ("band_a", "band_b", "value", "error")}
+                )
+                frame[["band_a", "band_b"]] = frame[["band_a", "band_b"]].astype(str)
+                frames.append(frame.assign(group=group, product=product))
+    columns = ["group", "product", "band_a", "band_b", "value", "error"]
+    return (
+        pd.concat(frames, ignore_index=True)[columns] if frames else pd.DataFrame(columns=columns)
+    )

@@ -4,10 +4,25 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-__all__ = ["plot_maps", "plot_spectra"]
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = [
+    "plot_band_kurtosis",
+    "plot_maps",
+    "plot_normalised_kurtosis",
+    "plot_products",
+    "plot_spectra",
+]
+
+
+def _tex(text: str) -> str:
+    """Plot-safe text: the script K of the paper as mathtext (fonts lack U+1D4A6)."""
+    return text.replace("𝒦", r"$\mathcal{K}$")
 
 
 def _pyplot():
@@ -70,4 +85,102 @@ def plot_spectra(
     axis.legend()
     figure.tight_layout()
     figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def _band_panels(
+    summary: pd.DataFrame,
+    groups: Mapping[str, str],
+    value: str,
+    error: str,
+    ylabel: str,
+    path: str | os.PathLike[str],
+    title: str,
+) -> None:
+    """One panel per transform; each group's ``value`` per band with ``error`` bars."""
+    plt = _pyplot()
+    transforms = list(dict.fromkeys(summary["transform"]))
+    figure, axes = plt.subplots(
+        len(transforms), 1, figsize=(11, 2.6 * len(transforms)), squeeze=False
+    )
+    for axis, transform in zip(axes[:, 0], transforms, strict=True):
+        for offset, (label, group) in enumerate(groups.items()):
+            rows = summary[(summary["group"] == group) & (summary["transform"] == transform)]
+            if rows.empty or rows[value].isna().all():
+                continue
+            x = np.arange(len(rows)) + 0.08 * (offset - len(groups) / 2)
+            axis.errorbar(x, rows[value], yerr=rows[error], fmt="o", ms=3, capsize=2, label=label)
+            axis.set_xticks(np.arange(len(rows)), rows["band"], fontsize=8)
+        axis.axhline(0, color="k", lw=0.6)
+        axis.set_yscale("symlog", linthresh=0.1)
+        axis.set_ylabel(_tex(ylabel))
+        axis.set_title(transform, fontsize=10, loc="left")
+        axis.grid(True, alpha=0.3)
+    axes[0, 0].legend(ncol=min(len(groups), 5), fontsize=8, loc="upper right")
+    axes[-1, 0].set_xlabel("band (scale j, or j,d / j,r)")
+    figure.suptitle(_tex(title))
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
+def plot_band_kurtosis(
+    summary: pd.DataFrame, groups: Mapping[str, str], path: str | os.PathLike[str]
+) -> None:
+    """Mean excess kurtosis K̄ per band with its scatter σ_K, every dataset and transform."""
+    _band_panels(
+        summary,
+        groups,
+        "kurtosis_mean",
+        "kurtosis_std",
+        "K̄ ± σ_K",
+        path,
+        "Mean excess kurtosis per band (error bars: scatter over realisations)",
+    )
+
+
+def plot_normalised_kurtosis(
+    summary: pd.DataFrame, groups: Mapping[str, str], path: str | os.PathLike[str]
+) -> None:
+    """Normalised kurtosis 𝒦 per band of the mixtures, with bootstrap errors."""
+    _band_panels(
+        summary,
+        groups,
+        "normalised_kurtosis",
+        "normalised_kurtosis_error",
+        "𝒦",
+        path,
+        "Normalised kurtosis 𝒦 = (K̄_D − K̄_G)/σ_K,G per band (bootstrap errors)",
+    )
+
+
+def plot_products(
+    table: pd.DataFrame, columns: Sequence[str], path: str | os.PathLike[str]
+) -> None:
+    """Heat map of log10 |product| (rows: band pairs; columns: mixtures), values printed."""
+    plt = _pyplot()
+    values = table[list(columns)].to_numpy(dtype=float)
+    shown = np.log10(np.clip(np.abs(values), 1e-3, None))
+    figure, axis = plt.subplots(figsize=(6.5, 0.32 * len(table) + 1.5))
+    image = axis.imshow(shown, aspect="auto", cmap="viridis", vmin=-3)
+    axis.set_xticks(range(len(columns)), columns)
+    axis.set_yticks(
+        range(len(table)),
+        [_tex(p) + "  " + b for p, b in zip(table["product"], table["bands"], strict=True)],
+        fontsize=7,
+    )
+    for (i, j), value in np.ndenumerate(values):
+        axis.text(
+            j,
+            i,
+            f"{value:.3g}",
+            ha="center",
+            va="center",
+            fontsize=6,
+            color="w" if shown[i, j] < shown.max() - 1.5 else "k",
+        )
+    figure.colorbar(image, ax=axis, label=_tex("log10 |𝒦_A · 𝒦_B|"))
+    axis.set_title("Products of normalised kurtosis", fontsize=10)
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
     plt.close(figure)

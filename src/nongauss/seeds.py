@@ -22,6 +22,7 @@ STREAM_CODES: dict[str, int] = {
     "d2": 12,
     "d3": 13,
     "twin": 100,
+    "bootstrap": 200,
 }
 
 

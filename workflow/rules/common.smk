@@ -5,7 +5,7 @@ import os
 
 from snakemake.exceptions import WorkflowError
 
-from nongauss.datasets import alpha_label
+from nongauss.datasets import alpha_label, paper_table_names
 from nongauss.settings import ConfigError, complete_config, config_digest
 
 try:
@@ -35,7 +35,12 @@ COMPONENT_STATS = f"{RESULTS}/stats/{{component}}/{{realisation}}.h5"
 D1_STATS = f"{RESULTS}/stats/d1/{{realisation}}.h5"
 ALPHA_STATS = f"{RESULTS}/stats/{{mixture}}/alpha_{{alpha}}/{{realisation}}.h5"
 KURTOSIS_TABLE = f"{RESULTS}/tables/kurtosis.h5"
+PRODUCTS_TABLE = f"{RESULTS}/tables/products.h5"
+PAPER_TABLE = f"{RESULTS}/tables/{{name}}.{{extension}}"
+PAPER_TABLES_DOCUMENT = f"{RESULTS}/tables/paper_tables.md"
+SUMMARY = f"{RESULTS}/summary.md"
 FIGURE = f"{RESULTS}/figures/{{name}}.png"
+ALPHA_FIGURE = f"{RESULTS}/figures/{{name}}_alpha_{{alpha}}.png"
 
 
 def smk_job_file(kind, suffix, rule_name, wildcards):
@@ -68,6 +73,7 @@ SKY_SECTIONS = {
 }
 NORMALISATION_CONFIG = smk_section("map", "cosmology", "strings")
 ANALYSIS_CONFIG = smk_section("map", "root_seed", "boundary", "transforms")
+COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
 
 
 def smk_sky_config(wildcards):
@@ -105,7 +111,8 @@ wildcard_constraints:
     mixture="d2|d3",
     realisation=r"\d{4}",
     alpha=r"[0-9.]+",
-    name=r"[a-z0-9_]+",
+    name=r"[A-Za-z0-9_]+?",
+    extension="csv|md",
 
 
 def smk_all_stats():
@@ -121,7 +128,18 @@ def smk_all_stats():
 
 
 FIGURES = ["fig1_maps", "fig2_spectra"]
+ALPHA_FIGURES = ["kurtosis_bands", "normalised_kurtosis", "products"]
+
+
+def smk_paper_tables():
+    """Every rendered table of the paper (CSV and Markdown)."""
+    return expand(PAPER_TABLE, name=paper_table_names(ALPHAS), extension=["csv", "md"])
 
 
 def smk_final_targets():
-    return [KURTOSIS_TABLE] + expand(FIGURE, name=FIGURES)
+    return (
+        [KURTOSIS_TABLE, PRODUCTS_TABLE, PAPER_TABLES_DOCUMENT, SUMMARY]
+        + smk_paper_tables()
+        + expand(FIGURE, name=FIGURES)
+        + expand(ALPHA_FIGURE, name=ALPHA_FIGURES, alpha=ALPHAS)
+    )

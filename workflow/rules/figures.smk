@@ -46,3 +46,34 @@ rule fig2_spectra:
         pixel_arcmin=STUDY["map"]["pixel_arcmin"],
     script:
         "../scripts/fig2_spectra.py"
+
+
+rule band_figures:
+    """K per band for every dataset, normalised K for D1-D3, and the products, at {alpha}."""
+    input:
+        kurtosis=KURTOSIS_TABLE,
+        products=PRODUCTS_TABLE,
+    output:
+        kurtosis_bands=report(
+            ALPHA_FIGURE.replace("{name}", "kurtosis_bands"),
+            caption="../report/kurtosis_bands.rst",
+            category="Kurtosis",
+        ),
+        normalised=report(
+            ALPHA_FIGURE.replace("{name}", "normalised_kurtosis"),
+            caption="../report/normalised_kurtosis.rst",
+            category="Kurtosis",
+        ),
+        products=report(
+            ALPHA_FIGURE.replace("{name}", "products"),
+            caption="../report/products.rst",
+            category="Kurtosis",
+        ),
+    log:
+        smk_log("band_figures", "alpha"),
+    benchmark:
+        smk_benchmark("band_figures", "alpha")
+    conda:
+        ENV
+    script:
+        "../scripts/band_figures.py"

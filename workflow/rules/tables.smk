@@ -1,9 +1,10 @@
 rule kurtosis_table:
-    """Means and scatters over realisations of every band's kurtosis and skewness."""
+    """Means, scatters, normalised kurtosis (bootstrap errors) and products, all bands."""
     input:
         smk_all_stats(),
     output:
-        KURTOSIS_TABLE,
+        kurtosis=KURTOSIS_TABLE,
+        products=PRODUCTS_TABLE,
     log:
         smk_log("kurtosis_table"),
     benchmark:
@@ -11,6 +12,52 @@ rule kurtosis_table:
     conda:
         ENV
     params:
+        root_seed=STUDY["root_seed"],
+        n_bootstrap=STUDY["statistics"]["n_bootstrap"],
         digest=config_digest(STUDY),
     script:
         "../scripts/kurtosis_table.py"
+
+
+rule paper_tables:
+    """The paper's Tables 1-7 and A1-A4 as CSV and Markdown, from the HDF5 tables."""
+    input:
+        kurtosis=KURTOSIS_TABLE,
+        products=PRODUCTS_TABLE,
+    output:
+        document=report(
+            PAPER_TABLES_DOCUMENT,
+            caption="../report/paper_tables.rst",
+            category="Tables",
+        ),
+        tables=smk_paper_tables(),
+    log:
+        smk_log("paper_tables"),
+    benchmark:
+        smk_benchmark("paper_tables")
+    conda:
+        ENV
+    params:
+        alphas=ALPHAS,
+    script:
+        "../scripts/paper_tables.py"
+
+
+rule summary:
+    """results/summary.md: the paper's findings a-g judged from this run's tables."""
+    input:
+        kurtosis=KURTOSIS_TABLE,
+        products=PRODUCTS_TABLE,
+    output:
+        report(SUMMARY, caption="../report/summary.rst", category="Tables"),
+    log:
+        smk_log("summary"),
+    benchmark:
+        smk_benchmark("summary")
+    conda:
+        ENV
+    params:
+        alpha=ALPHAS[0],
+        digest=config_digest(STUDY),
+    script:
+        "../scripts/summary.py"

@@ -1,4 +1,4 @@
-"""Rule kurtosis_table: reduce the per-map statistics into results/tables/kurtosis.h5."""
+"""Rule kurtosis_table: reduce the per-map statistics into kurtosis.h5 and products.h5."""
 
 import sys
 
@@ -6,8 +6,9 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 import pandas as pd
 
-from nongauss.io import read_stats, write_kurtosis_table
-from nongauss.stats.reduce import add_group_column, summarise
+from nongauss.io import read_stats, write_kurtosis_table, write_products_table
+from nongauss.seeds import generator
+from nongauss.stats.reduce import add_group_column, study_tables
 
 per_map = add_group_column(
     pd.concat(
@@ -15,9 +16,8 @@ per_map = add_group_column(
         ignore_index=True,
     )
 )
-write_kurtosis_table(
-    snakemake.output[0],
-    summarise(per_map),
-    per_map,
-    {"config_digest": snakemake.params.digest},
-)
+rng = generator(snakemake.params.root_seed, "bootstrap", 0)
+summary, products = study_tables(per_map, rng, snakemake.params.n_bootstrap)
+attrs = {"config_digest": snakemake.params.digest, "n_bootstrap": snakemake.params.n_bootstrap}
+write_kurtosis_table(snakemake.output.kurtosis, summary, per_map, attrs)
+write_products_table(snakemake.output.products, products, attrs)

@@ -5,9 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from nongauss.datasets import group_path
+from nongauss.datasets import TWIN_OF, group_path, split_group, twin_group
 
-__all__ = ["add_group_column", "summarise"]
+__all__ = [
+    "PRODUCT_PAIRS",
+    "add_group_column",
+    "kurtosis_products",
+    "normalised_kurtosis",
+    "study_tables",
+    "summarise",
+]
 
 _KEYS = ["group", "transform", "band"]
 
@@ -53,3 +60,158 @@ def summarise(per_map: pd.DataFrame) -> pd.DataFrame:
         n_realisations=("kurtosis", "size"),
     )
     return summary.reset_index()
+
+
+def kurtosis_matrix(per_map: pd.DataFrame, group: str) -> tuple[pd.DataFrame, np.ndarray]:
+    """(bands, K) of one group: the (transform, band) rows in order and K[realisation, band]."""
+    rows = per_map[per_map["group"] == group]
+    if rows.empty:
+        raise ValueError(f"no statistics for group {group!r}")
+    table = rows.pivot_table(
+        index="realisation", columns=["transform", "band"], values="kurtosis", sort=False
+    )
+    bands = pd.DataFrame(list(table.columns), columns=["transform", "band"])
+    return bands, table.to_numpy(dtype=np.float64)
+
+
+def bootstrap_indices(
+    n_realisations: int, n_bootstrap: int, rng: np.random.Generator
+) -> np.ndarray:
+    """(n_bootstrap, n) realisation indices drawn with replacement."""
+    return rng.integers(0, n_realisations, size=(n_bootstrap, n_realisations))
+
+
+def normalised_kurtosis(
+    kurtosis: np.ndarray, twin_kurtosis: np.ndarray, resamples: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """𝒦(b) = (K̄_D(b) − K̄_G(b)) / σ_K,G(b) (paper §4.2), and its bootstrap replicates.
+
+    ``kurtosis`` and ``twin_kurtosis`` are (n_realisations, n_bands), row i of both
+    from realisation i (a map and its own twin). ``resamples`` (n_bootstrap, n)
+    resamples the realisations jointly; the replicates are (n_bootstrap, n_bands).
+    """
+    if kurtosis.shape != twin_kurtosis.shape:
+        raise ValueError(
+            f"maps and twins must have the same realisations and bands: {kurtosis.shape} "
+            f"against {twin_kurtosis.shape}"
+        )
+    value = (kurtosis.mean(axis=0) - twin_kurtosis.mean(axis=0)) / twin_kurtosis.std(axis=0, ddof=1)
+    if resamples is None:
+        return value, None
+    drawn, drawn_twin = kurtosis[resamples], twin_kurtosis[resamples]
+    scatter = drawn_twin.std(axis=1, ddof=1)
+    # A resample that repeats one realisation has no scatter: it gives no replicate.
+    scatter[scatter == 0] = np.nan
+    replicates = (drawn.mean(axis=1) - drawn_twin.mean(axis=1)) / scatter
+    return value, replicates
+
+
+def replicate_scatter(replicates: np.ndarray) -> np.ndarray:
+    """Bootstrap error: the scatter of the finite replicates along axis 0 (NaN if < 2)."""
+    finite = np.isfinite(replicates)
+    count = finite.sum(axis=0)
+    values = np.where(finite, replicates, 0.0)
+    mean = values.sum(axis=0) / np.maximum(count, 1)
+    squares = np.where(finite, (replicates - mean) ** 2, 0.0).sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(count > 1, np.sqrt(squares / (count - 1)), np.nan)
+
+
+#: The paper's products (Table 7 and A4) and their OWT counterparts: a wavelet band of
+#: scale j times every band of the other transform at the same scale j.
+PRODUCT_PAIRS: tuple[tuple[str, str], ...] = (
+    ("atrous", "curvelet"),
+    ("atrous", "ridgelet16"),
+    ("atrous", "ridgelet32"),
+    ("owt", "curvelet"),
+    ("owt", "ridgelet16"),
+    ("owt", "ridgelet32"),
+)
+
+
+def band_scale(label: str) -> int:
+    """The scale j of a band label: "3" → 3, "1,3" → 1."""
+    return int(label.split(",")[0])
+
+
+def kurtosis_products(
+    bands: pd.DataFrame, value: np.ndarray, replicates: np.ndarray | None = None
+) -> pd.DataFrame:
+    """Products 𝒦_A(j)·𝒦_B(j, ·) of every pair of :data:`PRODUCT_PAIRS` present.
+
+    Signed values; ``error`` is the bootstrap scatter of the product (NaN without
+    replicates). Columns: product, band_a, band_b, value, error.
+    """
+    rows = []
+    index = {(t, b): i for i, (t, b) in enumerate(bands.itertuples(index=False))}
+    for first, second in PRODUCT_PAIRS:
+        for (ta, ba), ia in index.items():
+            if ta != first:
+                continue
+            for (tb, bb), ib in index.items():
+                if tb != second or band_scale(bb) != band_scale(ba):
+                    continue
+                product = value[ia] * value[ib]
+                error = (
+                    float(replicate_scatter(replicates[:, ia] * replicates[:, ib]))
+                    if replicates is not None
+                    else np.nan
+                )
+                rows.append((f"{first}_x_{second}", ba, bb, product, error))
+    return pd.DataFrame(rows, columns=["product", "band_a", "band_b", "value", "error"])
+
+
+def study_tables(
+    per_map: pd.DataFrame, rng: np.random.Generator, n_bootstrap: int = 1000
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The paper's numbers from the per-map statistics of a study.
+
+    Returns ``(summary, products)``. ``summary`` is :func:`summarise` plus
+    ``normalised_kurtosis`` and ``normalised_kurtosis_error`` (bootstrap over
+    realisations) for every group that has twins in the table, and, for the
+    components, ``kurtosis_over_sigma_gaussian`` = K̄/σ_K of the same band in the
+    Gaussian CMB set (the paper's Tables 1-3). ``products`` has a ``group`` column
+    and the rows of :func:`kurtosis_products` for every mixture.
+    """
+    frame = per_map if "group" in per_map else add_group_column(per_map)
+    summary = summarise(frame)
+    summary["normalised_kurtosis"] = np.nan
+    summary["normalised_kurtosis_error"] = np.nan
+    groups = list(dict.fromkeys(summary["group"]))
+    key = summary.set_index(["group", "transform", "band"]).index
+    products = []
+    for group in groups:
+        dataset, _ = split_group(group)
+        if dataset not in TWIN_OF or twin_group(group) not in groups:
+            continue
+        bands, kurtosis = kurtosis_matrix(frame, group)
+        twin_bands, twin_kurtosis = kurtosis_matrix(frame, twin_group(group))
+        if not bands.equals(twin_bands):
+            raise ValueError(f"{group} and its twins have different bands")
+        resamples = bootstrap_indices(len(kurtosis), n_bootstrap, rng)
+        value, replicates = normalised_kurtosis(kurtosis, twin_kurtosis, resamples)
+        rows = key.get_indexer(
+            pd.MultiIndex.from_arrays([[group] * len(bands), bands["transform"], bands["band"]])
+        )
+        summary.loc[rows, "normalised_kurtosis"] = value
+        summary.loc[rows, "normalised_kurtosis_error"] = replicate_scatter(replicates)
+        if dataset.startswith("d"):
+            products.append(kurtosis_products(bands, value, replicates).assign(group=group))
+    summary["kurtosis_over_sigma_gaussian"] = np.nan
+    if "cmb" in groups:
+        gaussian = summary[summary["group"] == "cmb"].set_index(["transform", "band"])
+        for component in ("cmb", "ksz", "cs"):
+            rows = summary["group"] == component
+            sigma = gaussian["kurtosis_std"].reindex(
+                pd.MultiIndex.from_frame(summary.loc[rows, ["transform", "band"]])
+            )
+            summary.loc[rows, "kurtosis_over_sigma_gaussian"] = (
+                summary.loc[rows, "kurtosis_mean"].to_numpy() / sigma.to_numpy()
+            )
+    columns = ["group", "product", "band_a", "band_b", "value", "error"]
+    products_frame = (
+        pd.concat(products, ignore_index=True)[columns]
+        if products
+        else pd.DataFrame(columns=columns)
+    )
+    return summary, products_frame

@@ -1,0 +1,211 @@
+"""The paper's tables (Tables 1-7, Annex A1-A4) from the study's reduced statistics.
+
+Inputs are the DataFrames of :func:`nongauss.io.read_kurtosis_table` (one row per
+group, transform and band) and :func:`nongauss.io.read_products_table`. Values are
+signed: where the paper's Annex prints only positive 𝒦 and products (it seems to
+list magnitudes), ours keep the sign, so a band whose kurtosis falls below its
+twins' shows a negative 𝒦.
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from nongauss.datasets import split_group
+
+__all__ = [
+    "TRANSFORM_TITLES",
+    "full_table",
+    "maxima_table",
+    "paper_tables",
+    "products_table",
+    "to_markdown",
+]
+
+TRANSFORM_TITLES: dict[str, str] = {
+    "owt": "Bi-orthogonal Wavelet",
+    "atrous": "à trous WT",
+    "curvelet": "Curvelets",
+}
+
+#: Table 7 of the paper: the illustrative subset of the products of Annex A4.
+TABLE7_ROWS: tuple[tuple[str, str, str], ...] = (
+    ("atrous_x_curvelet", "1", "1,1"),
+    ("atrous_x_curvelet", "1", "1,2"),
+    ("atrous_x_curvelet", "2", "2,2"),
+    ("atrous_x_curvelet", "2", "2,3"),
+    ("atrous_x_ridgelet16", "1", "1"),
+    ("atrous_x_ridgelet16", "2", "2"),
+    ("atrous_x_ridgelet32", "1", "1"),
+    ("atrous_x_ridgelet32", "2", "2"),
+    ("atrous_x_ridgelet32", "3", "3"),
+)
+
+
+def transform_title(name: str) -> str:
+    """The paper's row name of a transform ("Local ridgelets (B = 16)")."""
+    if name.startswith("ridgelet"):
+        return f"Local ridgelets (B = {name.removeprefix('ridgelet')})"
+    return TRANSFORM_TITLES.get(name, name)
+
+
+def _significance_column(rows: pd.DataFrame) -> str:
+    dataset, _ = split_group(rows["group"].iloc[0])
+    if dataset in {"cmb", "ksz", "cs"} and rows["normalised_kurtosis"].isna().all():
+        return "kurtosis_over_sigma_gaussian"
+    return "normalised_kurtosis"
+
+
+def maxima_table(summary: pd.DataFrame, group: str) -> pd.DataFrame:
+    """Tables 1-6: per transform, the band of largest K̄ (with σ_K) and of largest 𝒦.
+
+    For the components without twins the second pair is K̄/σ_KG (σ_KG from the
+    Gaussian CMB set), as in the paper's Tables 1-3; otherwise 𝒦 against twins.
+    """
+    rows = summary[summary["group"] == group]
+    if rows.empty:
+        raise ValueError(f"no rows for group {group!r} in the kurtosis table")
+    column = _significance_column(rows)
+    out = []
+    for transform, bands in rows.groupby("transform", sort=False):
+        top = bands.loc[bands["kurtosis_mean"].idxmax()]
+        entry = {
+            "method": transform_title(transform),
+            "transform": transform,
+            "kurtosis_mean": top["kurtosis_mean"],
+            "kurtosis_std": top["kurtosis_std"],
+            "scale": top["band"],
+        }
+        significance = bands[column]
+        if significance.notna().any():
+            best = bands.loc[significance.idxmax()]
+            entry |= {column: best[column], "significance_scale": best["band"]}
+            if column == "normalised_kurtosis":
+                entry["normalised_kurtosis_error"] = best["normalised_kurtosis_error"]
+        out.append(entry)
+    return pd.DataFrame(out)
+
+
+def full_table(summary: pd.DataFrame, group: str) -> pd.DataFrame:
+    """Annex A1-A3: every band of every transform, K̄, σ_K and 𝒦 (with its error)."""
+    rows = summary[summary["group"] == group]
+    if rows.empty:
+        raise ValueError(f"no rows for group {group!r} in the kurtosis table")
+    table = rows[["transform", "band", "kurtosis_mean", "kurtosis_std"]].copy()
+    column = _significance_column(rows)
+    table[column] = rows[column].to_numpy()
+    if column == "normalised_kurtosis":
+        table["normalised_kurtosis_error"] = rows["normalised_kurtosis_error"].to_numpy()
+    table.insert(0, "method", [transform_title(t) for t in table["transform"]])
+    return table.reset_index(drop=True)
+
+
+def products_table(
+    products: pd.DataFrame, groups: dict[str, str], subset: bool = False
+) -> pd.DataFrame:
+    """Annex A4 (or Table 7 with ``subset``): products with one column per mixture.
+
+    ``groups`` maps a column title to a products group, in the paper's order
+    ({"CMB+CS": "d2/alpha_0.82", "CMB+SZ": "d1", "CMB+SZ+CS": "d3/alpha_0.82"}).
+    """
+    wide = None
+    for title, group in groups.items():
+        rows = products[products["group"] == group][
+            ["product", "band_a", "band_b", "value", "error"]
+        ]
+        rows = rows.rename(columns={"value": title, "error": f"{title} error"})
+        wide = rows if wide is None else wide.merge(rows, on=["product", "band_a", "band_b"])
+    if wide is None:
+        return pd.DataFrame()
+    if subset:
+        keys = pd.DataFrame(TABLE7_ROWS, columns=["product", "band_a", "band_b"])
+        wide = keys.merge(wide, on=["product", "band_a", "band_b"], how="inner")
+    wide.insert(
+        0,
+        "product",
+        wide.pop("product").map(
+            lambda p: "𝒦_{} × 𝒦_{}".format(*(_short(t) for t in p.split("_x_")))
+        ),
+    )
+    wide.insert(1, "bands", wide.pop("band_a") + " - " + wide.pop("band_b"))
+    return wide.reset_index(drop=True)
+
+
+def _short(transform: str) -> str:
+    return {"atrous": "AT", "owt": "OWT", "curvelet": "CUR"}.get(
+        transform, transform.replace("ridgelet", "R")
+    )
+
+
+#: Column headers of the Markdown tables, in the paper's notation.
+HEADERS: dict[str, str] = {
+    "method": "Multi-scale method",
+    "band": "Scale",
+    "scale": "Scale",
+    "kurtosis_mean": "K̄",
+    "kurtosis_std": "σ_K",
+    "kurtosis_over_sigma_gaussian": "K̄/σ_KG",
+    "normalised_kurtosis": "𝒦",
+    "normalised_kurtosis_error": "± (bootstrap)",
+    "significance_scale": "Scale",
+    "product": "Kurtosis product",
+}
+
+
+def to_markdown(table: pd.DataFrame, title: str, digits: int = 3) -> str:
+    """A Markdown table with a title line; numbers to ``digits`` decimals (or 4 significant)."""
+
+    def cell(value: object) -> str:
+        if isinstance(value, float):
+            if value != value:  # NaN
+                return ""
+            return (
+                f"{value:.{digits}f}" if abs(value) >= 10**-digits or value == 0 else f"{value:.2e}"
+            )
+        return str(value)
+
+    columns = [c for c in table.columns if c != "transform"]
+    headers = [HEADERS.get(c, c) for c in columns]
+    lines = [f"### {title}", "", "| " + " | ".join(headers) + " |"]
+    lines.append("|" + "---|" * len(columns))
+    for row in table[columns].itertuples(index=False):
+        lines.append("| " + " | ".join(cell(v) for v in row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def paper_tables(
+    summary: pd.DataFrame, products: pd.DataFrame, alpha_labels: list[str]
+) -> dict[str, tuple[str, pd.DataFrame]]:
+    """Every rendered table: {base name: (title, table)}, names from ``paper_table_names``."""
+    from nongauss.datasets import TITLES, paper_table_names
+
+    tables: dict[str, tuple[str, pd.DataFrame]] = {}
+    for name in paper_table_names(alpha_labels):
+        kind, _, rest = name.partition("_")
+        if "products" in name:
+            alpha = name.rsplit("alpha_", 1)[1]
+            columns = {
+                "CMB+CS": f"d2/alpha_{alpha}",
+                "CMB+SZ": "d1",
+                "CMB+SZ+CS": f"d3/alpha_{alpha}",
+            }
+            if kind == "owt":
+                rows = products[products["product"].str.startswith("owt_")]
+                title = f"Products of normalised kurtosis with the OWT bands, α = {alpha}"
+                tables[name] = (title, products_table(rows, columns))
+            else:
+                rows = products[products["product"].str.startswith("atrous_")]
+                subset = kind == "table7"
+                title = (
+                    "Table 7" if subset else "Table A4"
+                ) + f": products of normalised kurtosis, α = {alpha}"
+                tables[name] = (title, products_table(rows, columns, subset=subset))
+            continue
+        dataset, _, alpha = rest.partition("_alpha_")
+        group = dataset + (f"/alpha_{alpha}" if alpha else "")
+        label = TITLES[dataset] + (f", α = {alpha}" if alpha else "")
+        if kind.startswith("tableA"):
+            tables[name] = (f"Table {kind[5:]}: every band, {label}", full_table(summary, group))
+        else:
+            tables[name] = (f"Table {kind[5:]}: maxima, {label}", maxima_table(summary, group))
+    return tables

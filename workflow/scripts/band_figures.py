@@ -1,0 +1,28 @@
+"""Rule band_figures: K per band, normalised K and the products for one alpha."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
+
+from nongauss.datasets import TITLES
+from nongauss.io import read_kurtosis_table, read_products_table
+from nongauss.plots import plot_band_kurtosis, plot_normalised_kurtosis, plot_products
+from nongauss.tables import products_table
+
+alpha = snakemake.wildcards.alpha
+summary = read_kurtosis_table(snakemake.input.kurtosis)
+products = read_products_table(snakemake.input.products)
+mixtures = {"d1": "d1", "d2": f"d2/alpha_{alpha}", "d3": f"d3/alpha_{alpha}"}
+groups = {TITLES[c]: c for c in ("cmb", "ksz", "cs")}
+groups |= {TITLES[d]: g for d, g in mixtures.items()}
+groups |= {
+    TITLES[t]: g.replace("d", "g", 1)
+    for t, g in zip(("g1", "g2", "g3"), mixtures.values(), strict=True)
+}
+plot_band_kurtosis(summary, groups, snakemake.output.kurtosis_bands)
+plot_normalised_kurtosis(
+    summary, {TITLES[d]: g for d, g in mixtures.items()}, snakemake.output.normalised
+)
+columns = {"CMB+SZ": "d1", "CMB+CS": mixtures["d2"], "CMB+SZ+CS": mixtures["d3"]}
+table = products_table(products[products["product"].str.startswith("atrous_")], columns)
+plot_products(table, list(columns), snakemake.output.products)

@@ -1,0 +1,21 @@
+"""Rule paper_tables: the paper's tables as CSV and Markdown."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
+
+from pathlib import Path
+
+from nongauss.io import read_kurtosis_table, read_products_table
+from nongauss.tables import paper_tables, to_markdown
+
+summary = read_kurtosis_table(snakemake.input.kurtosis)
+products = read_products_table(snakemake.input.products)
+folder = Path(snakemake.output.document).parent
+sections = ["# The paper's tables, from this run", ""]
+for name, (title, table) in paper_tables(summary, products, snakemake.params.alphas).items():
+    table.to_csv(folder / f"{name}.csv", index=False, float_format="%.6g")
+    markdown = to_markdown(table, title)
+    (folder / f"{name}.md").write_text(markdown)
+    sections.append(markdown)
+Path(snakemake.output.document).write_text("\n".join(sections))
