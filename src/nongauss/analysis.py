@@ -2,17 +2,35 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from nongauss.flatsky import check_map
 from nongauss.settings import Settings, settings_from_config
 from nongauss.stats.moments import moments
 from nongauss.transforms import Band, atrous, curvelet, owt, ridgelet
 
-__all__ = ["analyse_map", "analyse_with_twin", "transform_bands", "transform_names"]
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = [
+    "STATISTICS_COLUMNS",
+    "analyse_map",
+    "analyse_with_twin",
+    "band_statistics",
+    "transform_bands",
+    "transform_names",
+]
+
+#: Columns of :func:`band_statistics` and of :func:`analyse_map`'s table.
+STATISTICS_COLUMNS: tuple[str, ...] = (
+    "transform",
+    "band",
+    "kurtosis",
+    "skewness",
+    "n_coefficients",
+)
 
 #: The transforms of the study, in the order of the paper's tables; the ridgelet
 #: appears once per block size as "ridgelet<B>".
@@ -49,6 +67,23 @@ def transform_bands(image: Any, settings: Settings | None = None) -> dict[str, l
     return bands
 
 
+def band_statistics(image: Any, settings: Settings | dict | None = None) -> dict[str, list]:
+    """The columns of :func:`analyse_map` as plain lists (no pandas: cheap for jobs)."""
+    if not isinstance(settings, Settings):
+        settings = settings_from_config(settings)
+    columns: dict[str, list] = {name: [] for name in STATISTICS_COLUMNS}
+    for name, bands in transform_bands(image, settings).items():
+        for band in bands:
+            skew, kurt = moments(band.coefficients)
+            for column, value in zip(
+                STATISTICS_COLUMNS,
+                (name, band.label, kurt, skew, band.coefficients.size),
+                strict=True,
+            ):
+                columns[column].append(value)
+    return columns
+
+
 def analyse_map(image: Any, settings: Settings | dict | None = None) -> pd.DataFrame:
     """Kurtosis and skewness of every band of every transform of one map.
 
@@ -64,22 +99,9 @@ def analyse_map(image: Any, settings: Settings | dict | None = None) -> pd.DataF
     "ridgelet32", "curvelet"), ``band`` (the paper's label), ``kurtosis``,
     ``skewness``, ``n_coefficients``, one row per band in the paper's order.
     """
-    if not isinstance(settings, Settings):
-        settings = settings_from_config(settings)
-    rows = []
-    for name, bands in transform_bands(image, settings).items():
-        for band in bands:
-            skew, kurt = moments(band.coefficients)
-            rows.append(
-                {
-                    "transform": name,
-                    "band": band.label,
-                    "kurtosis": kurt,
-                    "skewness": skew,
-                    "n_coefficients": band.coefficients.size,
-                }
-            )
-    return pd.DataFrame(rows)
+    import pandas as pd
+
+    return pd.DataFrame(band_statistics(image, settings))
 
 
 def analyse_with_twin(
@@ -97,3 +119,13 @@ def analyse_with_twin(
         settings = settings_from_config(settings)
     image = check_map(image)
     return analyse_map(image, settings), analyse_map(gaussian_twin(image, rng), settings)
+
+
+def statistics_with_twin(
+    image: Any, rng: np.random.Generator, settings: Settings
+) -> tuple[dict[str, list], dict[str, list]]:
+    """:func:`band_statistics` of ``image`` and of its Gaussian twin (for workflow jobs)."""
+    from nongauss.sims.mixtures import gaussian_twin
+
+    image = check_map(image)
+    return band_statistics(image, settings), band_statistics(gaussian_twin(image, rng), settings)

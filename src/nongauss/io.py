@@ -28,12 +28,14 @@ import contextlib
 import os
 from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from nongauss import __version__
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "STATS_COLUMNS",
@@ -46,6 +48,8 @@ __all__ = [
     "read_products_table",
     "write_map",
     "write_stats",
+    "stats_rows",
+    "concat_columns",
 ]
 
 STATS_COLUMNS: tuple[str, ...] = (
@@ -149,6 +153,25 @@ def read_map(
         return np.asarray(data[...], dtype=np.float64), dict(data.attrs)
 
 
+def stats_rows(
+    dataset: str, alpha: float | None, realisation: int, statistics: Mapping[str, list]
+) -> dict[str, list]:
+    """Per-map statistics columns of one map: :func:`band_statistics` plus its identity."""
+    n = len(statistics["band"])
+    alpha_value = float("nan") if alpha is None else float(alpha)
+    return {
+        "dataset": [dataset] * n,
+        "alpha": [alpha_value] * n,
+        "realisation": [realisation] * n,
+        **statistics,
+    }
+
+
+def concat_columns(*tables: Mapping[str, list]) -> dict[str, list]:
+    """Column-wise concatenation of tables given as mappings of lists."""
+    return {key: [value for table in tables for value in table[key]] for key in tables[0]}
+
+
 def write_stats(
     path: str | os.PathLike[str], frame: pd.DataFrame, attrs: Mapping[str, Any]
 ) -> None:
@@ -171,6 +194,8 @@ def write_stats(
 
 def read_stats(path: str | os.PathLike[str], remedy: str | None = None) -> pd.DataFrame:
     """A per-map statistics table written by :func:`write_stats`."""
+    import pandas as pd
+
     with _open_for_reading(path, "statistics file", remedy) as handle:
         try:
             columns = {name: handle[name][...] for name in STATS_COLUMNS}
@@ -217,6 +242,8 @@ def write_kurtosis_table(
 
 def read_kurtosis_table(path: str | os.PathLike[str]) -> pd.DataFrame:
     """The summary rows of a kurtosis table: group, transform, band and the summaries."""
+    import pandas as pd
+
     rows = []
     with _open_for_reading(path, "kurtosis table", "snakemake --cores 2") as handle:
         for name, node in _walk(handle):
@@ -290,6 +317,8 @@ def write_products_table(
 
 def read_products_table(path: str | os.PathLike[str]) -> pd.DataFrame:
     """The rows of a products table: group, product, band_a, band_b, value, error."""
+    import pandas as pd
+
     frames = []
     with _open_for_reading(path, "products table", "snakemake --cores 2") as handle:
         for name, node in _walk(handle):

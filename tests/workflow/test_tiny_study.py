@@ -83,8 +83,11 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
         "analyse_d1",
         "analyse_mixture",
         "kurtosis_table",
+        "paper_tables",
+        "summary",
         "fig1_maps",
         "fig2_spectra",
+        "band_figures",
     }
     for kind, suffix in (("logs", "*.log"), ("benchmarks", "*.tsv")):
         top = tiny_run / "results" / kind
@@ -94,9 +97,40 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
 
 
 def test_figures_are_pngs(tiny_run):
-    for name in ("fig1_maps", "fig2_spectra"):
+    names = ["fig1_maps", "fig2_spectra"] + [
+        f"{name}_alpha_0.82" for name in ("kurtosis_bands", "normalised_kurtosis", "products")
+    ]
+    for name in names:
         path = tiny_run / "results" / "figures" / f"{name}.png"
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_tables_products_and_summary(tiny_run):
+    from nongauss.datasets import paper_table_names
+    from nongauss.io import read_kurtosis_table, read_products_table
+
+    tables = tiny_run / "results" / "tables"
+    for name in paper_table_names(["0.82"]):
+        assert (tables / f"{name}.csv").stat().st_size > 0
+        assert (tables / f"{name}.md").read_text().startswith("### ")
+    assert "Table A4" in (tables / "paper_tables.md").read_text()
+    summary = read_kurtosis_table(tables / "kurtosis.h5")
+    d1 = summary[summary["group"] == "d1"]
+    assert np.all(np.isfinite(d1["normalised_kurtosis"]))
+    products = read_products_table(tables / "products.h5")
+    assert set(products["group"]) == {"d1", "d2/alpha_0.82", "d3/alpha_0.82"}
+    assert set(products["product"]) == {
+        f"{a}_x_{b}" for a in ("atrous", "owt") for b in ("curvelet", "ridgelet16", "ridgelet32")
+    }
+    text = (tiny_run / "results" / "summary.md").read_text()
+    assert text.count("## (") == 7
+    assert text.count("reproduced") >= 7
+
+
+def test_report_builds(tiny_run):
+    run_snakemake(tiny_run, "--configfile", "config/tiny.yaml", "--report", "results/report.html")
+    report = (tiny_run / "results" / "report.html").read_text(errors="replace")
+    assert "fig1_maps.png" in report
 
 
 def scheduled_jobs(folder: Path, *configfiles: str) -> dict[str, int]:
@@ -118,7 +152,8 @@ def scheduled_jobs(folder: Path, *configfiles: str) -> dict[str, int]:
 def test_adding_an_alpha_runs_only_its_mixtures(tiny_run):
     (tiny_run / "config" / "two_alphas.yaml").write_text("alphas: [0.82, 0.9]\n")
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", "config/two_alphas.yaml")
-    assert jobs == {"analyse_mixture": 2 * 3, "kurtosis_table": 1, "all": 1}
+    tables = {"kurtosis_table", "paper_tables", "summary", "band_figures", "all"}
+    assert jobs == {"analyse_mixture": 2 * 3} | dict.fromkeys(tables, 1)
 
 
 def test_second_run_does_nothing(tiny_run):

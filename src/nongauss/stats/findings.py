@@ -38,6 +38,9 @@ class Finding:
     evidence: str
     holds: bool
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "holds", bool(self.holds))  # never a numpy bool
+
 
 def _rows(summary: pd.DataFrame, group: str, transform: str | None = None) -> pd.DataFrame:
     rows = summary[summary["group"] == group]

@@ -1,0 +1,60 @@
+"""Time analyse_map and each simulator for growing maps, and the growth per doubling.
+
+    python bench/scaling.py [--sizes 250 500 1000 2000] [--repeats 3]
+
+For an N² log N algorithm a doubling of N costs about 4.2-4.5 times more.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+
+import nongauss
+from nongauss.settings import settings_from_config
+from nongauss.sims import compute_cmb_spectrum, simulate
+
+
+def median_seconds(function, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[250, 500, 1000, 2000])
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    spectrum = compute_cmb_spectrum(settings_from_config().cosmology)
+    timings: dict[str, list[float]] = {"analyse_map": [], "cmb": [], "ksz": [], "cs": []}
+    for size in args.sizes:
+        settings = settings_from_config({"map": {"n_pixels": size}})
+        image = simulate("cmb", 0, settings, spectrum=spectrum)
+        simulate("ksz", 0, settings)  # build the cluster model once per size
+        simulate("cs", 0, settings)
+        cases = {
+            "analyse_map": lambda m=image, s=settings: nongauss.analyse_map(m, s),
+            "cmb": lambda s=settings: simulate("cmb", 1, s, spectrum=spectrum),
+            "ksz": lambda s=settings: simulate("ksz", 1, s),
+            "cs": lambda s=settings: simulate("cs", 1, s),
+        }
+        for name, function in cases.items():
+            timings[name].append(median_seconds(function, args.repeats))
+        print(f"N = {size:5d}: " + ", ".join(f"{k} {v[-1]:.3f} s" for k, v in timings.items()))
+    growth = {
+        name: [round(b / a, 2) for a, b in zip(values, values[1:], strict=False)]
+        for name, values in timings.items()
+    }
+    for name, factors in growth.items():
+        print(f"growth per doubling, {name}: {factors}")
+    print(json.dumps({"sizes": args.sizes, "seconds": timings, "growth": growth}))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,104 @@
+"""Run the whole study from clean in a temporary folder and print what it cost.
+
+    python bench/study.py [--config FILE] [--cores 2] [--keep DIR]
+
+Prints the wall time, the sum of job CPU seconds from the `benchmark:` files (per
+rule), the workflow overhead (cores × wall − Σ job CPU) / (cores × wall), the peak
+memory of the largest job, the number of jobs and, as its last line, the same
+figures as one JSON object (wall_s, job_cpu_s, overhead, peak_rss_mb, n_jobs).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+WORKFLOW_FILES = ("Snakefile", "config", "workflow", "profiles")
+
+
+def copy_workflow(target: Path) -> None:
+    for name in WORKFLOW_FILES:
+        source = REPO / name
+        if source.is_dir():
+            shutil.copytree(source, target / name)
+        else:
+            shutil.copy(source, target / name)
+
+
+def read_benchmarks(folder: Path) -> list[tuple[str, float, float]]:
+    """(rule, cpu seconds, max RSS in MB) of every job that left a benchmark file."""
+    jobs = []
+    top = folder / "results" / "benchmarks"
+    for path in sorted(top.rglob("*.tsv")):
+        with open(path) as handle:
+            row = next(csv.DictReader(handle, delimiter="\t"))
+        rss = float(row["max_rss"]) if row["max_rss"] not in {"", "NA", "-"} else 0.0
+        jobs.append((path.relative_to(top).parts[0], float(row["cpu_time"]), rss))
+    return jobs
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--config", help="a config file on top of config/config.yaml")
+    parser.add_argument("--cores", type=int, default=2)
+    parser.add_argument("--keep", help="run in this folder (kept) instead of a temporary one")
+    args = parser.parse_args()
+
+    folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="nongauss-study-"))
+    folder.mkdir(parents=True, exist_ok=True)
+    copy_workflow(folder)
+    command = [sys.executable, "-m", "snakemake", "--cores", str(args.cores)]
+    if args.config:
+        shutil.copy(args.config, folder / "config" / "bench.yaml")
+        command += ["--configfile", "config/bench.yaml"]
+    start = time.perf_counter()
+    result = subprocess.run(command, cwd=folder, capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    if result.returncode != 0:
+        sys.exit(f"the study failed in {folder}:\n{result.stderr[-3000:]}")
+
+    jobs = read_benchmarks(folder)
+    per_rule: dict[str, list[float]] = defaultdict(list)
+    for rule, cpu, _ in jobs:
+        per_rule[rule].append(cpu)
+    job_cpu = sum(cpu for _, cpu, _ in jobs)
+    overhead = (args.cores * wall - job_cpu) / (args.cores * wall)
+    peak_rule, _, peak_rss = max(jobs, key=lambda job: job[2])
+    print(f"folder: {folder}")
+    print(f"wall time: {wall:.1f} s on {args.cores} cores")
+    print("job CPU seconds per rule:")
+    for rule, values in sorted(per_rule.items(), key=lambda item: -sum(item[1])):
+        print(
+            f"  {rule:22s} {sum(values):8.1f} s  ({len(values)} jobs, "
+            f"{sum(values) / len(values):.2f} s each)"
+        )
+    print(f"sum of job CPU: {job_cpu:.1f} s")
+    print(f"workflow overhead: {100 * overhead:.1f} %")
+    print(f"peak memory of one job: {peak_rss:.0f} MB ({peak_rule})")
+    print(f"jobs: {len(jobs)}")
+    print(
+        json.dumps(
+            {
+                "wall_s": round(wall, 1),
+                "job_cpu_s": round(job_cpu, 1),
+                "overhead": round(overhead, 3),
+                "peak_rss_mb": round(peak_rss, 1),
+                "n_jobs": len(jobs),
+            }
+        )
+    )
+    if not args.keep:
+        shutil.rmtree(folder)
+
+
+if __name__ == "__main__":
+    main()
