@@ -8,6 +8,12 @@ Single-threaded FFTs (scipy.fft default), as a workflow job runs.
 
 from __future__ import annotations
 
+import os
+
+# One core, as a workflow job runs (set before numpy loads its BLAS).
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
+
 import argparse
 import json
 import statistics
