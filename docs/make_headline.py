@@ -30,7 +30,7 @@ def main() -> None:
         digest = handle.attrs["config_digest"]
         realisations = int(handle["d1/atrous/1"].attrs["n_realisations"])
     commit = subprocess.run(
-        ["git", "-C", str(results.parent), "rev-parse", "--short", "HEAD"],
+        ["git", "-C", str(DOCS.parent), "rev-parse", "--short", "HEAD"],
         capture_output=True,
         text=True,
         check=True,

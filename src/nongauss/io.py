@@ -173,15 +173,18 @@ def concat_columns(*tables: Mapping[str, list]) -> dict[str, list]:
 
 
 def write_stats(
-    path: str | os.PathLike[str], frame: pd.DataFrame, attrs: Mapping[str, Any]
+    path: str | os.PathLike[str], frame: Mapping[str, Any] | pd.DataFrame, attrs: Mapping[str, Any]
 ) -> None:
-    """Store a per-map statistics table (columns :data:`STATS_COLUMNS`)."""
-    missing = set(STATS_COLUMNS) - set(frame.columns)
+    """Store a per-map statistics table (columns :data:`STATS_COLUMNS`).
+
+    ``frame`` is a DataFrame or any mapping of column name to a sequence of values.
+    """
+    missing = set(STATS_COLUMNS) - set(frame.keys())
     if missing:
         raise ValueError(f"statistics table lacks columns {sorted(missing)}")
     with atomic_h5(path) as handle:
         for column in STATS_COLUMNS:
-            values = frame[column].to_numpy()
+            values = np.asarray(frame[column])
             if column in _TEXT_COLUMNS:
                 values = values.astype("S")
             elif column in {"realisation", "n_coefficients"}:

@@ -152,8 +152,10 @@ def scheduled_jobs(folder: Path, *configfiles: str) -> dict[str, int]:
 def test_adding_an_alpha_runs_only_its_mixtures(tiny_run):
     (tiny_run / "config" / "two_alphas.yaml").write_text("alphas: [0.82, 0.9]\n")
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", "config/two_alphas.yaml")
-    tables = {"kurtosis_table", "paper_tables", "summary", "band_figures", "all"}
-    assert jobs == {"analyse_mixture": 2 * 3} | dict.fromkeys(tables, 1)
+    # No simulation, no D1 and no analysis of the existing alpha: only the new alpha's
+    # mixtures, the tables they feed and the figures of both alphas.
+    tables = {"kurtosis_table", "paper_tables", "summary", "all"}
+    assert jobs == {"analyse_mixture": 2 * 3, "band_figures": 2} | dict.fromkeys(tables, 1)
 
 
 def test_second_run_does_nothing(tiny_run):

@@ -13,6 +13,7 @@ rule analyse_component:
     params:
         analysis=ANALYSIS_CONFIG,
         digest=config_digest(ANALYSIS_CONFIG),
+        component_twins=COMPONENT_TWINS,
     script:
         "../scripts/analyse_component.py"
 
