@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -16,6 +17,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "STATISTICS_COLUMNS",
+    "analyse_against_twins",
     "analyse_map",
     "analyse_with_twin",
     "band_statistics",
@@ -44,35 +46,51 @@ def transform_names(settings: Settings | None = None) -> list[str]:
     return ["owt", "atrous", *(f"ridgelet{b}" for b in block_sizes), "curvelet"]
 
 
-def transform_bands(image: Any, settings: Settings | None = None) -> dict[str, list[Band]]:
-    """Every transform of the study on ``image``: {table name: list of Band}.
+def transform_bands(
+    image: Any, settings: Settings | None = None, transforms: Sequence[str] | None = None
+) -> dict[str, list[Band]]:
+    """The study's transforms of ``image``: {table name: list of Band}.
 
     The keyword arguments of each transform are its config section
-    (``settings.transforms``), the boundary mode is ``settings.boundary``.
+    (``settings.transforms``), the boundary mode is ``settings.boundary``;
+    ``transforms`` picks some of :func:`transform_names` (default: all).
     """
     settings = settings or settings_from_config()
     image = check_map(image)
+    names = transform_names(settings)
+    chosen = list(names if transforms is None else transforms)
+    unknown = [name for name in chosen if name not in names]
+    if unknown:
+        raise ValueError(f"unknown transforms {unknown}: expected some of {names}")
     options = settings.transforms
     boundary = settings.boundary
     ridgelet_options = {k: v for k, v in options["ridgelet"].items() if k != "block_sizes"}
-    bands = {
-        "owt": owt(image, **options["owt"], boundary=boundary),
-        "atrous": atrous(image, **options["atrous"], boundary=boundary),
-    }
-    for block_size in options["ridgelet"]["block_sizes"]:
-        bands[f"ridgelet{block_size}"] = ridgelet(
-            image, block_size=block_size, **ridgelet_options, boundary=boundary
-        )
-    bands["curvelet"] = curvelet(image, **options["curvelet"], boundary=boundary)
+    bands = {}
+    for name in names:
+        if name not in chosen:
+            continue
+        if name == "owt":
+            bands[name] = owt(image, **options["owt"], boundary=boundary)
+        elif name == "atrous":
+            bands[name] = atrous(image, **options["atrous"], boundary=boundary)
+        elif name == "curvelet":
+            bands[name] = curvelet(image, **options["curvelet"], boundary=boundary)
+        else:
+            block_size = int(name.removeprefix("ridgelet"))
+            bands[name] = ridgelet(
+                image, block_size=block_size, **ridgelet_options, boundary=boundary
+            )
     return bands
 
 
-def band_statistics(image: Any, settings: Settings | dict | None = None) -> dict[str, list]:
+def band_statistics(
+    image: Any, settings: Settings | dict | None = None, transforms: Sequence[str] | None = None
+) -> dict[str, list]:
     """The columns of :func:`analyse_map` as plain lists (no pandas: cheap for jobs)."""
     if not isinstance(settings, Settings):
         settings = settings_from_config(settings)
     columns: dict[str, list] = {name: [] for name in STATISTICS_COLUMNS}
-    for name, bands in transform_bands(image, settings).items():
+    for name, bands in transform_bands(image, settings, transforms).items():
         for band in bands:
             skew, kurt = moments(band.coefficients)
             for column, value in zip(
@@ -129,3 +147,48 @@ def statistics_with_twin(
 
     image = check_map(image)
     return band_statistics(image, settings), band_statistics(gaussian_twin(image, rng), settings)
+
+
+def analyse_against_twins(
+    image: Any,
+    n_twins: int,
+    rng: np.random.Generator,
+    settings: Settings | dict | None = None,
+    transforms: Sequence[str] | None = None,
+    progress: Callable[[Iterable, int], Iterable] | None = None,
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """One observed map against ``n_twins`` Gaussian twins of its own (paper §4.2 for one sky).
+
+    Returns ``(bands, products)``. ``bands`` has the columns of :func:`analyse_map` and
+    ``twin_kurtosis_mean``, ``twin_kurtosis_std`` and ``normalised_kurtosis`` =
+    (K − mean of the twins)/scatter of the twins (NaN with fewer than 2 twins);
+    ``products`` the paper's products of those normalised values (Table 7 / A4).
+    """
+    import pandas as pd
+
+    from nongauss.sims.mixtures import gaussian_twin
+    from nongauss.stats.reduce import kurtosis_products
+
+    if not isinstance(settings, Settings):
+        settings = settings_from_config(settings, check_map_size=False)
+    image = check_map(image)
+    table = pd.DataFrame(band_statistics(image, settings, transforms))
+    twins = []
+    steps: Iterable[int] = range(n_twins)
+    if progress is not None:
+        steps = progress(steps, n_twins)
+    for _ in steps:
+        twin = gaussian_twin(image, rng)
+        twins.append(band_statistics(twin, settings, transforms)["kurtosis"])
+    kurtosis = np.array(twins, dtype=np.float64).reshape(n_twins, len(table))
+    table["twin_kurtosis_mean"] = kurtosis.mean(axis=0) if n_twins else np.nan
+    table["twin_kurtosis_std"] = kurtosis.std(axis=0, ddof=1) if n_twins > 1 else np.nan
+    table["normalised_kurtosis"] = (table["kurtosis"] - table["twin_kurtosis_mean"]) / table[
+        "twin_kurtosis_std"
+    ]
+    products = kurtosis_products(
+        table[["transform", "band"]], table["normalised_kurtosis"].to_numpy()
+    )
+    if n_twins < 2:
+        products = products.iloc[0:0]
+    return table, products.drop(columns="error")

@@ -39,6 +39,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "STATS_COLUMNS",
+    "CorruptFileError",
     "atomic_h5",
     "read_kurtosis_table",
     "read_map",

@@ -99,6 +99,20 @@ def _describe(error: Any) -> str:
     return f"config key {key!r} = {value!r} is invalid: expected {expected}"
 
 
+def _check_finite(node: Any, path: tuple = ()) -> None:
+    """Refuse NaN and infinities, which JSON-schema ranges let through (NaN < 0 is False)."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            _check_finite(value, (*path, key))
+    elif isinstance(node, list):
+        for index, value in enumerate(node):
+            _check_finite(value, (*path, index))
+    elif isinstance(node, float) and not math.isfinite(node):
+        raise ConfigError(
+            f"config key {_key_path(path)!r} = {node!r} is invalid: expected a finite number"
+        )
+
+
 def complete_config(
     config: dict[str, Any] | None = None, check_map_size: bool = True
 ) -> dict[str, Any]:
@@ -115,6 +129,7 @@ def complete_config(
         raise ConfigError(f"the config must be a mapping of keys, got {type(config)}")
     schema = load_schema()
     _fill_defaults(filled, schema)
+    _check_finite(filled)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(filled), key=lambda e: list(e.absolute_path))
     if errors:
@@ -128,7 +143,7 @@ def default_config() -> dict[str, Any]:
     return complete_config({})
 
 
-def load_config_file(path: str) -> dict[str, Any]:
+def load_config_file(path: str, check_map_size: bool = True) -> dict[str, Any]:
     """Read a YAML config file and complete it (see :func:`complete_config`)."""
     import yaml
 
@@ -137,7 +152,11 @@ def load_config_file(path: str) -> dict[str, Any]:
             raw = yaml.safe_load(handle) or {}
     except OSError as error:
         raise ConfigError(f"cannot read config file {path!r}: {error}") from None
-    return complete_config(raw)
+    if not isinstance(raw, dict):
+        raise ConfigError(
+            f"config file {path!r} must hold a mapping of keys, got {type(raw).__name__}"
+        )
+    return complete_config(raw, check_map_size)
 
 
 def min_map_pixels(config: dict[str, Any]) -> tuple[int, str]:

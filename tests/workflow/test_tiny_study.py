@@ -2,45 +2,15 @@
 
 from __future__ import annotations
 
-import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 import yaml
+from smk_helpers import copy_workflow, run_snakemake, scheduled_jobs
 
 pytestmark = pytest.mark.slow
-
-WORKFLOW_FILES = ("Snakefile", "config", "workflow", "profiles")
-
-
-def copy_workflow(repo: Path, target: Path) -> Path:
-    target.mkdir(parents=True, exist_ok=True)
-    for name in WORKFLOW_FILES:
-        source = repo / name
-        if source.is_dir():
-            shutil.copytree(source, target / name)
-        else:
-            shutil.copy(source, target / name)
-    return target
-
-
-def run_snakemake(folder: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    command = [sys.executable, "-m", "snakemake", *args]
-    result = subprocess.run(command, cwd=folder, capture_output=True, text=True, timeout=600)
-    if check and result.returncode != 0:
-        raise AssertionError(f"{' '.join(command)} failed:\n{result.stdout}\n{result.stderr}")
-    return result
-
-
-@pytest.fixture(scope="module")
-def tiny_run(repo, tmp_path_factory):
-    folder = copy_workflow(repo, tmp_path_factory.mktemp("tiny"))
-    run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml")
-    return folder
 
 
 def test_kurtosis_table_structure(tiny_run):
@@ -131,22 +101,6 @@ def test_report_builds(tiny_run):
     run_snakemake(tiny_run, "--configfile", "config/tiny.yaml", "--report", "results/report.html")
     report = (tiny_run / "results" / "report.html").read_text(errors="replace")
     assert "fig1_maps.png" in report
-
-
-def scheduled_jobs(folder: Path, *configfiles: str) -> dict[str, int]:
-    """The dry run's job counts per rule."""
-    result = run_snakemake(folder, "-n", "--configfile", *configfiles)
-    counts, inside = {}, False
-    for line in result.stdout.splitlines():
-        if line.startswith("Job stats:"):
-            inside, counts = True, {}
-            continue
-        fields = line.split()
-        if inside and len(fields) == 2 and fields[1].isdigit() and fields[0] != "total":
-            counts[fields[0]] = int(fields[1])
-        elif inside and counts and not fields:
-            inside = False
-    return counts
 
 
 def test_adding_an_alpha_runs_only_its_mixtures(tiny_run):

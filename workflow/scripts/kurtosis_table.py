@@ -6,16 +6,18 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 import pandas as pd
 
-from nongauss.io import read_stats, write_kurtosis_table, write_products_table
+from nongauss.io import CorruptFileError, read_stats, write_kurtosis_table, write_products_table
 from nongauss.seeds import generator
 from nongauss.stats.reduce import add_group_column, study_tables
 
-per_map = add_group_column(
-    pd.concat(
-        [read_stats(path, remedy=f"snakemake --cores 2 {path}") for path in snakemake.input],
-        ignore_index=True,
-    )
-)
+try:
+    tables = [
+        read_stats(path, remedy=f"snakemake --cores 2 --force {path} && snakemake --cores 2")
+        for path in snakemake.input
+    ]
+except CorruptFileError as error:
+    sys.exit(f"kurtosis_table: {error}")  # the message, without a traceback
+per_map = add_group_column(pd.concat(tables, ignore_index=True))
 rng = generator(snakemake.params.root_seed, "bootstrap", 0)
 summary, products = study_tables(per_map, rng, snakemake.params.n_bootstrap)
 attrs = {"config_digest": snakemake.params.digest, "n_bootstrap": snakemake.params.n_bootstrap}

@@ -1,0 +1,158 @@
+"""The command line on users' maps: results, formats, and bad input refused (issue 8)."""
+
+from __future__ import annotations
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+
+from nongauss.cli import HEALPIX_UNSEEN, main
+
+
+@pytest.fixture(scope="module")
+def string_map(tmp_path_factory) -> np.ndarray:
+    from nongauss.sims import simulate
+
+    folder = tmp_path_factory.mktemp("maps")
+    image = simulate("cs", 0, {"map": {"n_pixels": 256}})
+    np.save(folder / "strings.npy", image)
+    return image
+
+
+def test_analyse_prints_and_writes_the_table(tmp_path, string_map, capsys):
+    np.save(tmp_path / "map.npy", string_map)
+    out = tmp_path / "table.csv"
+    status = main(
+        [
+            "analyse",
+            str(tmp_path / "map.npy"),
+            "--twins",
+            "3",
+            "--transforms",
+            "atrous",
+            "curvelet",
+            "--out",
+            str(out),
+        ]
+    )
+    assert status == 0
+    table = pd.read_csv(out)
+    assert set(table["transform"]) == {"atrous", "curvelet"}
+    assert {
+        "kurtosis",
+        "skewness",
+        "twin_kurtosis_mean",
+        "twin_kurtosis_std",
+        "normalised_kurtosis",
+    } <= set(table.columns)
+    finest = table[(table["transform"] == "curvelet") & (table["band"] == "1,1")].iloc[0]
+    assert finest["normalised_kurtosis"] > 3  # strings: far above their own twins
+    products = pd.read_csv(tmp_path / "table_products.csv")
+    assert set(products["product"]) == {"atrous_x_curvelet"}
+    printed = capsys.readouterr().out
+    assert "normalised_kurtosis" in printed and "atrous_x_curvelet" in printed
+
+
+def test_fits_and_hdf5_maps_are_read(tmp_path, string_map):
+    from astropy.io import fits
+
+    fits.PrimaryHDU(string_map.astype(np.float32)).writeto(tmp_path / "map.fits")
+    with h5py.File(tmp_path / "map.h5", "w") as handle:
+        handle["sky/temperature"] = string_map
+    for name, extra in (("map.fits", []), ("map.h5", ["--dataset", "sky/temperature"])):
+        out = tmp_path / f"{name}.h5"
+        assert (
+            main(
+                [
+                    "analyse",
+                    str(tmp_path / name),
+                    "--twins",
+                    "0",
+                    "--transforms",
+                    "owt",
+                    "--out",
+                    str(out),
+                    *extra,
+                ]
+            )
+            == 0
+        )
+        with h5py.File(out) as handle:
+            assert handle["bands/kurtosis"].shape == (15,)
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda p: None, "does not exist"),
+        (lambda p: p.write_text("not a map"), "cannot read map file"),
+        (lambda p: np.save(p, np.zeros((4, 4, 4))), "must be a 2-D image"),
+        (lambda p: np.save(p, np.full((300, 300), np.nan)), "NaN or infinite"),
+        (lambda p: np.save(p, np.where(np.eye(300) > 0, HEALPIX_UNSEEN, 0.0)), "HEALPix UNSEEN"),
+        (lambda p: np.save(p, np.full((300, 300), 3e12)), "beyond any temperature map"),
+        (lambda p: np.save(p, np.zeros((300, 40))), "too small"),
+    ],
+)
+def test_bad_maps_are_refused_before_work(tmp_path, capsys, make, message):
+    path = tmp_path / "map.npy"
+    make(path)
+    out = tmp_path / "out.csv"
+    assert main(["analyse", str(path), "--out", str(out)]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
+    assert list(tmp_path.glob(".*tmp*")) == []
+
+
+def test_unknown_transform_and_bad_options(tmp_path, string_map, capsys):
+    np.save(tmp_path / "map.npy", string_map)
+    assert main(["analyse", str(tmp_path / "map.npy"), "--transforms", "wavelet"]) == 2
+    assert "unknown transforms ['wavelet']" in capsys.readouterr().err
+    assert main(["analyse", str(tmp_path / "map.npy"), "--out", str(tmp_path / "x.txt")]) == 2
+    assert "expected a .csv" in capsys.readouterr().err
+
+
+def test_simulate_writes_one_map(tmp_path, capsys):
+    config = tmp_path / "small.yaml"
+    config.write_text("map:\n  n_pixels: 128\n")
+    for suffix in (".npy", ".h5", ".fits"):
+        out = tmp_path / f"ksz{suffix}"
+        assert (
+            main(["simulate", "ksz", "--seed", "4", "--out", str(out), "--config", str(config)])
+            == 0
+        )
+        assert out.exists()
+    np.testing.assert_allclose(
+        np.load(tmp_path / "ksz.npy"),
+        h5py.File(tmp_path / "ksz.h5")["map"][...],
+        rtol=1e-6,
+        atol=1e-6,
+    )
+    assert main(["simulate", "dust", "--seed", "1", "--out", str(tmp_path / "d.npy")]) == 2
+    assert "unknown component 'dust'" in capsys.readouterr().err
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("ksz:\n  gas_fraction: 0\n")
+    assert (
+        main(
+            [
+                "simulate",
+                "ksz",
+                "--seed",
+                "1",
+                "--out",
+                str(tmp_path / "k.npy"),
+                "--config",
+                str(bad),
+            ]
+        )
+        == 2
+    )
+    assert "ksz.gas_fraction" in capsys.readouterr().err
+
+
+def test_help_explains_every_option(capsys):
+    with pytest.raises(SystemExit):
+        main(["analyse", "--help"])
+    text = capsys.readouterr().out
+    for option in ("--twins", "--transforms", "--out", "--config", "--dataset", "--seed"):
+        assert option in text

@@ -1,0 +1,82 @@
+"""Interrupted runs, reruns exactly as needed, corrupted intermediate files (issue 8)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from smk_helpers import copy_workflow, run_snakemake, scheduled_jobs
+
+pytestmark = pytest.mark.slow
+
+TABLES = (Path("results/tables/kurtosis.h5"), Path("results/tables/products.h5"))
+
+
+def test_killed_run_resumes_to_the_same_bytes(repo, tiny_run, tmp_path):
+    folder = copy_workflow(repo, tmp_path / "killed")
+    process = subprocess.Popen(
+        [sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", "config/tiny.yaml"],
+        cwd=folder,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    stats = folder / "results" / "stats"
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and len(list(stats.rglob("*.h5"))) < 4:
+        time.sleep(0.2)
+    os.killpg(process.pid, signal.SIGKILL)  # the whole process tree, mid-run
+    process.wait()
+    assert not (folder / TABLES[0]).exists(), "the run finished before it was killed"
+    # No file that looks complete is half-written: every stats file present reads.
+    from nongauss.io import read_stats
+
+    for path in stats.rglob("*.h5"):
+        read_stats(path)
+    # A killed Snakemake leaves its lock: release it, then resume (README, "Interrupted runs").
+    run_snakemake(folder, "--configfile", "config/tiny.yaml", "--unlock")
+    run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", "--rerun-incomplete")
+    for table in TABLES:
+        assert (folder / table).read_bytes() == (tiny_run / table).read_bytes()
+
+
+def _edit(folder: Path, name: str, text: str) -> str:
+    (folder / "config" / name).write_text(text)
+    return f"config/{name}"
+
+
+def test_editing_a_ridgelet_setting_reruns_only_analyses_and_tables(tiny_run):
+    edit = _edit(tiny_run, "ridgelet.yaml", "transforms:\n  ridgelet:\n    overlap: false\n")
+    jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)
+    analyses = {"analyse_component": 9, "analyse_d1": 3, "analyse_mixture": 6}
+    tables = dict.fromkeys(["kurtosis_table", "paper_tables", "summary", "band_figures", "all"], 1)
+    assert jobs == analyses | tables
+
+
+def test_editing_the_root_seed_reruns_every_random_thing(tiny_run):
+    edit = _edit(tiny_run, "seed.yaml", "root_seed: 7\n")
+    jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)
+    assert jobs["simulate"] == 9
+    assert jobs["analyse_mixture"] == 6
+    assert jobs["string_normalisation"] == 1
+    assert {"fig1_maps", "fig2_spectra", "kurtosis_table", "summary"} <= set(jobs)
+    assert "cmb_spectrum" not in jobs  # CAMB draws nothing: its spectrum stays
+
+
+def test_a_truncated_intermediate_names_itself_and_its_remedy(repo, tiny_run, tmp_path):
+    folder = copy_workflow(repo, tmp_path / "corrupt")
+    for name in ("results", ".snakemake"):
+        subprocess.run(["cp", "-a", str(tiny_run / name), str(folder / name)], check=True)
+    victim = folder / "results" / "stats" / "cmb" / "0001.h5"
+    victim.write_bytes(victim.read_bytes()[:500])
+    result = run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", check=False)
+    assert result.returncode != 0
+    log = (folder / "results" / "logs" / "kurtosis_table" / "job.log").read_text()
+    assert "results/stats/cmb/0001.h5" in log
+    assert "regenerate it with: snakemake --cores 2 --force results/stats/cmb/0001.h5" in log
+    assert "Traceback" not in log  # the message, not a traceback from inside h5py
