@@ -49,6 +49,9 @@ __all__ = [
     "read_products_table",
     "write_map",
     "write_stats",
+    "write_frames",
+    "read_frames",
+    "read_per_map_kurtosis",
     "stats_rows",
     "concat_columns",
 ]
@@ -337,3 +340,63 @@ def read_products_table(path: str | os.PathLike[str]) -> pd.DataFrame:
     return (
         pd.concat(frames, ignore_index=True)[columns] if frames else pd.DataFrame(columns=columns)
     )
+
+
+def write_frames(
+    path: str | os.PathLike[str], frames: Mapping[str, Any], attrs: Mapping[str, Any]
+) -> None:
+    """Several tables in one HDF5 file: ``/<name>/<column>`` (text columns as bytes)."""
+    with atomic_h5(path) as handle:
+        _set_attrs(handle, {"nongauss_version": __version__, **attrs})
+        for name, frame in frames.items():
+            node = _ordered_group(handle, name)
+            for column in frame.columns:
+                values = frame[column].to_numpy()
+                if values.dtype == object:
+                    values = values.astype(str).astype("S")
+                node.create_dataset(column, data=values)
+
+
+def read_frames(path: str | os.PathLike[str]) -> dict[str, pd.DataFrame]:
+    """The tables written by :func:`write_frames`, by name."""
+    import h5py
+    import pandas as pd
+
+    frames = {}
+    with _open_for_reading(path, "table file", "snakemake --cores 2") as handle:
+        for name, node in _walk(handle):
+            columns = {k: v[...] for k, v in node.items() if isinstance(v, h5py.Dataset)}
+            if columns:
+                frame = pd.DataFrame(columns)
+                for column in frame.columns:
+                    if frame[column].dtype == object:
+                        frame[column] = frame[column].str.decode("utf-8")
+                frames[name] = frame
+    return frames
+
+
+def read_per_map_kurtosis(path: str | os.PathLike[str], groups: list[str]) -> pd.DataFrame:
+    """Per-realisation kurtosis of every band of ``groups`` in a kurtosis table (long format)."""
+    import pandas as pd
+
+    frames = []
+    with _open_for_reading(path, "kurtosis table", "snakemake --cores 2") as handle:
+        for group in groups:
+            if group not in handle:
+                raise CorruptFileError(f"kurtosis table {os.fspath(path)!r} has no group {group!r}")
+            for transform, bands in handle[group].items():
+                if "kurtosis_mean" in bands.attrs or transform.startswith("alpha_"):
+                    continue
+                for band, node in bands.items():
+                    frames.append(
+                        pd.DataFrame(
+                            {
+                                "group": group,
+                                "transform": transform,
+                                "band": band,
+                                "realisation": node["realisation"][...],
+                                "kurtosis": node["kurtosis"][...],
+                            }
+                        )
+                    )
+    return pd.concat(frames, ignore_index=True)

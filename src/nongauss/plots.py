@@ -13,6 +13,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "plot_band_kurtosis",
+    "plot_detection",
+    "plot_roc",
     "plot_maps",
     "plot_normalised_kurtosis",
     "plot_products",
@@ -181,6 +183,50 @@ def plot_products(
         )
     figure.colorbar(image, ax=axis, label=_tex("log10 |𝒦_A · 𝒦_B|"))
     axis.set_title("Products of normalised kurtosis", fontsize=10)
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
+def plot_detection(curves: Mapping[str, pd.DataFrame], path: str | os.PathLike[str]) -> None:
+    """Significance 𝒦/error of each estimator against the string power fraction 1 − α."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(1, len(curves), figsize=(6 * len(curves), 4.5), squeeze=False)
+    for axis, (title, table) in zip(axes[0], curves.items(), strict=True):
+        for (estimator, band), rows in table.groupby(["estimator", "band"], sort=False):
+            axis.errorbar(
+                rows["string_fraction"],
+                rows["value"],
+                yerr=rows["error"],
+                marker="o",
+                ms=3,
+                capsize=2,
+                label=f"{estimator} ({band})",
+            )
+        axis.set_xscale("symlog", linthresh=0.01)
+        axis.set_yscale("symlog", linthresh=1)
+        axis.set_xlabel("string power fraction 1 − α")
+        axis.set_ylabel(_tex("𝒦 or product (bootstrap errors)"))
+        axis.set_title(title)
+        axis.grid(True, alpha=0.3)
+        axis.legend(fontsize=7)
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
+def plot_roc(curves: Mapping[str, Mapping[str, tuple]], path: str | os.PathLike[str]) -> None:
+    """ROC curves of the single-map test of each estimator, one panel per mixture."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(1, len(curves), figsize=(5 * len(curves), 4.5), squeeze=False)
+    for axis, (title, estimators) in zip(axes[0], curves.items(), strict=True):
+        for name, (false_alarm, detection) in estimators.items():
+            axis.plot(false_alarm, detection, label=name, drawstyle="steps-post")
+        axis.plot([0, 1], [0, 1], color="k", lw=0.6, ls=":")
+        axis.set_xlabel("false-alarm rate (twins above threshold)")
+        axis.set_ylabel("detection rate (maps above threshold)")
+        axis.set_title(title)
+        axis.legend(fontsize=7, loc="lower right")
     figure.tight_layout()
     figure.savefig(path, dpi=100)
     plt.close(figure)

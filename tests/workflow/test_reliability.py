@@ -54,7 +54,9 @@ def test_editing_a_ridgelet_setting_reruns_only_analyses_and_tables(tiny_run):
     edit = _edit(tiny_run, "ridgelet.yaml", "transforms:\n  ridgelet:\n    overlap: false\n")
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)
     analyses = {"analyse_component": 9, "analyse_d1": 3, "analyse_mixture": 6}
-    tables = dict.fromkeys(["kurtosis_table", "paper_tables", "summary", "band_figures", "all"], 1)
+    tables = dict.fromkeys(
+        ["kurtosis_table", "paper_tables", "summary", "band_figures", "detection", "all"], 1
+    )
     assert jobs == analyses | tables
 
 

@@ -58,6 +58,7 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
         "fig1_maps",
         "fig2_spectra",
         "band_figures",
+        "detection",
     }
     for kind, suffix in (("logs", "*.log"), ("benchmarks", "*.tsv")):
         top = tiny_run / "results" / kind
@@ -67,7 +68,7 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
 
 
 def test_figures_are_pngs(tiny_run):
-    names = ["fig1_maps", "fig2_spectra"] + [
+    names = ["fig1_maps", "fig2_spectra", "detection_vs_string_fraction", "roc_single_map"] + [
         f"{name}_alpha_0.82" for name in ("kurtosis_bands", "normalised_kurtosis", "products")
     ]
     for name in names:
@@ -94,6 +95,11 @@ def test_tables_products_and_summary(tiny_run):
     }
     text = (tiny_run / "results" / "summary.md").read_text()
     assert text.count("## (") == 7
+    assert "Smallest string power fraction" in text and "Single-map detection rates" in text
+    from nongauss.io import read_frames
+
+    detection = read_frames(tables / "detection.h5")
+    assert {"curves/d2", "limits/d3", "single_map/d1"} <= set(detection)
     assert text.count("reproduced") >= 7
 
 
@@ -108,7 +114,7 @@ def test_adding_an_alpha_runs_only_its_mixtures(tiny_run):
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", "config/two_alphas.yaml")
     # No simulation, no D1 and no analysis of the existing alpha: only the new alpha's
     # mixtures, the tables they feed and the figures of both alphas.
-    tables = {"kurtosis_table", "paper_tables", "summary", "all"}
+    tables = {"kurtosis_table", "paper_tables", "summary", "detection", "all"}
     assert jobs == {"analyse_mixture": 2 * 3, "band_figures": 2} | dict.fromkeys(tables, 1)
 
 

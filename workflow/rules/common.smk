@@ -36,6 +36,7 @@ D1_STATS = f"{RESULTS}/stats/d1/{{realisation}}.h5"
 ALPHA_STATS = f"{RESULTS}/stats/{{mixture}}/alpha_{{alpha}}/{{realisation}}.h5"
 KURTOSIS_TABLE = f"{RESULTS}/tables/kurtosis.h5"
 PRODUCTS_TABLE = f"{RESULTS}/tables/products.h5"
+DETECTION_TABLE = f"{RESULTS}/tables/detection.h5"
 PAPER_TABLE = f"{RESULTS}/tables/{{name}}.{{extension}}"
 PAPER_TABLES_DOCUMENT = f"{RESULTS}/tables/paper_tables.md"
 SUMMARY = f"{RESULTS}/summary.md"
@@ -127,7 +128,12 @@ def smk_all_stats():
     return files
 
 
-FIGURES = ["fig1_maps", "fig2_spectra"]
+FIGURES = [
+    "fig1_maps",
+    "fig2_spectra",
+    "detection_vs_string_fraction",
+    "roc_single_map",
+]
 ALPHA_FIGURES = ["kurtosis_bands", "normalised_kurtosis", "products"]
 
 
@@ -138,7 +144,13 @@ def smk_paper_tables():
 
 def smk_final_targets():
     return (
-        [KURTOSIS_TABLE, PRODUCTS_TABLE, PAPER_TABLES_DOCUMENT, SUMMARY]
+        [
+            KURTOSIS_TABLE,
+            PRODUCTS_TABLE,
+            DETECTION_TABLE,
+            PAPER_TABLES_DOCUMENT,
+            SUMMARY,
+        ]
         + smk_paper_tables()
         + expand(FIGURE, name=FIGURES)
         + expand(ALPHA_FIGURE, name=ALPHA_FIGURES, alpha=ALPHAS)

@@ -48,6 +48,7 @@ rule summary:
     input:
         kurtosis=KURTOSIS_TABLE,
         products=PRODUCTS_TABLE,
+        detection=DETECTION_TABLE,
     output:
         report(SUMMARY, caption="../report/summary.rst", category="Tables"),
     log:
@@ -61,3 +62,32 @@ rule summary:
         digest=config_digest(STUDY),
     script:
         "../scripts/summary.py"
+
+
+rule detection:
+    """Detection against the string fraction (every alpha), single-map rates and ROC."""
+    input:
+        kurtosis=KURTOSIS_TABLE,
+        products=PRODUCTS_TABLE,
+    output:
+        table=DETECTION_TABLE,
+        curves=report(
+            FIGURE.format(name="detection_vs_string_fraction"),
+            caption="../report/detection.rst",
+            category="Detection",
+        ),
+        roc=report(
+            FIGURE.format(name="roc_single_map"),
+            caption="../report/roc.rst",
+            category="Detection",
+        ),
+    log:
+        smk_log("detection"),
+    benchmark:
+        smk_benchmark("detection")
+    conda:
+        ENV
+    params:
+        alpha=ALPHAS[0],
+    script:
+        "../scripts/detection.py"

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import h5py
 
-from nongauss.io import read_kurtosis_table, read_products_table
-from nongauss.stats.findings import judge_findings, render_summary
+from nongauss.io import read_frames, read_kurtosis_table, read_products_table
+from nongauss.stats.findings import judge_findings, render_detection, render_summary
 
 summary = read_kurtosis_table(snakemake.input.kurtosis)
 products = read_products_table(snakemake.input.products)
@@ -17,4 +17,6 @@ with h5py.File(snakemake.input.kurtosis) as handle:
     n_realisations = int(handle["d1/atrous/1"].attrs["n_realisations"])
 provenance = f"{n_realisations} realisations; config digest {snakemake.params.digest}."
 findings = judge_findings(summary, products, snakemake.params.alpha)
-Path(snakemake.output[0]).write_text(render_summary(findings, snakemake.params.alpha, provenance))
+text = render_summary(findings, snakemake.params.alpha, provenance)
+text += "\n" + render_detection(read_frames(snakemake.input.detection), snakemake.params.alpha)
+Path(snakemake.output[0]).write_text(text)

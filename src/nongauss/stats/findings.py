@@ -227,3 +227,44 @@ def render_summary(findings: list[Finding], alpha_label: str, provenance: str) -
             "",
         ]
     return "\n".join(lines)
+
+
+def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
+    """The summary's section beyond the paper: string-fraction limits and single-map rates."""
+    lines = ["# Beyond the paper: detection power", ""]
+    for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
+        limits = frames.get(f"limits/{mixture}")
+        if limits is None:
+            continue
+        lines += [
+            f"## Smallest string power fraction 1 − α detected at 3σ, {title}",
+            "",
+            "| estimator | band | smallest detected 1 − α | significance at α = 1 (null) |",
+            "|---|---|---|---|",
+        ]
+        for row in limits.itertuples(index=False):
+            fraction = row.smallest_detected_fraction
+            shown = "none in the sweep" if fraction != fraction else f"{fraction:.3g}"
+            lines.append(
+                f"| {row.estimator} | {row.band} | {shown} | {row.null_significance:.2f} |"
+            )
+        lines.append("")
+    lines += [
+        f"## Single-map detection rates, α = {alpha_label}",
+        "",
+        "One observed sky: a map is detected when its statistic exceeds the twins' "
+        "(1 − rate) quantile.",
+        "",
+        "| mixture | estimator | band | detected at 5 % | detected at 1 % | ROC area |",
+        "|---|---|---|---|---|---|",
+    ]
+    for mixture in ("d1", "d2", "d3"):
+        table = frames.get(f"single_map/{mixture}")
+        if table is None:
+            continue
+        for row in table.itertuples(index=False):
+            lines.append(
+                f"| {mixture.upper()} | {row.estimator} | {row.band} | "
+                f"{row.detected_at_5pc:.2f} | {row.detected_at_1pc:.2f} | {row.roc_auc:.3f} |"
+            )
+    return "\n".join(lines) + "\n"

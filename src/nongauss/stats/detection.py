@@ -1,0 +1,188 @@
+"""Detection power beyond the paper: string fraction limits and single-map detection rates.
+
+- :func:`detection_curves`: for each estimator (the best band of each transform, and
+  the best band pair of each product) its 𝒦 against the string power fraction 1 − α,
+  with the bootstrap error, and the smallest fraction detected at ``threshold`` σ.
+- :func:`single_map_rates`: with one observed sky, the per-map p-value of D's kurtosis
+  against the distribution of the twins' kurtosis, the fraction of maps detected at
+  fixed false-alarm rates, and the ROC curve.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from nongauss.datasets import split_group
+
+__all__ = [
+    "DETECTION_SIGMA",
+    "detection_curves",
+    "detection_limits",
+    "roc_curve",
+    "single_map_rates",
+    "single_map_table",
+]
+
+#: "Detected": 𝒦 (or a product) above this many bootstrap errors.
+DETECTION_SIGMA = 3.0
+
+
+def _mixture_rows(summary: pd.DataFrame, mixture: str) -> pd.DataFrame:
+    rows = summary[summary["group"].str.startswith(f"{mixture}/alpha_")].copy()
+    rows["alpha"] = [float(split_group(g)[1]) for g in rows["group"]]
+    return rows
+
+
+def detection_curves(
+    summary: pd.DataFrame, products: pd.DataFrame, mixture: str = "d2"
+) -> pd.DataFrame:
+    """𝒦 of the best band of each estimator against 1 − α, for ``mixture`` (d2 or d3).
+
+    The best band of a transform (or band pair of a product) is the one of largest
+    significance 𝒦/error at the largest string fraction of the sweep. Columns: estimator, band,
+    alpha, string_fraction, value, error, significance.
+    """
+    rows = _mixture_rows(summary, mixture)
+    if rows.empty:
+        raise ValueError(f"the kurtosis table has no {mixture}/alpha_* groups")
+    rows["significance"] = rows["normalised_kurtosis"] / rows["normalised_kurtosis_error"]
+    curves = []
+    strongest = rows["alpha"].min()  # the largest string fraction picks the band
+    for transform, bands in rows.groupby("transform", sort=False):
+        at_strongest = bands[bands["alpha"] == strongest]
+        best = at_strongest.loc[at_strongest["significance"].idxmax(), "band"]
+        chosen = bands[bands["band"] == best].sort_values("alpha")
+        curves.append(
+            pd.DataFrame(
+                {
+                    "estimator": transform,
+                    "band": best,
+                    "alpha": chosen["alpha"],
+                    "value": chosen["normalised_kurtosis"],
+                    "error": chosen["normalised_kurtosis_error"],
+                }
+            )
+        )
+    prods = products[products["group"].str.startswith(f"{mixture}/alpha_")].copy()
+    if not prods.empty:
+        prods["alpha"] = [float(split_group(g)[1]) for g in prods["group"]]
+        prods["pair"] = prods["band_a"] + " - " + prods["band_b"]
+        prods["significance"] = prods["value"] / prods["error"]
+        for product, pairs in prods.groupby("product", sort=False):
+            at_strongest = pairs[pairs["alpha"] == strongest]
+            best = at_strongest.loc[at_strongest["significance"].idxmax(), "pair"]
+            chosen = pairs[pairs["pair"] == best].sort_values("alpha")
+            curves.append(
+                pd.DataFrame(
+                    {
+                        "estimator": product,
+                        "band": best,
+                        "alpha": chosen["alpha"],
+                        "value": chosen["value"],
+                        "error": chosen["error"],
+                    }
+                )
+            )
+    table = pd.concat(curves, ignore_index=True)
+    table.insert(3, "string_fraction", 1.0 - table["alpha"])
+    table["significance"] = table["value"] / table["error"]
+    return table
+
+
+def detection_limits(curves: pd.DataFrame, threshold: float = DETECTION_SIGMA) -> pd.DataFrame:
+    """Per estimator, the smallest string fraction 1 − α detected at ``threshold`` σ.
+
+    NaN when no fraction of the sweep is detected. Also reports whether the null
+    (α = 1, no strings) is detected, which would be a false alarm.
+    """
+    out = []
+    for (estimator, band), rows in curves.groupby(["estimator", "band"], sort=False):
+        positive = rows[rows["string_fraction"] > 0]
+        detected = positive[positive["significance"] > threshold]
+        null = rows[rows["string_fraction"] == 0]
+        out.append(
+            {
+                "estimator": estimator,
+                "band": band,
+                "smallest_detected_fraction": detected["string_fraction"].min()
+                if not detected.empty
+                else np.nan,
+                "null_significance": float(null["significance"].iloc[0])
+                if not null.empty
+                else np.nan,
+            }
+        )
+    return pd.DataFrame(out)
+
+
+def roc_curve(signal: np.ndarray, null: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(false-alarm rate, detection rate) of the test "statistic > t" over all thresholds t."""
+    thresholds = np.unique(np.concatenate([signal, null]))[::-1]
+    false_alarm = (null[None, :] >= thresholds[:, None]).mean(axis=1)
+    detection = (signal[None, :] >= thresholds[:, None]).mean(axis=1)
+    return np.concatenate([[0.0], false_alarm, [1.0]]), np.concatenate([[0.0], detection, [1.0]])
+
+
+def single_map_rates(
+    kurtosis: np.ndarray,
+    twin_kurtosis: np.ndarray,
+    false_alarm_rates: tuple[float, ...] = (0.05, 0.01),
+) -> dict[str, float]:
+    """Fraction of single maps detected at each false-alarm rate, and the ROC area.
+
+    ``kurtosis`` are the per-map values of D for one band, ``twin_kurtosis`` those of
+    the twins (the null distribution). A map is detected at rate f when its kurtosis
+    exceeds the (1 − f) quantile of the twins' (one-sided p-value < f).
+    """
+    null = np.sort(np.asarray(twin_kurtosis, dtype=np.float64))
+    signal = np.asarray(kurtosis, dtype=np.float64)
+    # p-value of each map: the fraction of twins at least as large.
+    p_values = 1.0 - np.searchsorted(null, signal, side="left") / null.size
+    rates = {f"detected_at_{100 * f:g}pc": float(np.mean(p_values < f)) for f in false_alarm_rates}
+    false_alarm, detection = roc_curve(signal, null)
+    rates["roc_auc"] = float(np.trapezoid(detection, false_alarm))
+    return rates
+
+
+def single_map_table(
+    per_map: pd.DataFrame, summary: pd.DataFrame, group: str, twin: str
+) -> tuple[pd.DataFrame, dict[str, tuple[np.ndarray, np.ndarray]]]:
+    """Single-map detection rates of ``group`` against its twins, per estimator.
+
+    Estimators: the band of largest ensemble 𝒦 of each transform (statistic: the
+    band's kurtosis of one map) and the paper's product at the first scale,
+    𝒦_AT(1)·𝒦_CUR(1,1), per map (z = (K − K̄_G)/σ_K,G of each factor). Returns the
+    table of rates and the ROC curve of each estimator.
+    """
+    rows, curves = [], {}
+    ensemble = summary[summary["group"] == group]
+    maps = per_map[per_map["group"] == group]
+    twins = per_map[per_map["group"] == twin]
+
+    def values(frame: pd.DataFrame, transform: str, band: str) -> np.ndarray:
+        picked = frame[(frame["transform"] == transform) & (frame["band"] == band)]
+        return picked.sort_values("realisation")["kurtosis"].to_numpy()
+
+    for transform, bands in ensemble.groupby("transform", sort=False):
+        band = bands.loc[bands["normalised_kurtosis"].idxmax(), "band"]
+        signal, null = values(maps, transform, band), values(twins, transform, band)
+        rates = single_map_rates(signal, null)
+        rows.append({"estimator": transform, "band": band, **rates})
+        curves[transform] = roc_curve(signal, null)
+
+    def z(frame, transform, band):
+        null = values(twins, transform, band)
+        return (values(frame, transform, band) - null.mean()) / null.std(ddof=1)
+
+    product_signal = z(maps, "atrous", "1") * z(maps, "curvelet", "1,1")
+    product_null = z(twins, "atrous", "1") * z(twins, "curvelet", "1,1")
+    rows.append(
+        {
+            "estimator": "atrous_x_curvelet",
+            "band": "1 - 1,1",
+            **single_map_rates(product_signal, product_null),
+        }
+    )
+    curves["atrous_x_curvelet"] = roc_curve(product_signal, product_null)
+    return pd.DataFrame(rows), curves
