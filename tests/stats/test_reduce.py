@@ -2,23 +2,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from nongauss.io import STATS_COLUMNS
 from nongauss.stats import summarise
 
 
 def _per_map(rows):
-    return pd.DataFrame(
-        rows,
-        columns=[
-            "dataset",
-            "alpha",
-            "realisation",
-            "transform",
-            "band",
-            "kurtosis",
-            "skewness",
-            "n_coefficients",
-        ],
-    )
+    return pd.DataFrame(rows, columns=list(STATS_COLUMNS))
 
 
 def test_means_and_scatters_by_hand():

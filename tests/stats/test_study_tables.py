@@ -4,6 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from nongauss.io import STATS_COLUMNS
 from nongauss.stats.reduce import (
     kurtosis_products,
     normalised_kurtosis,
@@ -28,19 +29,7 @@ def per_map_table(values: dict[str, np.ndarray], alpha: float = 0.82) -> pd.Data
         for i, row in enumerate(kurtosis):
             for (transform, band), value in zip(BANDS, row, strict=True):
                 rows.append((dataset, a, i, transform, band, value, 0.0, 100))
-    return pd.DataFrame(
-        rows,
-        columns=[
-            "dataset",
-            "alpha",
-            "realisation",
-            "transform",
-            "band",
-            "kurtosis",
-            "skewness",
-            "n_coefficients",
-        ],
-    )
+    return pd.DataFrame(rows, columns=list(STATS_COLUMNS))
 
 
 def test_normalised_kurtosis_by_hand():

@@ -47,43 +47,28 @@ def detection_curves(
     if rows.empty:
         raise ValueError(f"the kurtosis table has no {mixture}/alpha_* groups")
     rows["significance"] = rows["normalised_kurtosis"] / rows["normalised_kurtosis_error"]
-    curves = []
+    rows = rows.rename(
+        columns={
+            "transform": "estimator",
+            "normalised_kurtosis": "value",
+            "normalised_kurtosis_error": "error",
+        }
+    )
     strongest = rows["alpha"].min()  # the largest string fraction picks the band
-    for transform, bands in rows.groupby("transform", sort=False):
-        at_strongest = bands[bands["alpha"] == strongest]
-        best = at_strongest.loc[at_strongest["significance"].idxmax(), "band"]
-        chosen = bands[bands["band"] == best].sort_values("alpha")
-        curves.append(
-            pd.DataFrame(
-                {
-                    "estimator": transform,
-                    "band": best,
-                    "alpha": chosen["alpha"],
-                    "value": chosen["normalised_kurtosis"],
-                    "error": chosen["normalised_kurtosis_error"],
-                }
-            )
-        )
+    frames = [rows]
     prods = products[products["group"].str.startswith(f"{mixture}/alpha_")].copy()
     if not prods.empty:
         prods["alpha"] = [float(split_group(g)[1]) for g in prods["group"]]
-        prods["pair"] = prods["band_a"] + " - " + prods["band_b"]
+        prods["band"] = prods["band_a"] + " - " + prods["band_b"]
         prods["significance"] = prods["value"] / prods["error"]
-        for product, pairs in prods.groupby("product", sort=False):
-            at_strongest = pairs[pairs["alpha"] == strongest]
-            best = at_strongest.loc[at_strongest["significance"].idxmax(), "pair"]
-            chosen = pairs[pairs["pair"] == best].sort_values("alpha")
-            curves.append(
-                pd.DataFrame(
-                    {
-                        "estimator": product,
-                        "band": best,
-                        "alpha": chosen["alpha"],
-                        "value": chosen["value"],
-                        "error": chosen["error"],
-                    }
-                )
-            )
+        frames.append(prods.rename(columns={"product": "estimator"}))
+    curves = []
+    for frame in frames:
+        for _, bands in frame.groupby("estimator", sort=False):
+            at_strongest = bands[bands["alpha"] == strongest]
+            best = at_strongest.loc[at_strongest["significance"].idxmax(), "band"]
+            chosen = bands[bands["band"] == best].sort_values("alpha")
+            curves.append(chosen[["estimator", "band", "alpha", "value", "error"]])
     table = pd.concat(curves, ignore_index=True)
     table.insert(3, "string_fraction", 1.0 - table["alpha"])
     table["significance"] = table["value"] / table["error"]
