@@ -52,3 +52,7 @@ strings:               # cosmic strings, Kaiser-Stebbins segments
 statistics:
   n_bootstrap: 1000    # bootstrap resamples of the realisations (errors of K-normalised, products)
   component_twins: false   # twins for CMB, KSZ, CS maps too (one more analysis per map)
+instrument:            # beyond the paper: beam and white noise on D1-D3 (0 = off)
+  beam_fwhm_arcmin: 0
+  noise_uk_arcmin: 0
+results_dir: results   # every output goes below this folder

@@ -307,3 +307,27 @@ properties:
         description: Also give every CMB, KSZ and string map a Gaussian twin, for the components' normalised kurtosis (costs one more analysis per map).
         type: boolean
         default: false
+  instrument:
+    description: A telescope's Gaussian beam and white noise, applied to the mixtures D1-D3 before their twins are made (beyond the paper; 0 = off, the paper's study).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      beam_fwhm_arcmin:
+        description: Full width at half maximum of the Gaussian beam, arcmin (0 = no beam).
+        type: number
+        minimum: 0
+        maximum: 120
+        default: 0
+      noise_uk_arcmin:
+        description: White-noise level, uK arcmin (0 = no noise).
+        type: number
+        minimum: 0
+        maximum: 10000
+        default: 0
+  results_dir:
+    description: Folder of every output (presets use their own, so that runs sit side by side).
+    type: string
+    minLength: 1
+    pattern: "^[A-Za-z0-9_./-]+$"
+    default: results

@@ -23,6 +23,7 @@ STREAM_CODES: dict[str, int] = {
     "d3": 13,
     "twin": 100,
     "bootstrap": 200,
+    "noise": 300,
 }
 
 

@@ -60,6 +60,17 @@ def test_editing_a_ridgelet_setting_reruns_only_analyses_and_tables(tiny_run):
     assert jobs == analyses | tables
 
 
+def test_an_instrument_reruns_only_the_mixture_analyses(tiny_run):
+    edit = _edit(
+        tiny_run, "beam.yaml", "instrument:\n  beam_fwhm_arcmin: 5\n  noise_uk_arcmin: 45\n"
+    )
+    jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)
+    tables = dict.fromkeys(
+        ["kurtosis_table", "paper_tables", "summary", "band_figures", "detection", "all"], 1
+    )
+    assert jobs == {"analyse_d1": 3, "analyse_mixture": 6} | tables
+
+
 def test_editing_the_root_seed_reruns_every_random_thing(tiny_run):
     edit = _edit(tiny_run, "seed.yaml", "root_seed: 7\n")
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)

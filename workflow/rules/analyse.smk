@@ -31,8 +31,8 @@ rule analyse_d1:
     conda:
         ENV
     params:
-        analysis=ANALYSIS_CONFIG,
-        digest=config_digest(ANALYSIS_CONFIG),
+        analysis=MIXTURE_CONFIG,
+        digest=config_digest(MIXTURE_CONFIG),
         mixture="d1",
         alpha=None,
     script:
@@ -52,8 +52,8 @@ rule analyse_mixture:
     conda:
         ENV
     params:
-        analysis=ANALYSIS_CONFIG,
-        digest=config_digest(ANALYSIS_CONFIG),
+        analysis=MIXTURE_CONFIG,
+        digest=config_digest(MIXTURE_CONFIG),
         mixture=lambda wildcards: wildcards.mixture,
         alpha=lambda wildcards: float(wildcards.alpha),
     script:

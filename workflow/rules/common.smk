@@ -15,7 +15,7 @@ except ConfigError as error:
 config.update(STUDY)
 
 ENV = "../envs/nongauss.yaml"
-RESULTS = "results"
+RESULTS = STUDY["results_dir"]
 
 
 def smk_realisations(count):
@@ -74,6 +74,8 @@ SKY_SECTIONS = {
 }
 NORMALISATION_CONFIG = smk_section("map", "cosmology", "strings")
 ANALYSIS_CONFIG = smk_section("map", "root_seed", "boundary", "transforms")
+# Mixtures also see the instrument (components are analysed as simulated).
+MIXTURE_CONFIG = smk_section("map", "root_seed", "boundary", "transforms", "instrument")
 COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
 
 

@@ -10,6 +10,7 @@ from nongauss.io import concat_columns, read_map, read_scalars, stats_rows, writ
 from nongauss.seeds import STREAM_CODES, generator
 from nongauss.settings import settings_from_config
 from nongauss.sims import mix
+from nongauss.sims.instrument import observe
 
 settings = settings_from_config(snakemake.params.analysis)
 mixture = snakemake.params.mixture
@@ -21,6 +22,14 @@ maps = {name: read_map(inputs[name])[0] for name in ("cmb", "ksz", "cs") if name
 if "cs" in maps:
     maps["cs"] *= read_scalars(inputs.normalisation)["factor"]
 image = mix(mixture, maps["cmb"], maps.get("ksz"), maps.get("cs"), alpha)
+instrument = snakemake.params.analysis["instrument"]
+image = observe(
+    image,
+    settings.map.pixel_arcmin,
+    instrument["beam_fwhm_arcmin"],
+    instrument["noise_uk_arcmin"],
+    generator(settings.root_seed, "noise", STREAM_CODES[mixture], realisation),
+)
 rng = generator(settings.root_seed, "twin", STREAM_CODES[mixture], realisation)
 statistics = statistics_with_twin(image, rng, settings)
 rows = [
