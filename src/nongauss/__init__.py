@@ -20,6 +20,11 @@ def __getattr__(name: str) -> Any:
     if name == "analyse_map":
         return import_module("nongauss.analysis").analyse_map
     if name in {
+        "analysis",
+        "cli",
+        "geometry",
+        "plots",
+        "tables",
         "sims",
         "transforms",
         "stats",

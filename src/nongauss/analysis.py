@@ -131,12 +131,12 @@ def analyse_with_twin(
     2-D power spectrum and goes through the same transforms and boundary mode
     (paper §4.2).
     """
-    from nongauss.sims.mixtures import gaussian_twin
+    import pandas as pd
 
     if not isinstance(settings, Settings):
         settings = settings_from_config(settings)
-    image = check_map(image)
-    return analyse_map(image, settings), analyse_map(gaussian_twin(image, rng), settings)
+    own, twin = statistics_with_twin(image, rng, settings)
+    return pd.DataFrame(own), pd.DataFrame(twin)
 
 
 def statistics_with_twin(

@@ -1,6 +1,7 @@
 """analyse_map: every transform together, rectangular maps, Gaussian fields, bad input."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import nongauss
@@ -64,3 +65,16 @@ def test_gaussian_field_wavelet_bands_have_zero_kurtosis(boundary):
 def test_bad_maps_are_refused(image, message):
     with pytest.raises(ValueError, match=message):
         nongauss.analyse_map(image)
+
+
+def test_analyse_with_twin_is_the_map_and_a_gaussian_twin():
+    from nongauss.sims import simulate
+
+    image = simulate("cs", 0, {"map": {"n_pixels": 256}})
+    own, twin = nongauss.analysis.analyse_with_twin(
+        image, np.random.default_rng(0), {"map": {"n_pixels": 256}}
+    )
+    pd.testing.assert_frame_equal(own, nongauss.analyse_map(image, {"map": {"n_pixels": 256}}))
+    curvelet = (own["transform"] == "curvelet") & (own["band"] == "1,1")
+    assert own.loc[curvelet, "kurtosis"].item() > 0.5  # strings: edges
+    assert abs(twin.loc[curvelet, "kurtosis"].item()) < 0.3  # twin: the MAD offset only
