@@ -63,3 +63,12 @@ def test_map_too_small_for_largest_scale():
 def test_lmax_below_nyquist():
     with pytest.raises(ConfigError, match="'cosmology.lmax' = 6000"):
         complete_config({"cosmology": {"lmax": 6000}})
+
+
+def test_trusted_configs_get_the_same_defaults(repo):
+    # Workflow jobs skip the validation the Snakefile already did; the filled config
+    # must be the validated one.
+    with open(repo / "config" / "tiny.yaml") as handle:
+        tiny = yaml.safe_load(handle)
+    assert complete_config(tiny, validate=False) == complete_config(tiny)
+    assert complete_config({}, validate=False) == default_config()

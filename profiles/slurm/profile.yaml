@@ -40,10 +40,10 @@ set-resources:
 # Short per-map jobs run in batches, one allocation per batch of 25: a 100-realisation
 # study is tens of submissions, not hundreds.
 groups:
-  simulate: sky
-  analyse_component: analysis
-  analyse_d1: analysis
-  analyse_mixture: analysis
+  sky: maps
+  strings: maps
+  analyse_d1: mixtures
+  analyse_mixtures: mixtures
 group-components:
-  sky: 25
-  analysis: 25
+  maps: 25
+  mixtures: 25

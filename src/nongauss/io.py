@@ -43,6 +43,8 @@ __all__ = [
     "atomic_h5",
     "read_kurtosis_table",
     "read_map",
+    "read_cluster_model",
+    "write_cluster_model",
     "read_stats",
     "write_kurtosis_table",
     "write_products_table",
@@ -291,6 +293,42 @@ def read_spectrum(path: str | os.PathLike[str], remedy: str | None = None) -> An
             scalar_amplitude=float(handle.attrs["scalar_amplitude"]),
             sigma8=float(handle.attrs["sigma8"]),
         )
+
+
+def write_cluster_model(path: str | os.PathLike[str], model: Any, attrs: Mapping[str, Any]) -> None:
+    """Cache a :class:`~nongauss.sims.ksz.ClusterModel` (arrays as datasets, numbers as attrs)."""
+    import dataclasses
+
+    with atomic_h5(path) as handle:
+        _set_attrs(handle, {"nongauss_version": __version__, **attrs})
+        for field in dataclasses.fields(model):
+            value = getattr(model, field.name)
+            if isinstance(value, np.ndarray):
+                handle.create_dataset(field.name, data=np.asarray(value, dtype=np.float64))
+            else:
+                handle.attrs[field.name] = np.float64(value)
+
+
+def read_cluster_model(path: str | os.PathLike[str], remedy: str | None = None) -> Any:
+    """A cluster model written by :func:`write_cluster_model` (float64, bit for bit)."""
+    import dataclasses
+
+    from nongauss.sims.ksz import ClusterModel
+
+    values = {}
+    with _open_for_reading(path, "cluster model", remedy) as handle:
+        try:
+            for field in dataclasses.fields(ClusterModel):
+                if field.name in handle:
+                    values[field.name] = handle[field.name][...]
+                else:
+                    values[field.name] = float(handle.attrs[field.name])
+        except (KeyError, OSError) as error:
+            hint = f"; regenerate it with: {remedy}" if remedy else ""
+            raise CorruptFileError(
+                f"cluster model {os.fspath(path)!r} is incomplete ({error}){hint}"
+            ) from None
+    return ClusterModel(**values)
 
 
 def write_scalars(path: str | os.PathLike[str], values: Mapping[str, Any]) -> None:

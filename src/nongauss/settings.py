@@ -43,11 +43,18 @@ def _schema_text() -> str:
     return resources.files("nongauss").joinpath("config.schema.yaml").read_text()
 
 
-def load_schema() -> dict[str, Any]:
-    """The config schema as a dict (a fresh copy each call)."""
+@cache
+def _parsed_schema() -> dict[str, Any]:
     import yaml
 
-    return yaml.safe_load(_schema_text())
+    # libyaml's loader where present: 10x faster than the pure-Python one.
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return yaml.load(_schema_text(), Loader=loader)  # noqa: S506 - a safe loader
+
+
+def load_schema() -> dict[str, Any]:
+    """The config schema as a dict (a fresh copy each call)."""
+    return copy.deepcopy(_parsed_schema())
 
 
 def _fill_defaults(instance: dict[str, Any], schema: dict[str, Any]) -> None:
@@ -114,21 +121,25 @@ def _check_finite(node: Any, path: tuple = ()) -> None:
 
 
 def complete_config(
-    config: dict[str, Any] | None = None, check_map_size: bool = True
+    config: dict[str, Any] | None = None, check_map_size: bool = True, validate: bool = True
 ) -> dict[str, Any]:
     """Return a copy of ``config`` with the schema's defaults filled in, validated.
 
     With ``check_map_size`` the map must also fit every configured transform (the
     workflow's start-up check); simulations alone can do without it. Raises
-    :class:`ConfigError` naming the first offending key.
+    :class:`ConfigError` naming the first offending key. ``validate=False`` only
+    fills the defaults: for workflow jobs, whose config the Snakefile validated
+    before any job started (saves ~0.1 s of jsonschema per job).
     """
-    import jsonschema
-
     filled = copy.deepcopy(config) if config else {}
     if not isinstance(filled, dict):
         raise ConfigError(f"the config must be a mapping of keys, got {type(config)}")
     schema = load_schema()
     _fill_defaults(filled, schema)
+    if not validate:
+        return filled
+    import jsonschema
+
     _check_finite(filled)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(filled), key=lambda e: list(e.absolute_path))
@@ -339,13 +350,14 @@ class Settings:
 
 
 def settings_from_config(
-    config: dict[str, Any] | None = None, check_map_size: bool = True
+    config: dict[str, Any] | None = None, check_map_size: bool = True, validate: bool = True
 ) -> Settings:
     """Validate ``config`` (defaults filled from the schema) into :class:`Settings`.
 
-    ``check_map_size=False`` skips the check that the map fits every transform.
+    ``check_map_size=False`` skips the check that the map fits every transform;
+    ``validate=False`` trusts an already validated config (workflow jobs).
     """
-    full = complete_config(config, check_map_size)
+    full = complete_config(config, check_map_size, validate)
     strings = {k: v for k, v in full["strings"].items() if k not in {"n_maps", "normalisation"}}
     return Settings(
         map=MapGeometry(**full["map"]),

@@ -118,3 +118,28 @@ def test_bad_cluster_config_names_the_key(section, key):
 
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         settings_from_config({"ksz": section})
+
+
+def test_a_cached_cluster_model_gives_the_same_map(tmp_path):
+    # The workflow builds the cluster model once (rule cluster_model) and every KSZ job
+    # reads it back: the maps must be those of a model built in the job itself.
+    from nongauss.io import read_cluster_model, write_cluster_model
+    from nongauss.sims.ksz import map_solid_angle
+
+    settings = settings_from_config({"map": {"n_pixels": 128}}, check_map_size=False)
+    built = cluster_model(settings.cosmology, settings.ksz, map_solid_angle(128, 1.5))
+    write_cluster_model(tmp_path / "model.h5", built, {"config_digest": "x"})
+    cached = read_cluster_model(tmp_path / "model.h5")
+    assert np.array_equal(cached.expected_counts, built.expected_counts)
+    assert cached.h == built.h and cached.t_cmb_uk == built.t_cmb_uk
+    fresh = simulate("ksz", 3, settings)
+    assert simulate("ksz", 3, settings, cluster_model=cached).tobytes() == fresh.tobytes()
+
+
+def test_a_truncated_cluster_model_names_itself(tmp_path):
+    from nongauss.io import CorruptFileError, read_cluster_model
+
+    path = tmp_path / "model.h5"
+    path.write_bytes(b"not hdf5")
+    with pytest.raises(CorruptFileError, match="model.h5.*snakemake --forcerun cluster_model"):
+        read_cluster_model(path, remedy="snakemake --forcerun cluster_model")

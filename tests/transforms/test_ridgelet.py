@@ -89,3 +89,22 @@ def test_rectangular_map():
 def test_bad_input(image, block_size, message):
     with pytest.raises(ValueError, match=message):
         ridgelet(image, block_size)
+
+
+@pytest.mark.parametrize("block_size", [16, 33])
+def test_single_precision_moves_the_kurtosis_by_far_less_than_its_error(block_size):
+    # The Radon transform, 1-D wavelet and MAD run in float32 (half the memory traffic);
+    # the statistics in float64. Against a float64 run: coefficients agree to ~1e-5 of
+    # their scatter, the kurtosis to ~1e-5, 100x below its sampling error sqrt(24/n).
+    from nongauss.stats import excess_kurtosis
+    from nongauss.transforms.ridgelet import interior_coefficients
+
+    rng = np.random.default_rng(5)
+    image = rng.standard_normal((240, 240)) + 30 * (rng.random((240, 240)) > 0.999)
+    single, _ = local_ridgelet_scales(image, block_size)
+    double, _ = local_ridgelet_scales(image, block_size, dtype=np.float64)
+    assert single[0].dtype == np.float32 and double[0].dtype == np.float64
+    for ours, exact in zip(single, double, strict=True):
+        assert np.abs(ours - exact).max() < 1e-4 * exact.std()
+        a, b = (excess_kurtosis(interior_coefficients(s, True)) for s in (ours, exact))
+        assert abs(a - b) < 1e-3 * np.sqrt(24 / exact.size)

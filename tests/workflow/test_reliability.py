@@ -53,7 +53,11 @@ def _edit(folder: Path, name: str, text: str) -> str:
 def test_editing_a_ridgelet_setting_reruns_only_analyses_and_tables(tiny_run):
     edit = _edit(tiny_run, "ridgelet.yaml", "transforms:\n  ridgelet:\n    overlap: false\n")
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)
-    analyses = {"analyse_component": 9, "analyse_d1": 3, "analyse_mixture": 6}
+    # sky and strings jobs analyse the maps they simulate: their maps come out the same
+    # bytes, and what reads maps only (the string normalisation, Figs. 1 and 2, ~7 s
+    # together) is redone too; never CAMB or the cluster model.
+    analyses = {"sky": 3, "strings": 3, "analyse_d1": 3, "analyse_mixtures": 3}
+    analyses |= dict.fromkeys(["string_normalisation", "fig1_maps", "fig2_spectra"], 1)
     tables = dict.fromkeys(
         ["kurtosis_table", "paper_tables", "summary", "band_figures", "detection", "all"], 1
     )
@@ -68,17 +72,18 @@ def test_an_instrument_reruns_only_the_mixture_analyses(tiny_run):
     tables = dict.fromkeys(
         ["kurtosis_table", "paper_tables", "summary", "band_figures", "detection", "all"], 1
     )
-    assert jobs == {"analyse_d1": 3, "analyse_mixture": 6} | tables
+    assert jobs == {"analyse_d1": 3, "analyse_mixtures": 3} | tables
 
 
 def test_editing_the_root_seed_reruns_every_random_thing(tiny_run):
     edit = _edit(tiny_run, "seed.yaml", "root_seed: 7\n")
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)
-    assert jobs["simulate"] == 9
-    assert jobs["analyse_mixture"] == 6
+    assert jobs["sky"] == 3 and jobs["strings"] == 3
+    assert jobs["analyse_mixtures"] == 3
     assert jobs["string_normalisation"] == 1
     assert {"fig1_maps", "fig2_spectra", "kurtosis_table", "summary"} <= set(jobs)
-    assert "cmb_spectrum" not in jobs  # CAMB draws nothing: its spectrum stays
+    # CAMB and the cluster model draw nothing: they stay.
+    assert "cmb_spectrum" not in jobs and "cluster_model" not in jobs
 
 
 def test_a_truncated_intermediate_names_itself_and_its_remedy(repo, tiny_run, tmp_path):

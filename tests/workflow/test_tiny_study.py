@@ -47,11 +47,12 @@ def test_kurtosis_table_structure(tiny_run):
 def test_every_job_left_a_log_and_a_benchmark(tiny_run):
     rules = {
         "cmb_spectrum",
-        "simulate",
+        "cluster_model",
+        "sky",
+        "strings",
         "string_normalisation",
-        "analyse_component",
         "analyse_d1",
-        "analyse_mixture",
+        "analyse_mixtures",
         "kurtosis_table",
         "paper_tables",
         "summary",
@@ -63,8 +64,11 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
     for kind, suffix in (("logs", "*.log"), ("benchmarks", "*.tsv")):
         top = tiny_run / "results" / kind
         assert {p.relative_to(top).parts[0] for p in top.rglob(suffix)} == rules
-    # 3 CMB + 3 KSZ + 3 string maps, each simulated and analysed by its own job.
-    assert len(list((tiny_run / "results" / "benchmarks" / "simulate").rglob("*.tsv"))) == 9
+    # One job per realisation for its CMB and KSZ maps, one per string map, one per
+    # (alpha, realisation) for D2 and D3 (workflow.md: a grain that dwarfs start-up).
+    benchmarks = tiny_run / "results" / "benchmarks"
+    for rule in ("sky", "strings", "analyse_d1", "analyse_mixtures"):
+        assert len(list((benchmarks / rule).rglob("*.tsv"))) == 3
 
 
 def test_figures_are_pngs(tiny_run):
@@ -115,7 +119,7 @@ def test_adding_an_alpha_runs_only_its_mixtures(tiny_run):
     # No simulation, no D1 and no analysis of the existing alpha: only the new alpha's
     # mixtures, the tables they feed and the figures of both alphas.
     tables = {"kurtosis_table", "paper_tables", "summary", "detection", "all"}
-    assert jobs == {"analyse_mixture": 2 * 3, "band_figures": 2} | dict.fromkeys(tables, 1)
+    assert jobs == {"analyse_mixtures": 3, "band_figures": 2} | dict.fromkeys(tables, 1)
 
 
 def test_second_run_does_nothing(tiny_run):

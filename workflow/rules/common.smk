@@ -31,6 +31,7 @@ COMPONENT_REALISATIONS = {"cmb": REALISATIONS, "ksz": REALISATIONS, "cs": STRING
 SPECTRUM = f"{RESULTS}/spectrum/cmb_cl.h5"
 COMPONENT_MAP = f"{RESULTS}/maps/{{component}}/{{realisation}}.h5"
 STRING_NORMALISATION = f"{RESULTS}/maps/cs/normalisation.h5"
+CLUSTER_MODEL = f"{RESULTS}/maps/ksz/cluster_model.h5"
 COMPONENT_STATS = f"{RESULTS}/stats/{{component}}/{{realisation}}.h5"
 D1_STATS = f"{RESULTS}/stats/d1/{{realisation}}.h5"
 ALPHA_STATS = f"{RESULTS}/stats/{{mixture}}/alpha_{{alpha}}/{{realisation}}.h5"
@@ -73,18 +74,45 @@ SKY_SECTIONS = {
     "cs": ("map", "root_seed", "cosmology", "strings"),
 }
 NORMALISATION_CONFIG = smk_section("map", "cosmology", "strings")
+CLUSTER_MODEL_CONFIG = smk_section("map", "cosmology", "ksz")
 ANALYSIS_CONFIG = smk_section("map", "root_seed", "boundary", "transforms")
 # Mixtures also see the instrument (components are analysed as simulated).
 MIXTURE_CONFIG = smk_section("map", "root_seed", "boundary", "transforms", "instrument")
 COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
+# Components simulated per realisation (one sky job each) and the strings (own maps).
+REALISATION_COMPONENTS = ["cmb", "ksz"]
+# Mixtures made per (alpha, realisation), in one job: they share the CMB and string maps.
+ALPHA_MIXTURES = ["d2", "d3"]
 
 
-def smk_sky_config(wildcards):
-    return smk_section(*SKY_SECTIONS[wildcards.component])
+def smk_sky_configs(components):
+    """{component: the config sections its maps depend on} (params of a sky job)."""
+    return {
+        component: smk_section(*SKY_SECTIONS[component]) for component in components
+    }
 
 
-def smk_sky_inputs(wildcards):
-    return {"spectrum": SPECTRUM} if wildcards.component == "cmb" else {}
+def smk_sky_digests(components):
+    """{component: digest of its sections}, stamped on its maps."""
+    return {
+        c: config_digest(section) for c, section in smk_sky_configs(components).items()
+    }
+
+
+def smk_component_outputs(components):
+    """Named outputs of a sky job: <component>_map and <component>_stats per component."""
+    outputs = {}
+    for component in components:
+        outputs[f"{component}_map"] = COMPONENT_MAP.replace("{component}", component)
+        outputs[f"{component}_stats"] = COMPONENT_STATS.replace(
+            "{component}", component
+        )
+    return outputs
+
+
+def smk_alpha_outputs(mixtures):
+    """Named outputs of a mixtures job: one statistics file per mixture."""
+    return {mixture: ALPHA_STATS.replace("{mixture}", mixture) for mixture in mixtures}
 
 
 def smk_string_map(realisation):
@@ -93,20 +121,23 @@ def smk_string_map(realisation):
     return COMPONENT_MAP.format(component="cs", realisation=f"{index:04d}")
 
 
-def smk_mixture_files(mixture, realisation):
-    """Component maps (and string normalisation) that a mixture realisation is made of."""
+def smk_mixture_files(mixtures, realisation):
+    """Component maps (and string normalisation) that mixture realisations are made of."""
     inputs = {"cmb": COMPONENT_MAP.format(component="cmb", realisation=realisation)}
-    if mixture in {"d1", "d3"}:
+    if {"d1", "d3"} & set(mixtures):
         inputs["ksz"] = COMPONENT_MAP.format(component="ksz", realisation=realisation)
-    if mixture in {"d2", "d3"}:
+    if {"d2", "d3"} & set(mixtures):
         inputs["cs"] = smk_string_map(realisation)
         inputs["normalisation"] = STRING_NORMALISATION
     return inputs
 
 
-def smk_mixture_inputs(wildcards):
-    """Inputs of a mixture job; {mixture} is d1 when the rule has no such wildcard."""
-    return smk_mixture_files(getattr(wildcards, "mixture", "d1"), wildcards.realisation)
+def smk_d1_inputs(wildcards):
+    return smk_mixture_files(["d1"], wildcards.realisation)
+
+
+def smk_alpha_inputs(wildcards):
+    return smk_mixture_files(ALPHA_MIXTURES, wildcards.realisation)
 
 
 wildcard_constraints:

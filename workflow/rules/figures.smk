@@ -1,7 +1,7 @@
 rule fig1_maps:
     """The paper's Fig. 1: CMB, KSZ, cosmic strings and D3 (first realisation, first alpha)."""
     input:
-        **smk_mixture_files("d3", "0000"),
+        **smk_mixture_files(["d3"], "0000"),
     output:
         report(
             FIGURE.format(name="fig1_maps"),

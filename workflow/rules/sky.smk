@@ -15,23 +15,66 @@ rule cmb_spectrum:
         "../scripts/cmb_spectrum.py"
 
 
-rule simulate:
-    """One map of {component} (cmb, ksz or cs), realisation {realisation}."""
-    input:
-        unpack(smk_sky_inputs),
+rule cluster_model:
+    """Expected cluster counts and the tables to draw clusters, once for every KSZ map."""
     output:
-        COMPONENT_MAP,
+        CLUSTER_MODEL,
     log:
-        smk_log("simulate", "component", "realisation"),
+        smk_log("cluster_model"),
     benchmark:
-        smk_benchmark("simulate", "component", "realisation")
+        smk_benchmark("cluster_model")
     conda:
         ENV
     params:
-        sky=smk_sky_config,
-        digest=lambda wildcards: config_digest(smk_sky_config(wildcards)),
+        sky=CLUSTER_MODEL_CONFIG,
+        digest=config_digest(CLUSTER_MODEL_CONFIG),
     script:
-        "../scripts/simulate.py"
+        "../scripts/cluster_model.py"
+
+
+rule sky:
+    """CMB and KSZ maps of realisation {realisation}, and every transform of each."""
+    input:
+        spectrum=SPECTRUM,
+        cluster_model=CLUSTER_MODEL,
+    output:
+        **smk_component_outputs(REALISATION_COMPONENTS),
+    log:
+        smk_log("sky", "realisation"),
+    benchmark:
+        smk_benchmark("sky", "realisation")
+    conda:
+        ENV
+    params:
+        components=REALISATION_COMPONENTS,
+        sky=smk_sky_configs(REALISATION_COMPONENTS),
+        sky_digests=smk_sky_digests(REALISATION_COMPONENTS),
+        analysis=ANALYSIS_CONFIG,
+        digest=config_digest(ANALYSIS_CONFIG),
+        component_twins=COMPONENT_TWINS,
+    script:
+        "../scripts/sky.py"
+
+
+rule strings:
+    """String map {realisation} (of strings.n_maps), and every transform of it."""
+    output:
+        **smk_component_outputs(["cs"]),
+    log:
+        smk_log("strings", "realisation"),
+    benchmark:
+        smk_benchmark("strings", "realisation")
+    conda:
+        ENV
+    params:
+        components=["cs"],
+        sky=smk_sky_configs(["cs"]),
+        sky_digests=smk_sky_digests(["cs"]),
+        analysis=ANALYSIS_CONFIG,
+        digest=config_digest(ANALYSIS_CONFIG),
+        component_twins=COMPONENT_TWINS,
+    script:
+        "../scripts/sky.py"
 
 
 rule string_normalisation:

@@ -13,7 +13,7 @@ import numpy as np
 from nongauss.seeds import generator
 from nongauss.settings import Settings, settings_from_config
 from nongauss.sims.cmb import expected_pixel_variance, synthesise_cmb
-from nongauss.sims.ksz import synthesise_ksz
+from nongauss.sims.ksz import ClusterModel, synthesise_ksz
 from nongauss.sims.mixtures import gaussian_twin, mix, string_map_index, string_normalisation
 from nongauss.sims.spectrum import CMBSpectrum, compute_cmb_spectrum
 from nongauss.sims.strings import synthesise_strings
@@ -41,6 +41,7 @@ def simulate(
     seed: int,
     config: Settings | dict[str, Any] | None = None,
     spectrum: CMBSpectrum | None = None,
+    cluster_model: ClusterModel | None = None,
 ) -> np.ndarray:
     """One map of ``component`` ("cmb", "ksz" or "cs") in μK (float64), realisation ``seed``.
 
@@ -50,7 +51,8 @@ def simulate(
     computed CAMB spectrum (otherwise CAMB runs, ~3 s). A "cs" map is in μK for
     the configured ``strings.g_mu``; the study's default normalisation (one factor
     for the whole string ensemble, :func:`string_normalisation`) is applied when
-    the mixtures are made.
+    the mixtures are made. For "ksz", ``cluster_model`` reuses the cluster population
+    model of these settings (:func:`nongauss.sims.ksz.cluster_model`, ~0.6 s to build).
     """
     if not isinstance(config, Settings):
         config = settings_from_config(config, check_map_size=False)
@@ -60,7 +62,7 @@ def simulate(
     rng = generator(settings.root_seed, component, seed)
     geometry = (settings.map.n_pixels, settings.map.pixel_arcmin)
     if component == "ksz":
-        return synthesise_ksz(settings.cosmology, settings.ksz, *geometry, rng)
+        return synthesise_ksz(settings.cosmology, settings.ksz, *geometry, rng, cluster_model)
     if component == "cs":
         return synthesise_strings(settings.cosmology, settings.strings, *geometry, rng)
     if spectrum is None:

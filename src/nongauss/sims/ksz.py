@@ -27,6 +27,7 @@ __all__ = [
     "ClusterModel",
     "KSZParameters",
     "cluster_model",
+    "map_solid_angle",
     "draw_clusters",
     "paint_profiles",
     "synthesise_ksz",
@@ -73,6 +74,11 @@ def _sigma_minus1(cosmo, radii: np.ndarray) -> np.ndarray:
     window = 3.0 * (np.sin(x) - x * np.cos(x)) / x**3
     integrand = power[None, :] * window**2 * k[None, :]  # dk = k dln k
     return np.sqrt(np.trapezoid(integrand, ln_k, axis=1) / (2 * np.pi**2))
+
+
+def map_solid_angle(n_pixels: int, pixel_arcmin: float) -> float:
+    """Solid angle of a square map of ``n_pixels`` pixels of ``pixel_arcmin``, in sr."""
+    return (n_pixels * math.radians(pixel_arcmin / 60)) ** 2
 
 
 @cache
@@ -298,10 +304,16 @@ def synthesise_ksz(
     n_pixels: int,
     pixel_arcmin: float,
     rng: np.random.Generator,
+    model: ClusterModel | None = None,
 ) -> np.ndarray:
-    """One KSZ map in μK (float64, ``n_pixels`` square, periodic)."""
+    """One KSZ map in μK (float64, ``n_pixels`` square, periodic).
+
+    ``model`` is :func:`cluster_model` of these settings, if already at hand (the
+    workflow computes it once and caches it as a file); otherwise it is computed.
+    """
     dx = math.radians(pixel_arcmin / 60)
-    model = cluster_model(cosmology, parameters, (n_pixels * dx) ** 2)
+    if model is None:
+        model = cluster_model(cosmology, parameters, map_solid_angle(n_pixels, pixel_arcmin))
     clusters = draw_clusters(model, parameters, n_pixels, rng)
     # ΔT summed over a cluster's pixels: −T_CMB (v/c) ∫τ dΩ / Ω_pixel.
     weights = -model.t_cmb_uk * clusters.velocity / constants.C_KM_S * clusters.tau_integral

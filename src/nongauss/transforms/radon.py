@@ -200,17 +200,24 @@ def ridgelet_matrices(block_size: int) -> tuple[np.ndarray, ...]:
 
 
 @cache
-def direction_matrices(block_size: int) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
+def direction_matrices(
+    block_size: int, dtype: type = np.float64
+) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
     """Per direction t, the (ΣN_s, B) matrix from unphased samples to all 1-D scales.
 
-    Real and imaginary parts, (2B, ΣN_s, B) each, and the width N_s of each scale:
+    Real and imaginary parts, (2B, ΣN_s, B) each in ``dtype`` (built in float64),
+    and the width N_s of each scale:
     coefficients[t] = Re(W[t] @ samples[t]) with W[t] = (phase[t] · M)^T.
     """
     stacked = np.concatenate(ridgelet_matrices(block_size), axis=1)  # (B, ΣN_s)
     phase = radon_tables(block_size).phase  # (2B, B)
     folded = np.swapaxes(phase[:, :, None] * stacked[None, :, :], 1, 2)
     widths = tuple(m.shape[1] for m in ridgelet_matrices(block_size))
-    return np.ascontiguousarray(folded.real), np.ascontiguousarray(folded.imag), widths
+    return (
+        np.ascontiguousarray(folded.real, dtype=dtype),
+        np.ascontiguousarray(folded.imag, dtype=dtype),
+        widths,
+    )
 
 
 def ridgelet_1d(slices: np.ndarray) -> list[np.ndarray]:

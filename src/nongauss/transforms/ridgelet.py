@@ -21,9 +21,15 @@ from nongauss.geometry import MIN_BLOCK_SIZE, block_step, min_pixels_blocks
 from nongauss.transforms.bands import Band, check_boundary
 from nongauss.transforms.radon import direction_matrices, n_ridgelet_scales, rectopolar_unphased
 
-__all__ = ["BlockGrid", "block_grid", "local_ridgelet_scales", "mad", "ridgelet"]
+__all__ = ["WORKING_DTYPE", "BlockGrid", "block_grid", "local_ridgelet_scales", "mad", "ridgelet"]
 
 _MAD_SCALE = 0.6745
+
+#: Working precision of the blocks, their Radon transform, the 1-D wavelet and the MAD.
+#: Single precision halves the memory traffic of the slowest transforms (curvelet 1.6x
+#: faster); coefficients move by ~1e-5 of their scatter, the kurtosis by ~1e-5, far
+#: below its sampling error (tests/transforms/test_ridgelet.py). Statistics are float64.
+WORKING_DTYPE = np.float32
 
 
 @dataclass(frozen=True)
@@ -71,21 +77,29 @@ def extract_blocks(image: np.ndarray, grid: BlockGrid, boundary: str) -> np.ndar
     return np.ascontiguousarray(windows[::step, ::step][: grid.n_blocks[0], : grid.n_blocks[1]])
 
 
-def median_last_axis(values: np.ndarray) -> np.ndarray:
-    """Median along the last axis by one ``np.partition`` (3x faster than ``np.median``)."""
+def median_last_axis(values: np.ndarray, overwrite: bool = False) -> np.ndarray:
+    """Median along the last axis by one partition (3x faster than ``np.median``).
+
+    With ``overwrite`` the partition reorders ``values`` in place (no copy).
+    """
     n = values.shape[-1]
     k = n // 2
+    if overwrite:
+        values.partition(k, axis=-1)
+        part = values
+    else:
+        part = np.partition(values, k, axis=-1)
     if n % 2:
-        return np.partition(values, k, axis=-1)[..., k]
+        return part[..., k].copy()
     # One kth and a max of the lower half: 4x faster than partitioning at (k - 1, k).
-    part = np.partition(values, k, axis=-1)
     return 0.5 * (part[..., :k].max(axis=-1) + part[..., k])
 
 
 def mad(values: np.ndarray) -> np.ndarray:
     """median(|x − median(x)|)/0.6745 along the last axis (transforms.md §3)."""
-    centre = median_last_axis(values)
-    return median_last_axis(np.abs(values - centre[..., None])) / _MAD_SCALE
+    deviations = values - median_last_axis(values)[..., None]
+    np.abs(deviations, out=deviations)
+    return median_last_axis(deviations, overwrite=True) / _MAD_SCALE
 
 
 def local_ridgelet_scales(
@@ -94,21 +108,23 @@ def local_ridgelet_scales(
     overlap: bool = True,
     boundary: str = "mirror",
     normalise: bool = True,
+    dtype: type = WORKING_DTYPE,
 ) -> tuple[list[np.ndarray], BlockGrid]:
     """Every 1-D scale (details, then coarse) of the local ridgelet transform.
 
-    Scale s is an array (2B directions, ceil(B/2^s) positions, n_blocks_0, n_blocks_1).
+    Scale s is an array (2B directions, ceil(B/2^s) positions, n_blocks_0, n_blocks_1)
+    of ``dtype`` (the working precision, :data:`WORKING_DTYPE` unless asked).
     All blocks go through one batched FFT, one gather, one matrix product for all
     scales; with ``normalise`` each coefficient is divided by the MAD of its
     (scale, direction, position) over all blocks, in one call.
     """
     grid = block_grid(image.shape, block_size, overlap)
-    blocks = extract_blocks(image, grid, boundary)
+    blocks = extract_blocks(np.asarray(image, dtype=dtype), grid, boundary)
     n0, n1 = grid.n_blocks
     # Blocks on the last axis throughout: (2B, B, n) samples, (2B, ΣN_s, n) coefficients,
     # so that the MAD runs along contiguous memory in one call.
     samples = rectopolar_unphased(blocks.reshape(n0 * n1, block_size, block_size))
-    real_part, imaginary_part, widths = direction_matrices(block_size)
+    real_part, imaginary_part, widths = direction_matrices(block_size, dtype)
     coefficients = real_part @ samples.real - imaginary_part @ samples.imag
     by_coefficient = coefficients.reshape(-1, n0 * n1)
     if normalise:

@@ -1,0 +1,66 @@
+"""Rules sky, strings: simulate the component maps of one realisation and analyse each."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
+
+import numpy as np
+
+from nongauss.analysis import band_statistics, statistics_with_twin
+from nongauss.datasets import TWIN_OF
+from nongauss.io import (
+    concat_columns,
+    read_cluster_model,
+    read_spectrum,
+    stats_rows,
+    write_map,
+    write_stats,
+)
+from nongauss.seeds import STREAM_CODES, generator, spawn_key
+from nongauss.settings import settings_from_config
+from nongauss.sims import simulate
+
+realisation = int(snakemake.wildcards.realisation)
+present = set(snakemake.input.keys())  # a Namedlist: `in` alone would test its values
+spectrum = cluster_model = None
+if "spectrum" in present:
+    spectrum = read_spectrum(snakemake.input.spectrum, remedy="snakemake --forcerun cmb_spectrum")
+if "cluster_model" in present:
+    cluster_model = read_cluster_model(
+        snakemake.input.cluster_model, remedy="snakemake --forcerun cluster_model"
+    )
+analysis = settings_from_config(snakemake.params.analysis, validate=False)
+for component in snakemake.params.components:
+    sky = settings_from_config(
+        snakemake.params.sky[component], check_map_size=False, validate=False
+    )
+    image = simulate(component, realisation, sky, spectrum=spectrum, cluster_model=cluster_model)
+    # Analyse the map as stored (float32), as the mixtures will read it.
+    image = image.astype(np.float32).astype(np.float64)
+    write_map(
+        getattr(snakemake.output, f"{component}_map"),
+        image,
+        {
+            "component": component,
+            "realisation": realisation,
+            "root_seed": str(sky.root_seed),
+            "spawn_key": spawn_key(component, realisation),
+            "config_digest": snakemake.params.sky_digests[component],
+            "pixel_arcmin": sky.map.pixel_arcmin,
+        },
+    )
+    if snakemake.params.component_twins:
+        rng = generator(analysis.root_seed, "twin", STREAM_CODES[component], realisation)
+        statistics = statistics_with_twin(image, rng, analysis)
+        datasets = (component, TWIN_OF[component])
+    else:
+        statistics, datasets = (band_statistics(image, analysis),), (component,)
+    rows = [
+        stats_rows(dataset, None, realisation, columns)
+        for dataset, columns in zip(datasets, statistics, strict=True)
+    ]
+    write_stats(
+        getattr(snakemake.output, f"{component}_stats"),
+        concat_columns(*rows),
+        {"config_digest": snakemake.params.digest},
+    )
