@@ -42,7 +42,6 @@ set-resources:
 groups:
   sky: maps
   strings: maps
-  analyse_d1: mixtures
   analyse_mixtures: mixtures
 group-components:
   maps: 25

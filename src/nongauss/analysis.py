@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -20,6 +20,7 @@ __all__ = [
     "analyse_against_twins",
     "analyse_map",
     "analyse_with_twin",
+    "mixture_statistics",
     "band_statistics",
     "transform_bands",
     "transform_names",
@@ -147,6 +148,46 @@ def statistics_with_twin(
 
     image = check_map(image)
     return band_statistics(image, settings), band_statistics(gaussian_twin(image, rng), settings)
+
+
+def mixture_statistics(
+    mixture: str,
+    maps: Mapping[str, np.ndarray],
+    alpha: float | None,
+    realisation: int,
+    settings: Settings,
+) -> dict[str, list]:
+    """Per-map statistics of mixture ``mixture`` (d1, d2, d3) of one realisation and its twin.
+
+    ``maps`` holds the component maps as stored ("cmb", and "ksz" and/or the
+    normalised string map "cs" as the mixture needs). D is mixed (paper §4.2), seen
+    through the configured instrument (beam; white noise from the "noise" stream),
+    given its Gaussian twin (the "twin" stream) and both go through every transform.
+    Returns the columns of :func:`nongauss.io.write_stats`, D's rows then the twin's.
+    """
+    from nongauss.datasets import TWIN_OF
+    from nongauss.io import concat_columns, stats_rows
+    from nongauss.seeds import STREAM_CODES, generator
+    from nongauss.sims.instrument import observe
+    from nongauss.sims.mixtures import mix
+
+    instrument = settings.config["instrument"]
+    image = mix(mixture, maps["cmb"], maps.get("ksz"), maps.get("cs"), alpha)
+    image = observe(
+        image,
+        settings.map.pixel_arcmin,
+        instrument["beam_fwhm_arcmin"],
+        instrument["noise_uk_arcmin"],
+        generator(settings.root_seed, "noise", STREAM_CODES[mixture], realisation),
+    )
+    rng = generator(settings.root_seed, "twin", STREAM_CODES[mixture], realisation)
+    statistics = statistics_with_twin(image, rng, settings)
+    return concat_columns(
+        *(
+            stats_rows(dataset, alpha, realisation, columns)
+            for dataset, columns in zip((mixture, TWIN_OF[mixture]), statistics, strict=True)
+        )
+    )
 
 
 def analyse_against_twins(

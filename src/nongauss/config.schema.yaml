@@ -325,6 +325,14 @@ properties:
         minimum: 0
         maximum: 10000
         default: 0
+  comparison:
+    description: Studies whose detection limits results/tables/comparison.md and figures/detection_by_study.png put side by side, as label -> results_dir; each must be this study or one already run (empty, the default - no comparison).
+    type: object
+    default: {}
+    additionalProperties:
+      type: string
+      minLength: 1
+      pattern: "^[A-Za-z0-9_./-]+$"
   results_dir:
     description: Folder of every output (presets use their own, so that runs sit side by side).
     type: string

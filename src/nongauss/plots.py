@@ -15,6 +15,8 @@ __all__ = [
     "plot_band_kurtosis",
     "plot_detection",
     "plot_roc",
+    "plot_single_map_rates",
+    "plot_study_comparison",
     "plot_maps",
     "plot_normalised_kurtosis",
     "plot_products",
@@ -227,6 +229,84 @@ def plot_roc(curves: Mapping[str, Mapping[str, tuple]], path: str | os.PathLike[
         axis.set_ylabel("detection rate (maps above threshold)")
         axis.set_title(title)
         axis.legend(fontsize=7, loc="lower right")
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
+def plot_single_map_rates(
+    rates: Mapping[str, pd.DataFrame], path: str | os.PathLike[str], false_alarm: str = "1pc"
+) -> None:
+    """Fraction of single maps detected at a fixed false-alarm rate against 1 − α."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(1, len(rates), figsize=(6 * len(rates), 4.5), squeeze=False)
+    column = f"detected_at_{false_alarm}"
+    level = float(false_alarm.removesuffix("pc")) / 100
+    for axis, (title, table) in zip(axes[0], rates.items(), strict=True):
+        for estimator, rows in table.groupby("estimator", sort=False):
+            axis.plot(rows["string_fraction"], rows[column], marker="o", ms=3, label=estimator)
+        axis.axhline(level, color="k", lw=0.6, ls=":", label=f"false-alarm rate {level:g}")
+        axis.set_xscale("symlog", linthresh=0.01)
+        axis.set_ylim(-0.02, 1.02)
+        axis.set_xlabel("string power fraction 1 − α")
+        axis.set_ylabel(f"maps detected at {100 * level:g} % false alarm")
+        axis.set_title(f"{title}: one observed sky")
+        axis.grid(True, alpha=0.3)
+        axis.legend(fontsize=7)
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
+#: Estimators drawn in :func:`plot_study_comparison`: the five transforms and the
+#: paper's string discriminant 𝒦_AT·𝒦_CUR.
+COMPARED_ESTIMATORS: tuple[str, ...] = (
+    "owt",
+    "atrous",
+    "ridgelet16",
+    "ridgelet32",
+    "curvelet",
+    "atrous_x_curvelet",
+)
+
+
+def plot_study_comparison(
+    studies: Mapping[str, Mapping[str, pd.DataFrame]], path: str | os.PathLike[str]
+) -> None:
+    """Significance of each estimator against 1 − α, one line per study (e.g. instrument).
+
+    ``studies[label]`` are the frames of a study's detection table; rows of panels are
+    D2 and D3, columns the estimators of :data:`COMPARED_ESTIMATORS` present in them.
+    """
+    plt = _pyplot()
+    first = next(iter(studies.values()))
+    present = set(first["curves/d2"]["estimator"])
+    estimators = [e for e in COMPARED_ESTIMATORS if e in present]
+    figure, axes = plt.subplots(
+        2, len(estimators), figsize=(3.2 * len(estimators), 6.4), squeeze=False, sharex=True
+    )
+    for row, (mixture, title) in enumerate((("d2", "D2"), ("d3", "D3"))):
+        for axis, estimator in zip(axes[row], estimators, strict=True):
+            for label, frames in studies.items():
+                curves = frames[f"curves/{mixture}"]
+                rows = curves[curves["estimator"] == estimator].sort_values("string_fraction")
+                band = rows["band"].iloc[0] if len(rows) else "?"
+                axis.plot(
+                    rows["string_fraction"],
+                    rows["significance"],
+                    marker="o",
+                    ms=3,
+                    label=f"{label} ({band})",
+                )
+            axis.axhline(3.0, color="k", lw=0.6, ls=":")
+            axis.set_xscale("symlog", linthresh=0.01)
+            axis.set_yscale("symlog", linthresh=1)
+            axis.set_title(f"{title}, {estimator}", fontsize=9)
+            axis.grid(True, alpha=0.3)
+            axis.legend(fontsize=6)
+            if row == 1:
+                axis.set_xlabel("string fraction 1 − α")
+        axes[row][0].set_ylabel(_tex("significance 𝒦 / error"))
     figure.tight_layout()
     figure.savefig(path, dpi=100)
     plt.close(figure)

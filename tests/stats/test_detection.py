@@ -57,3 +57,55 @@ def test_smallest_detected_fraction():
     assert limits.loc["curvelet", "smallest_detected_fraction"] == pytest.approx(0.01)
     assert limits.loc["atrous", "smallest_detected_fraction"] == pytest.approx(0.1)
     assert limits.loc["atrous", "null_significance"] == 0.0
+
+
+def _limits(values):
+    return pd.DataFrame(
+        {
+            "estimator": ["owt", "curvelet"],
+            "band": ["1,3", "1,1"],
+            "smallest_detected_fraction": values,
+            "null_significance": [0.1, -0.4],
+        }
+    )
+
+
+def test_studies_are_compared_estimator_by_estimator():
+    from nongauss.stats.detection import compare_limits, render_comparison
+
+    studies = {
+        "no instrument": {"limits/d2": _limits([0.02, 0.05]), "limits/d3": _limits([0.02, 0.1])},
+        "Planck-like": {"limits/d2": _limits([0.1, np.nan]), "limits/d3": _limits([0.18, np.nan])},
+    }
+    table = compare_limits(studies)
+    assert list(table.columns) == ["mixture", "estimator", "no instrument", "Planck-like"]
+    row = table[(table["mixture"] == "d2") & (table["estimator"] == "owt")].iloc[0]
+    assert (row["no instrument"], row["Planck-like"]) == (0.02, 0.1)
+    assert np.isnan(table.iloc[1]["Planck-like"])  # d2 curvelet: not detected with the beam
+    text = render_comparison(table, {"no instrument": "results", "Planck-like": "results/planck"})
+    assert "| owt | 0.02 | 0.1 |" in text and "| curvelet | 0.05 | — |" in text
+    assert "Planck-like (results/planck)" in text
+    with pytest.raises(ValueError, match="'broken' has no limits/d2"):
+        compare_limits({"broken": {}})
+
+
+def test_single_map_rates_are_stacked_by_string_fraction():
+    from nongauss.stats.detection import single_map_by_fraction
+
+    def table(rate):
+        return pd.DataFrame(
+            {"estimator": ["owt", "atrous"], "band": ["1,3", "1"], "detected_at_1pc": rate}
+        )
+
+    tables = {
+        "d1": table([0.5, 0.5]),
+        "d2/alpha_1": table([0.01, 0.02]),
+        "d2/alpha_0.9": table([0.9, 0.4]),
+        "d3/alpha_0.9": table([1.0, 1.0]),
+    }
+    stacked = single_map_by_fraction(tables, "d2")
+    assert list(stacked["estimator"]) == ["owt", "owt", "atrous", "atrous"]
+    np.testing.assert_allclose(stacked["string_fraction"], [0.0, 0.1, 0.0, 0.1])
+    assert list(stacked["detected_at_1pc"]) == [0.01, 0.9, 0.02, 0.4]
+    with pytest.raises(ValueError, match="d4"):
+        single_map_by_fraction(tables, "d4")

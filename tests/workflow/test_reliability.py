@@ -56,7 +56,7 @@ def test_editing_a_ridgelet_setting_reruns_only_analyses_and_tables(tiny_run):
     # sky and strings jobs analyse the maps they simulate: their maps come out the same
     # bytes, and what reads maps only (the string normalisation, Figs. 1 and 2, ~7 s
     # together) is redone too; never CAMB or the cluster model.
-    analyses = {"sky": 3, "strings": 3, "analyse_d1": 3, "analyse_mixtures": 3}
+    analyses = {"sky": 3, "strings": 3, "analyse_mixtures": 3}
     analyses |= dict.fromkeys(["string_normalisation", "fig1_maps", "fig2_spectra"], 1)
     tables = dict.fromkeys(
         ["kurtosis_table", "paper_tables", "summary", "band_figures", "detection", "all"], 1
@@ -64,7 +64,7 @@ def test_editing_a_ridgelet_setting_reruns_only_analyses_and_tables(tiny_run):
     assert jobs == analyses | tables
 
 
-def test_an_instrument_reruns_only_the_mixture_analyses(tiny_run):
+def test_an_instrument_reruns_only_the_jobs_that_make_mixtures(tiny_run):
     edit = _edit(
         tiny_run, "beam.yaml", "instrument:\n  beam_fwhm_arcmin: 5\n  noise_uk_arcmin: 45\n"
     )
@@ -72,7 +72,10 @@ def test_an_instrument_reruns_only_the_mixture_analyses(tiny_run):
     tables = dict.fromkeys(
         ["kurtosis_table", "paper_tables", "summary", "band_figures", "detection", "all"], 1
     )
-    assert jobs == {"analyse_d1": 3, "analyse_mixtures": 3} | tables
+    # D1 is made and analysed in the sky job, beside the CMB and KSZ maps it is made
+    # of: those jobs rerun whole (their maps come out the same bytes, Figs. 1-2 redo).
+    maps = dict.fromkeys(["fig1_maps", "fig2_spectra"], 1)
+    assert jobs == {"sky": 3, "analyse_mixtures": 3} | maps | tables
 
 
 def test_editing_the_root_seed_reruns_every_random_thing(tiny_run):

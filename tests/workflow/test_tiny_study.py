@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shutil
+import subprocess
 from pathlib import Path
 
 import h5py
@@ -51,7 +53,6 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
         "sky",
         "strings",
         "string_normalisation",
-        "analyse_d1",
         "analyse_mixtures",
         "kurtosis_table",
         "paper_tables",
@@ -64,10 +65,10 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
     for kind, suffix in (("logs", "*.log"), ("benchmarks", "*.tsv")):
         top = tiny_run / "results" / kind
         assert {p.relative_to(top).parts[0] for p in top.rglob(suffix)} == rules
-    # One job per realisation for its CMB and KSZ maps, one per string map, one per
-    # (alpha, realisation) for D2 and D3 (workflow.md: a grain that dwarfs start-up).
+    # One job per realisation for its CMB and KSZ maps and D1, one per string map, one
+    # per (alpha, realisation) for D2 and D3 (workflow.md: a grain that dwarfs start-up).
     benchmarks = tiny_run / "results" / "benchmarks"
-    for rule in ("sky", "strings", "analyse_d1", "analyse_mixtures"):
+    for rule in ("sky", "strings", "analyse_mixtures"):
         assert len(list((benchmarks / rule).rglob("*.tsv"))) == 3
 
 
@@ -153,3 +154,29 @@ def test_bad_config_stops_before_any_job(repo, tmp_path, edit, key):
     assert result.returncode != 0
     assert key in result.stdout + result.stderr
     assert not (folder / "results").exists()
+
+
+def test_studies_are_compared_side_by_side(repo, tiny_run, tmp_path):
+    folder = copy_workflow(repo, tmp_path / "compare")
+    for name in ("results", ".snakemake"):
+        subprocess.run(["cp", "-a", str(tiny_run / name), str(folder / name)], check=True)
+    edit = folder / "config" / "compare.yaml"
+    edit.write_text("comparison:\n  this study: results\n  Planck-like: results/planck\n")
+    # A study that was not run stops the workflow, naming the key and the remedy.
+    result = run_snakemake(folder, "-n", "--configfile", "config/tiny.yaml", str(edit), check=False)
+    assert result.returncode != 0
+    message = result.stdout + result.stderr
+    assert "config key 'comparison.Planck-like' = 'results/planck'" in message
+    assert "expected results/planck/tables/detection.h5" in message
+    assert "Traceback" not in message
+    # Once it exists (here: this study's table again), only the comparison runs.
+    other = folder / "results" / "planck" / "tables"
+    other.mkdir(parents=True)
+    shutil.copy(folder / "results" / "tables" / "detection.h5", other / "detection.h5")
+    jobs = scheduled_jobs(folder, "config/tiny.yaml", str(edit))
+    assert jobs == {"compare_studies": 1, "all": 1}
+    run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", str(edit))
+    text = (folder / "results" / "tables" / "comparison.md").read_text()
+    assert "| this study | Planck-like |" in text and "| curvelet |" in text
+    figure = folder / "results" / "figures" / "detection_by_study.png"
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -1,24 +1,3 @@
-rule analyse_d1:
-    """D1 = CMB + KSZ of realisation {realisation} and its Gaussian twin G1."""
-    input:
-        unpack(smk_d1_inputs),
-    output:
-        d1=D1_STATS,
-    log:
-        smk_log("analyse_d1", "realisation"),
-    benchmark:
-        smk_benchmark("analyse_d1", "realisation")
-    conda:
-        ENV
-    params:
-        analysis=MIXTURE_CONFIG,
-        digest=config_digest(MIXTURE_CONFIG),
-        mixtures=["d1"],
-        alpha=None,
-    script:
-        "../scripts/analyse_mixtures.py"
-
-
 rule analyse_mixtures:
     """D2 and D3 at alpha {alpha}, realisation {realisation}, each with its twin."""
     input:

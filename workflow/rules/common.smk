@@ -38,11 +38,35 @@ ALPHA_STATS = f"{RESULTS}/stats/{{mixture}}/alpha_{{alpha}}/{{realisation}}.h5"
 KURTOSIS_TABLE = f"{RESULTS}/tables/kurtosis.h5"
 PRODUCTS_TABLE = f"{RESULTS}/tables/products.h5"
 DETECTION_TABLE = f"{RESULTS}/tables/detection.h5"
+COMPARISON_TABLE = f"{RESULTS}/tables/comparison.h5"
+COMPARISON_DOCUMENT = f"{RESULTS}/tables/comparison.md"
 PAPER_TABLE = f"{RESULTS}/tables/{{name}}.{{extension}}"
 PAPER_TABLES_DOCUMENT = f"{RESULTS}/tables/paper_tables.md"
 SUMMARY = f"{RESULTS}/summary.md"
 FIGURE = f"{RESULTS}/figures/{{name}}.png"
 ALPHA_FIGURE = f"{RESULTS}/figures/{{name}}_alpha_{{alpha}}.png"
+
+
+def smk_detection_table(folder):
+    """The detection table of the study writing to results folder `folder`."""
+    return DETECTION_TABLE.replace(RESULTS, folder.rstrip("/"), 1)
+
+
+# Other studies to compare detection limits with: {label: results_dir}. Each must be
+# this study or one already run (its config differs: another Snakemake run made it).
+COMPARISON = STUDY["comparison"]
+# The study's own digest (tables, summary): the comparison only adds outputs.
+STUDY_DIGEST = config_digest({k: v for k, v in STUDY.items() if k != "comparison"})
+for label, folder in COMPARISON.items():
+    if os.path.normpath(folder) != os.path.normpath(RESULTS) and not os.path.exists(
+        smk_detection_table(folder)
+    ):
+        raise WorkflowError(
+            f"invalid configuration: config key 'comparison.{label}' = {folder!r} names a "
+            f"study that has not been run: expected {smk_detection_table(folder)} (run it "
+            "first, e.g. snakemake --cores 2 --configfile config/sweep.yaml "
+            "config/planck.yaml, as the README's 'Beyond the paper' says)"
+        )
 
 
 def smk_job_file(kind, suffix, rule_name, wildcards):
@@ -132,10 +156,6 @@ def smk_mixture_files(mixtures, realisation):
     return inputs
 
 
-def smk_d1_inputs(wildcards):
-    return smk_mixture_files(["d1"], wildcards.realisation)
-
-
 def smk_alpha_inputs(wildcards):
     return smk_mixture_files(ALPHA_MIXTURES, wildcards.realisation)
 
@@ -166,6 +186,7 @@ FIGURES = [
     "fig2_spectra",
     "detection_vs_string_fraction",
     "roc_single_map",
+    "single_map_vs_string_fraction",
 ]
 ALPHA_FIGURES = ["kurtosis_bands", "normalised_kurtosis", "products"]
 
@@ -187,4 +208,13 @@ def smk_final_targets():
         + smk_paper_tables()
         + expand(FIGURE, name=FIGURES)
         + expand(ALPHA_FIGURE, name=ALPHA_FIGURES, alpha=ALPHAS)
+        + (
+            [
+                COMPARISON_TABLE,
+                COMPARISON_DOCUMENT,
+                FIGURE.format(name="detection_by_study"),
+            ]
+            if COMPARISON
+            else []
+        )
     )

@@ -33,12 +33,14 @@ rule cluster_model:
 
 
 rule sky:
-    """CMB and KSZ maps of realisation {realisation}, and every transform of each."""
+    """CMB and KSZ maps of realisation {realisation}, D1 = CMB + KSZ and its twin G1,
+    and every transform of each."""
     input:
         spectrum=SPECTRUM,
         cluster_model=CLUSTER_MODEL,
     output:
         **smk_component_outputs(REALISATION_COMPONENTS),
+        d1=D1_STATS,
     log:
         smk_log("sky", "realisation"),
     benchmark:
@@ -52,6 +54,9 @@ rule sky:
         analysis=ANALYSIS_CONFIG,
         digest=config_digest(ANALYSIS_CONFIG),
         component_twins=COMPONENT_TWINS,
+        mixtures=["d1"],
+        mixture_analysis=MIXTURE_CONFIG,
+        mixture_digest=config_digest(MIXTURE_CONFIG),
     script:
         "../scripts/sky.py"
 
@@ -73,6 +78,7 @@ rule strings:
         analysis=ANALYSIS_CONFIG,
         digest=config_digest(ANALYSIS_CONFIG),
         component_twins=COMPONENT_TWINS,
+        mixtures=[],
     script:
         "../scripts/sky.py"
 

@@ -14,7 +14,7 @@ rule kurtosis_table:
     params:
         root_seed=STUDY["root_seed"],
         n_bootstrap=STUDY["statistics"]["n_bootstrap"],
-        digest=config_digest(STUDY),
+        digest=STUDY_DIGEST,
     script:
         "../scripts/kurtosis_table.py"
 
@@ -59,7 +59,7 @@ rule summary:
         ENV
     params:
         alpha=ALPHAS[0],
-        digest=config_digest(STUDY),
+        digest=STUDY_DIGEST,
     script:
         "../scripts/summary.py"
 
@@ -81,6 +81,11 @@ rule detection:
             caption="../report/roc.rst",
             category="Detection",
         ),
+        rates=report(
+            FIGURE.format(name="single_map_vs_string_fraction"),
+            caption="../report/single_map_rates.rst",
+            category="Detection",
+        ),
     log:
         smk_log("detection"),
     benchmark:
@@ -88,6 +93,31 @@ rule detection:
     conda:
         ENV
     params:
-        alpha=ALPHAS[0],
+        alphas=ALPHAS,
     script:
         "../scripts/detection.py"
+
+
+rule compare_studies:
+    """Smallest detected string fraction per estimator in each study of `comparison`."""
+    input:
+        [smk_detection_table(folder) for folder in COMPARISON.values()],
+    output:
+        table=COMPARISON_TABLE,
+        markdown=COMPARISON_DOCUMENT,
+        figure=report(
+            FIGURE.format(name="detection_by_study"),
+            caption="../report/comparison.rst",
+            category="Detection",
+        ),
+    log:
+        smk_log("compare_studies"),
+    benchmark:
+        smk_benchmark("compare_studies")
+    conda:
+        ENV
+    params:
+        labels=list(COMPARISON),
+        folders=COMPARISON,
+    script:
+        "../scripts/compare_studies.py"

@@ -1,4 +1,8 @@
-"""Rules sky, strings: simulate the component maps of one realisation and analyse each."""
+"""Rules sky, strings: simulate the component maps of one realisation and analyse each.
+
+The sky job also makes D1 = CMB + KSZ of its realisation (and its twin) from the maps
+it holds, as stored (float32), and analyses it.
+"""
 
 import sys
 
@@ -6,7 +10,7 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 import numpy as np
 
-from nongauss.analysis import band_statistics, statistics_with_twin
+from nongauss.analysis import band_statistics, mixture_statistics, statistics_with_twin
 from nongauss.datasets import TWIN_OF
 from nongauss.io import (
     concat_columns,
@@ -21,6 +25,7 @@ from nongauss.settings import settings_from_config
 from nongauss.sims import simulate
 
 realisation = int(snakemake.wildcards.realisation)
+params = snakemake.params
 present = set(snakemake.input.keys())  # a Namedlist: `in` alone would test its values
 spectrum = cluster_model = None
 if "spectrum" in present:
@@ -29,14 +34,13 @@ if "cluster_model" in present:
     cluster_model = read_cluster_model(
         snakemake.input.cluster_model, remedy="snakemake --forcerun cluster_model"
     )
-analysis = settings_from_config(snakemake.params.analysis, validate=False)
-for component in snakemake.params.components:
-    sky = settings_from_config(
-        snakemake.params.sky[component], check_map_size=False, validate=False
-    )
+analysis = settings_from_config(params.analysis, validate=False)
+maps = {}
+for component in params.components:
+    sky = settings_from_config(params.sky[component], check_map_size=False, validate=False)
     image = simulate(component, realisation, sky, spectrum=spectrum, cluster_model=cluster_model)
-    # Analyse the map as stored (float32), as the mixtures will read it.
-    image = image.astype(np.float32).astype(np.float64)
+    # Analyse the map as stored (float32), as the mixtures read it.
+    maps[component] = image = image.astype(np.float32).astype(np.float64)
     write_map(
         getattr(snakemake.output, f"{component}_map"),
         image,
@@ -45,11 +49,11 @@ for component in snakemake.params.components:
             "realisation": realisation,
             "root_seed": str(sky.root_seed),
             "spawn_key": spawn_key(component, realisation),
-            "config_digest": snakemake.params.sky_digests[component],
+            "config_digest": params.sky_digests[component],
             "pixel_arcmin": sky.map.pixel_arcmin,
         },
     )
-    if snakemake.params.component_twins:
+    if params.component_twins:
         rng = generator(analysis.root_seed, "twin", STREAM_CODES[component], realisation)
         statistics = statistics_with_twin(image, rng, analysis)
         datasets = (component, TWIN_OF[component])
@@ -62,5 +66,11 @@ for component in snakemake.params.components:
     write_stats(
         getattr(snakemake.output, f"{component}_stats"),
         concat_columns(*rows),
-        {"config_digest": snakemake.params.digest},
+        {"config_digest": params.digest},
+    )
+for mixture in params.mixtures:  # D1 of this realisation (none in the strings rule)
+    settings = settings_from_config(params.mixture_analysis, validate=False)
+    columns = mixture_statistics(mixture, maps, None, realisation, settings)
+    write_stats(
+        getattr(snakemake.output, mixture), columns, {"config_digest": params.mixture_digest}
     )

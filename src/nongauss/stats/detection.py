@@ -10,6 +10,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 import pandas as pd
 
@@ -17,6 +19,9 @@ from nongauss.datasets import split_group
 
 __all__ = [
     "DETECTION_SIGMA",
+    "compare_limits",
+    "render_comparison",
+    "single_map_by_fraction",
     "detection_curves",
     "detection_limits",
     "roc_curve",
@@ -171,3 +176,70 @@ def single_map_table(
     )
     curves["atrous_x_curvelet"] = roc_curve(product_signal, product_null)
     return pd.DataFrame(rows), curves
+
+
+def single_map_by_fraction(tables: Mapping[str, pd.DataFrame], mixture: str) -> pd.DataFrame:
+    """Single-map detection rates of ``mixture`` (d2, d3) against the string fraction.
+
+    ``tables`` maps groups ("d2/alpha_0.9", ...) to :func:`single_map_table` results;
+    the rows of ``mixture``'s groups are stacked with ``alpha`` and
+    ``string_fraction`` columns, sorted by estimator then fraction.
+    """
+    frames = []
+    for group, table in tables.items():
+        name, alpha = split_group(group)
+        if name == mixture and alpha is not None:
+            frame = table.copy()
+            frame.insert(2, "alpha", float(alpha))
+            frame.insert(3, "string_fraction", 1.0 - float(alpha))
+            frames.append(frame)
+    if not frames:
+        raise ValueError(f"no single-map tables of {mixture}/alpha_* groups")
+    stacked = pd.concat(frames, ignore_index=True)
+    order = {name: i for i, name in enumerate(dict.fromkeys(stacked["estimator"]))}
+    return stacked.sort_values(
+        ["estimator", "string_fraction"], key=lambda c: c.map(order) if c.name == "estimator" else c
+    ).reset_index(drop=True)
+
+
+def compare_limits(studies: Mapping[str, Mapping[str, pd.DataFrame]]) -> pd.DataFrame:
+    """The smallest string fraction detected at 3σ by each estimator, study by study.
+
+    ``studies[label]`` are the frames of a study's ``tables/detection.h5``
+    (:func:`nongauss.io.read_frames`). One row per (mixture, estimator), one column per
+    study (NaN: nothing detected in that study's sweep), in the order given.
+    """
+    rows: dict[tuple[str, str], dict[str, float]] = {}
+    for label, frames in studies.items():
+        for mixture in ("d2", "d3"):
+            limits = frames.get(f"limits/{mixture}")
+            if limits is None:
+                raise ValueError(f"study {label!r} has no limits/{mixture} table")
+            for row in limits.itertuples(index=False):
+                key = (mixture, row.estimator)
+                rows.setdefault(key, {})[label] = row.smallest_detected_fraction
+    table = pd.DataFrame(
+        [{"mixture": m, "estimator": e, **values} for (m, e), values in rows.items()]
+    )
+    return table.reindex(columns=["mixture", "estimator", *studies])
+
+
+def render_comparison(limits: pd.DataFrame, folders: Mapping[str, str]) -> str:
+    """Markdown of :func:`compare_limits`: one table per mixture, a column per study."""
+    labels = list(folders)
+    lines = [
+        "# Smallest string power fraction 1 − α detected at 3σ, study by study",
+        "",
+        "Studies: " + "; ".join(f"{label} ({folders[label]})" for label in labels) + ".",
+        "A dash: no fraction of that study's sweep is detected.",
+        "",
+    ]
+    for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
+        rows = limits[limits["mixture"] == mixture]
+        lines += [f"## {title}", "", "| estimator | " + " | ".join(labels) + " |"]
+        lines.append("|---|" + "---|" * len(labels))
+        for _, row in rows.iterrows():
+            shown = ["—" if row[label] != row[label] else f"{row[label]:.3g}" for label in labels]
+            lines.append(f"| {row['estimator']} | " + " | ".join(shown) + " |")
+        lines.append("")
+    return "\n".join(lines)

@@ -259,7 +259,8 @@ def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
         "|---|---|---|---|---|---|",
     ]
     for mixture in ("d1", "d2", "d3"):
-        table = frames.get(f"single_map/{mixture}")
+        group = mixture if mixture == "d1" else f"{mixture}/alpha_{alpha_label}"
+        table = frames.get(f"single_map/{group}")
         if table is None:
             continue
         for row in table.itertuples(index=False):
@@ -267,4 +268,20 @@ def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
                 f"| {mixture.upper()} | {row.estimator} | {row.band} | "
                 f"{row.detected_at_5pc:.2f} | {row.detected_at_1pc:.2f} | {row.roc_auc:.3f} |"
             )
+    for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
+        rates = frames.get(f"single_map_by_fraction/{mixture}")
+        if rates is None or rates["alpha"].nunique() < 2:
+            continue
+        fractions = sorted(rates["string_fraction"].unique())
+        lines += [
+            "",
+            f"## Single maps of {title} detected at 1 % false alarm, against 1 − α",
+            "",
+            "| estimator | " + " | ".join(f"1 − α = {f:.3g}" for f in fractions) + " |",
+            "|---|" + "---|" * len(fractions),
+        ]
+        for estimator, rows in rates.groupby("estimator", sort=False):
+            by_fraction = dict(zip(rows["string_fraction"], rows["detected_at_1pc"], strict=True))
+            cells = [f"{by_fraction[f]:.2f}" if f in by_fraction else "—" for f in fractions]
+            lines.append(f"| {estimator} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
