@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import resource
 import shutil
 import subprocess
 import sys
@@ -60,9 +61,13 @@ def main() -> None:
     if args.config:
         shutil.copy(args.config, folder / "config" / "bench.yaml")
         command += ["--configfile", "config/bench.yaml"]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     result = subprocess.run(command, cwd=folder, capture_output=True, text=True)
     wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    # Snakemake itself and every job, as the kernel counted them (not sampled).
+    run_cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
     if result.returncode != 0:
         sys.exit(f"the study failed in {folder}:\n{result.stderr[-3000:]}")
 
@@ -82,6 +87,11 @@ def main() -> None:
             f"{sum(values) / len(values):.2f} s each)"
         )
     print(f"sum of job CPU: {job_cpu:.1f} s")
+    print(
+        f"CPU of the whole run (Snakemake and every job, getrusage): {run_cpu:.1f} s, "
+        f"{run_cpu - job_cpu:.1f} s of it outside the benchmark records (Snakemake's own "
+        "work, interpreter start-up, the benchmark's 0.5 s sampling)"
+    )
     print(f"workflow overhead: {100 * overhead:.1f} %")
     print(f"peak memory of one job: {peak_rss:.0f} MB ({peak_rule})")
     print(f"jobs: {len(jobs)}")

@@ -12,6 +12,7 @@ rule fig1_maps:
         smk_log("fig1_maps"),
     benchmark:
         smk_benchmark("fig1_maps")
+    priority: 1
     conda:
         ENV
     params:
@@ -39,6 +40,7 @@ rule fig2_spectra:
         smk_log("fig2_spectra"),
     benchmark:
         smk_benchmark("fig2_spectra")
+    priority: 1
     conda:
         ENV
     params:

@@ -1,3 +1,8 @@
+# Priorities: CAMB first (everything waits for it), then the cluster model, then the
+# maps before the mixtures, so that what reads the maps (Figs. 1-2) does not wait for
+# the end of the run (2 cores idle less: bench/study.py).
+
+
 rule cmb_spectrum:
     """The CAMB temperature spectrum of the study's cosmology, computed once."""
     output:
@@ -6,6 +11,7 @@ rule cmb_spectrum:
         smk_log("cmb_spectrum"),
     benchmark:
         smk_benchmark("cmb_spectrum")
+    priority: 3
     conda:
         ENV
     params:
@@ -23,6 +29,7 @@ rule cluster_model:
         smk_log("cluster_model"),
     benchmark:
         smk_benchmark("cluster_model")
+    priority: 2
     conda:
         ENV
     params:
@@ -45,6 +52,7 @@ rule sky:
         smk_log("sky", "realisation"),
     benchmark:
         smk_benchmark("sky", "realisation")
+    priority: 1
     conda:
         ENV
     params:
@@ -69,6 +77,7 @@ rule strings:
         smk_log("strings", "realisation"),
     benchmark:
         smk_benchmark("strings", "realisation")
+    priority: 1
     conda:
         ENV
     params:
@@ -94,6 +103,7 @@ rule string_normalisation:
         smk_log("string_normalisation"),
     benchmark:
         smk_benchmark("string_normalisation")
+    priority: 1
     conda:
         ENV
     params:
