@@ -7,13 +7,12 @@ For an N² log N algorithm a doubling of N costs about 4.2-4.5 times more.
 
 from __future__ import annotations
 
-import os
+from nongauss.runtime import reexec_with_job_environment
 
-# One core, as a workflow job runs (set before numpy loads its BLAS).
-for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_variable, "1")
+# One core and the allocator settings of a workflow job (set before numpy loads).
+reexec_with_job_environment()
 
-import argparse
+import argparse  # noqa: E402
 import json
 import statistics
 import time

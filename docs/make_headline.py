@@ -1,10 +1,11 @@
 """Copy the headline results of a full run into docs/, with their provenance.
 
-    python docs/make_headline.py [--results results] [--alpha 0.82]
+    python docs/make_headline.py [--results results] [--alpha 0.82] [--beyond results]
 
 Writes docs/headline.md (the maxima of D1-D3, the products table, the verdicts of
 summary.md) and copies the normalised-kurtosis and products figures, stamped with
-the git commit and the config digest of the run they came from.
+the git commit and the config digest of the run they came from; and, where the run
+made them, the detection figures and the comparison of studies.
 """
 
 from __future__ import annotations
@@ -23,6 +24,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", default="results")
     parser.add_argument("--alpha", default="0.82")
+    parser.add_argument(
+        "--beyond", help="results folder of the sweep and comparison (default: --results)"
+    )
     args = parser.parse_args()
     results = Path(args.results)
     tables = results / "tables"
@@ -38,6 +42,18 @@ def main() -> None:
     figures = [f"normalised_kurtosis_alpha_{args.alpha}.png", f"products_alpha_{args.alpha}.png"]
     for name in figures:
         shutil.copy(results / "figures" / name, DOCS / name)
+    # Beyond the paper, where the run has them (config/sweep.yaml, config/instruments.yaml).
+    beyond = [
+        "detection_vs_string_fraction.png",
+        "single_map_vs_string_fraction.png",
+        "detection_by_study.png",
+    ]
+    sweep = Path(args.beyond or args.results)
+    for name in beyond:
+        if (sweep / "figures" / name).exists():
+            shutil.copy(sweep / "figures" / name, DOCS / name)
+    if (sweep / "tables" / "comparison.md").exists():
+        shutil.copy(sweep / "tables" / "comparison.md", DOCS / "comparison.md")
     verdicts = [
         line
         for line in (results / "summary.md").read_text().splitlines()
