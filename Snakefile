@@ -35,3 +35,12 @@ rule all:
     default_target: True
     input:
         smk_final_targets(),
+
+
+onstart:
+    # Snakemake's job-rate limiter (meant for cluster submission) arms a timer in every
+    # scheduling round and each timer starts another round, so rounds multiply with
+    # the finished jobs (snakemake PR #3744): 74 s of Snakemake CPU in the default
+    # study on 2 cores, 14 s without it. Locally there is nothing to rate-limit.
+    if workflow.local_exec and hasattr(workflow.scheduler, "job_rate_limiter"):
+        workflow.scheduler.job_rate_limiter = None

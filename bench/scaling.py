@@ -1,6 +1,6 @@
 """Time analyse_map and each simulator for growing maps, and the growth per doubling.
 
-    python bench/scaling.py [--sizes 250 500 1000 2000] [--repeats 3]
+    python bench/scaling.py [--sizes 250 500 1000 2000] [--repeats 3] [--min-seconds 2]
 
 For an N² log N algorithm a doubling of N costs about 4.2-4.5 times more.
 """
@@ -22,9 +22,14 @@ from nongauss.settings import settings_from_config
 from nongauss.sims import compute_cmb_spectrum, simulate
 
 
-def median_seconds(function, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
+def median_seconds(function, repeats: int, min_total: float) -> float:
+    """Median of at least ``repeats`` runs, and of enough runs to fill ``min_total`` s.
+
+    Fast cases (a few ms at N = 250) are repeated more, so that the growth factors
+    are not the noise of a single timer tick or scheduler hiccup.
+    """
+    times: list[float] = []
+    while len(times) < repeats or sum(times) < min_total:
         start = time.perf_counter()
         function()
         times.append(time.perf_counter() - start)
@@ -34,7 +39,10 @@ def median_seconds(function, repeats: int) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[250, 500, 1000, 2000])
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=3, help="at least this many runs")
+    parser.add_argument(
+        "--min-seconds", type=float, default=2.0, help="and runs enough to fill this time"
+    )
     args = parser.parse_args()
     spectrum = compute_cmb_spectrum(settings_from_config().cosmology)
     timings: dict[str, list[float]] = {"analyse_map": [], "cmb": [], "ksz": [], "cs": []}
@@ -50,7 +58,7 @@ def main() -> None:
             "cs": lambda s=settings: simulate("cs", 1, s),
         }
         for name, function in cases.items():
-            timings[name].append(median_seconds(function, args.repeats))
+            timings[name].append(median_seconds(function, args.repeats, args.min_seconds))
         print(f"N = {size:5d}: " + ", ".join(f"{k} {v[-1]:.3f} s" for k, v in timings.items()))
     growth = {
         name: [round(b / a, 2) for a, b in zip(values, values[1:], strict=False)]

@@ -143,3 +143,21 @@ def test_a_truncated_cluster_model_names_itself(tmp_path):
     path.write_bytes(b"not hdf5")
     with pytest.raises(CorruptFileError, match="model.h5.*snakemake --forcerun cluster_model"):
         read_cluster_model(path, remedy="snakemake --forcerun cluster_model")
+
+
+def test_patches_and_ffts_paint_the_same_map():
+    # Sparse bins are painted patch by patch, dense ones by FFT: the same sum either
+    # way, including cores whose profile is capped at half the map and wraps.
+    rng = np.random.default_rng(4)
+    shape = (96, 96)
+    n = 300
+    x, y = rng.random(n) * 96, rng.random(n) * 96
+    core = np.exp(rng.uniform(np.log(0.03), np.log(12.0), n))
+    weights = rng.standard_normal(n)
+    by_fft = paint_profiles(shape, x, y, core, weights, 10.0, direct_fraction=0.0)
+    by_patch = paint_profiles(shape, x, y, core, weights, 10.0, direct_fraction=np.inf)
+    mixed = paint_profiles(shape, x, y, core, weights, 10.0)
+    scale = np.abs(by_fft).max()
+    np.testing.assert_allclose(by_patch, by_fft, atol=1e-12 * scale)
+    np.testing.assert_allclose(mixed, by_fft, atol=1e-12 * scale)
+    assert by_patch.sum() == pytest.approx(weights.sum(), rel=1e-9, abs=1e-9)

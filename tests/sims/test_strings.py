@@ -6,7 +6,7 @@ import pytest
 from nongauss.flatsky import binned_power_spectrum
 from nongauss.settings import ConfigError, settings_from_config
 from nongauss.sims import gaussian_twin, simulate
-from nongauss.sims.strings import string_slices
+from nongauss.sims.strings import _paint_batch, string_slices
 from nongauss.stats import excess_kurtosis, moments
 
 
@@ -79,3 +79,40 @@ def test_same_seed_same_bytes_and_realisations_differ():
 def test_bad_string_config_names_the_key(section, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         settings_from_config({"strings": section})
+
+
+def _one_segment_map(n_pixels, centre, along, half_length, half_width, copies=1):
+    image = np.zeros((n_pixels, n_pixels))
+    reach = int(np.ceil(half_length + half_width)) + 1
+    _paint_batch(
+        image,
+        np.repeat([centre], copies, axis=0),
+        np.repeat([along], copies, axis=0),
+        np.full(copies, half_length),
+        np.full(copies, half_width),
+        np.full(copies, 2.0),  # step height A = 2: values run from -1 to 1
+        reach,
+        1.0,
+    )
+    return image
+
+
+def test_a_segment_is_the_tent_step_of_the_model():
+    # A segment along the columns through pixel row 20.5 (between rows 20 and 21):
+    # u runs along the columns, w = row offset; ½A·step(w)·(1 - |w|/H) for |u| ≤ L.
+    image = _one_segment_map(64, (20.5, 32.0), (0.0, 1.0), half_length=10.0, half_width=8.0)
+    rows = np.arange(64) - 20.5
+    expected_column = np.clip(2 * rows, -1, 1) * np.clip(1 - np.abs(rows) / 8.0, 0, None)
+    np.testing.assert_allclose(image[:, 32], -expected_column, atol=1e-6)
+    assert np.all(image[:, 32 + 11] == 0) and np.all(image[:, 32 - 11] == 0)  # |u| > L
+    assert np.abs(image).sum() > 0
+
+
+def test_overlapping_stamps_of_one_batch_add_up():
+    # Stamps of one batch that cover the same pixels must add (an indexed `+=` would
+    # keep only one of them).
+    once = _one_segment_map(48, (10.3, 40.7), (0.6, 0.8), 9.0, 12.0)
+    thrice = _one_segment_map(48, (10.3, 40.7), (0.6, 0.8), 9.0, 12.0, copies=3)
+    np.testing.assert_allclose(thrice, 3 * once, rtol=1e-6, atol=1e-9)
+    # ... and wrap around the torus: the stamp crosses the right edge (col 40.7 + 12).
+    assert np.abs(once[:, :5]).sum() > 0

@@ -6,7 +6,8 @@ the torus; isothermal β = 2/3 gas truncated at the Bryan-Norman virial radius w
 core radius R_vir/p; a Gaussian line-of-sight velocity of linear-theory scatter;
 ΔT = −T_CMB τ v_r/c. Clusters are painted in bins of angular core size: each
 bin's clusters are deposited by cloud-in-cell and convolved with the bin's
-profile by FFT, so the map conserves every cluster's integrated optical depth.
+profile (by FFT for a crowded bin, patch by patch for a sparse one: the same sum),
+so the map conserves every cluster's integrated optical depth.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ __all__ = [
 
 _MASS_FUNCTION_MODELS = {"press_schechter": "press74", "sheth_tormen": "sheth99"}
 _ELECTRON_MU = 1.14  # mean mass per electron, in proton masses (spec §2)
+_MAX_STAMP_ELEMENTS = 500_000  # patch pixels per batch: temporaries stay in cache
 
 
 @dataclass(frozen=True)
@@ -140,10 +142,28 @@ def cluster_model(
     )
 
 
+def _uniform_grid_position(values: np.ndarray, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cell index and fraction of ``values`` on the uniform ``grid`` (clamped to its ends).
+
+    One position serves every table on the grid, at a few operations per value (np.interp
+    searches the grid again for each table).
+    """
+    step = (grid[-1] - grid[0]) / (grid.size - 1)
+    if not np.allclose(np.diff(grid), step, rtol=1e-9, atol=0.0):
+        raise ValueError("the cluster model's z and ln M tables must be uniform grids")
+    position = np.clip((values - grid[0]) / step, 0.0, grid.size - 1)
+    index = np.minimum(position.astype(np.int64), grid.size - 2)
+    return index, position - index
+
+
+def _lerp(table: np.ndarray, index: np.ndarray, fraction: np.ndarray) -> np.ndarray:
+    return table[index] + fraction * (table[index + 1] - table[index])
+
+
 def velocity_dispersion(model: ClusterModel, mass: np.ndarray, z: np.ndarray) -> np.ndarray:
     """Linear-theory line-of-sight velocity scatter σ_v(M, z) in km/s (spec §2)."""
-    sigma = np.interp(np.log(mass), model.ln_mass_table, model.sigma_minus1)
-    return np.interp(z, model.z_table, model.velocity_factor) * sigma
+    sigma = _lerp(model.sigma_minus1, *_uniform_grid_position(np.log(mass), model.ln_mass_table))
+    return _lerp(model.velocity_factor, *_uniform_grid_position(z, model.z_table)) * sigma
 
 
 @dataclass(frozen=True)
@@ -175,17 +195,18 @@ def draw_clusters(
     mass = np.exp(ln_mass)
     x = rng.random(n) * n_pixels
     y = rng.random(n) * n_pixels
-    sigma_v = velocity_dispersion(model, mass, z)
-    velocity = rng.standard_normal(n) * sigma_v
+    z_at = _uniform_grid_position(z, model.z_table)
+    sigma = _lerp(model.sigma_minus1, *_uniform_grid_position(ln_mass, model.ln_mass_table))
+    velocity = rng.standard_normal(n) * (_lerp(model.velocity_factor, *z_at) * sigma)
 
     h = model.h
-    hubble = np.interp(z, model.z_table, model.hubble)
-    omega_m = np.interp(z, model.z_table, model.omega_m)
-    delta_vir = 18 * np.pi**2 + 82 * (omega_m - 1) - 39 * (omega_m - 1) ** 2  # Bryan-Norman
-    rho_crit = 3 * hubble**2 / (8 * np.pi * constants.G_MPC_KMS2_MSUN)  # M⊙/Mpc^3
+    hubble = _lerp(model.hubble, *z_at)
+    omega_m_minus_1 = _lerp(model.omega_m, *z_at) - 1
+    delta_vir = 18 * np.pi**2 + (82 - 39 * omega_m_minus_1) * omega_m_minus_1  # Bryan-Norman
+    rho_crit = 3 / (8 * np.pi * constants.G_MPC_KMS2_MSUN) * hubble * hubble  # M⊙/Mpc^3
     mass_msun = mass / h
-    r_vir = (3 * mass_msun / (4 * np.pi * delta_vir * rho_crit)) ** (1 / 3)  # physical Mpc
-    angular_distance = np.interp(z, model.z_table, model.comoving_distance) / h / (1 + z)
+    r_vir = np.cbrt(3 * mass_msun / (4 * np.pi * delta_vir * rho_crit))  # physical Mpc
+    angular_distance = _lerp(model.comoving_distance, *z_at) / h / (1 + z)
     n_electrons = (
         parameters.gas_fraction
         * mass_msun
@@ -216,12 +237,13 @@ def beta_profile(x: np.ndarray, core_ratio: float) -> np.ndarray:
 
 
 @cache
-def _profile_fourier(shape: tuple[int, int], core_pixels: float, core_ratio: float) -> np.ndarray:
-    """rfft2 of a unit-sum pixelised profile of core radius ``core_pixels``, centred at 0.
+def _profile_stamp(core_pixels: float, core_ratio: float, max_reach: int) -> np.ndarray:
+    """Unit-sum pixelised profile of core radius ``core_pixels``, side 2·reach + 1.
 
-    Sub-pixel sampling resolves cores smaller than a pixel; the profile wraps on the torus.
+    Centred on the middle pixel; sub-pixel sampling resolves cores smaller than a
+    pixel; the reach is capped at ``max_reach`` (half the map: the profile then wraps).
     """
-    reach = min(int(math.ceil(core_ratio * core_pixels)) + 1, max(shape) // 2)
+    reach = min(int(math.ceil(core_ratio * core_pixels)) + 1, max_reach)
     sub = int(np.clip(math.ceil(4.0 / core_pixels), 1, 16))
     offsets = (np.arange(sub) + 0.5) / sub - 0.5
     grid = np.arange(-reach, reach + 1)
@@ -230,11 +252,17 @@ def _profile_fourier(shape: tuple[int, int], core_pixels: float, core_ratio: flo
     values = beta_profile(radius, core_ratio)
     size = grid.size
     stamp = values.reshape(size, sub, size, sub).sum(axis=(1, 3))
-    stamp /= stamp.sum()
+    return stamp / stamp.sum()
+
+
+@cache
+def _profile_fourier(shape: tuple[int, int], core_pixels: float, core_ratio: float) -> np.ndarray:
+    """rfft2 of :func:`_profile_stamp` centred at pixel (0, 0) of a map of ``shape``."""
+    stamp = _profile_stamp(core_pixels, core_ratio, max(shape) // 2)
+    reach = stamp.shape[0] // 2
+    grid = np.arange(-reach, reach + 1)
     kernel = np.zeros(shape)
-    rows = np.mod(grid, shape[0])
-    cols = np.mod(grid, shape[1])
-    np.add.at(kernel, (rows[:, None], cols[None, :]), stamp)
+    np.add.at(kernel, (np.mod(grid, shape[0])[:, None], np.mod(grid, shape[1])[None, :]), stamp)
     return scipy.fft.rfft2(kernel)
 
 
@@ -259,6 +287,43 @@ def _cloud_in_cell(
     return np.bincount(index, weights=share, minlength=shape[0] * shape[1]).reshape(shape)
 
 
+def _paint_direct(
+    image: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    weights: np.ndarray,
+    stamp: np.ndarray,
+) -> None:
+    """Add, for each cluster, its cloud-in-cell deposit convolved with ``stamp``.
+
+    The same sum as :func:`_cloud_in_cell` followed by a circular convolution with
+    the stamp, written out pixel by pixel: each cluster adds a (m + 1)² patch, its
+    stamp shifted by the four cloud-in-cell weights. Batched to bound memory.
+    """
+    shape = image.shape
+    reach = stamp.shape[0] // 2
+    padded = np.zeros((stamp.shape[0] + 1, stamp.shape[1] + 1))
+    padded[:-1, :-1] = stamp
+    below = np.roll(padded, 1, axis=0)  # the stamp one row down
+    flat = image.reshape(-1)
+    offsets = np.arange(-reach, reach + 2)
+    per_batch = max(1, _MAX_STAMP_ELEMENTS // padded.size)
+    for start in range(0, x.size, per_batch):
+        batch = slice(start, start + per_batch)
+        x0 = np.floor(x[batch])
+        y0 = np.floor(y[batch])
+        fx = (x[batch] - x0)[:, None, None]
+        fy = (y[batch] - y0)[:, None, None]
+        rows_shifted = (1 - fx) * padded + fx * below  # (n, m + 1, m + 1)
+        patch = (1 - fy) * rows_shifted
+        patch[:, :, 1:] += fy * rows_shifted[:, :, :-1]
+        patch *= weights[batch][:, None, None]
+        rows = (x0.astype(np.int64)[:, None] + offsets) % shape[0]
+        cols = (y0.astype(np.int64)[:, None] + offsets) % shape[1]
+        index = rows[:, :, None] * shape[1] + cols[:, None, :]
+        np.add.at(flat, index.reshape(-1), patch.reshape(-1))
+
+
 def paint_profiles(
     shape: tuple[int, int],
     x: np.ndarray,
@@ -267,13 +332,18 @@ def paint_profiles(
     weights: np.ndarray,
     core_ratio: float,
     bin_ratio: float = 1.1,
+    direct_fraction: float = 1.0,
 ) -> np.ndarray:
     """Sum of truncated β profiles of total ``weights`` at (x, y) on a periodic grid.
 
     Profiles whose truncation radius is below half a pixel are deposited as points;
     the others are grouped in logarithmic bins of core radius (width ``bin_ratio``),
-    each bin deposited by cloud-in-cell and convolved by FFT with the profile of the
-    bin's geometric-mean core radius. ``painted.sum() == weights.sum()`` to rounding.
+    each bin deposited by cloud-in-cell and convolved with the profile of the bin's
+    geometric-mean core radius. A bin whose patches would cover fewer pixels than
+    ``direct_fraction`` maps is painted patch by patch (cost per cluster); the others
+    by one FFT each (cost per map): the same sum either way, to rounding, and a cost
+    that grows as the number of clusters, N² (0 forces the FFT everywhere, ``inf``
+    the patches). ``painted.sum() == weights.sum()`` to rounding.
     """
     points = core_ratio * core_pixels < 0.5
     total = _cloud_in_cell(shape, x[points], y[points], weights[points])
@@ -284,17 +354,27 @@ def paint_profiles(
     step = math.log(bin_ratio)
     # Bins anchored at one pixel, so the same bin has the same profile in every map.
     bins = np.floor(log_core / step).astype(np.int64)
-    fourier = np.zeros((shape[0], shape[1] // 2 + 1), dtype=np.complex128)
+    fourier = None
     xr, yr, wr = x[resolved], y[resolved], weights[resolved]
     order = np.argsort(bins, kind="stable")
     bins_sorted = bins[order]
     boundaries = np.flatnonzero(np.diff(bins_sorted)) + 1
-    # One deposit and one FFT per occupied bin (a few tens), never one per cluster.
+    max_reach = max(shape) // 2
+    # One patch batch or one FFT per occupied bin (a few tens), never one per cluster.
     for chunk in np.split(order, boundaries):
-        bin_index = bins[chunk[0]]
-        core = math.exp((bin_index + 0.5) * step)
-        deposit = _cloud_in_cell(shape, xr[chunk], yr[chunk], wr[chunk])
-        fourier += scipy.fft.rfft2(deposit) * _profile_fourier(shape, core, core_ratio)
+        core = math.exp((bins[chunk[0]] + 0.5) * step)
+        stamp = _profile_stamp(core, core_ratio, max_reach)
+        if chunk.size * (stamp.shape[0] + 1) ** 2 <= direct_fraction * total.size:
+            _paint_direct(total, xr[chunk], yr[chunk], wr[chunk], stamp)
+            continue
+        term = scipy.fft.rfft2(_cloud_in_cell(shape, xr[chunk], yr[chunk], wr[chunk]))
+        term *= _profile_fourier(shape, core, core_ratio)
+        if fourier is None:
+            fourier = term
+        else:
+            fourier += term
+    if fourier is None:
+        return total
     return total + scipy.fft.irfft2(fourier, s=shape)
 
 

@@ -25,7 +25,7 @@ from nongauss.sims.cosmo import colossus_cosmology
 
 __all__ = ["StringParameters", "StringSlices", "string_slices", "synthesise_strings"]
 
-_MAX_STAMP_ELEMENTS = 4_000_000  # per batch of segments, to bound memory
+_MAX_STAMP_ELEMENTS = 500_000  # stamp pixels per batch: temporaries stay in cache
 
 
 @dataclass(frozen=True)
@@ -99,26 +99,42 @@ def _draw_segments(
 
 
 def _paint_batch(image, centre, along, half_length, half_width, amplitude, reach, ramp_pixels):
+    """Add the stamps of one batch of segments (all of side 2·reach + 1) to ``image``.
+
+    Stamp values are computed in float32 (positions to ~1e-4 pixel) and added into
+    the float64 map with ``np.add.at``, whose cost is per stamp pixel: a bincount
+    would also cost a whole map per batch, a term that grows as N⁴.
+    """
     n_pixels = image.shape[0]
-    offsets = np.arange(-reach, reach + 1)
+    dtype = np.float32
+    offsets = np.arange(-reach, reach + 1, dtype=dtype)
     base = np.floor(centre).astype(np.int64)
-    frac = centre - base
-    # Offsets of each stamp pixel from the exact centre: (n, m, m) per axis.
-    d0 = offsets[None, :, None] - frac[:, 0, None, None]
-    d1 = offsets[None, None, :] - frac[:, 1, None, None]
-    u = d0 * along[:, 0, None, None] + d1 * along[:, 1, None, None]
-    w = -d0 * along[:, 1, None, None] + d1 * along[:, 0, None, None]
-    hw = half_width[:, None, None]
-    tent = np.clip(1 - np.abs(w) / hw, 0.0, None)
-    step = np.clip(w / (0.5 * ramp_pixels), -1.0, 1.0)  # anti-aliasing ramp
-    inside = np.abs(u) <= half_length[:, None, None]
-    values = 0.5 * amplitude[:, None, None] * step * tent * inside
-    rows = (base[:, 0, None, None] + offsets[None, :, None]) % n_pixels
-    cols = (base[:, 1, None, None] + offsets[None, None, :]) % n_pixels
-    index = np.broadcast_to(rows * n_pixels + cols, values.shape)
-    image += np.bincount(index.ravel(), weights=values.ravel(), minlength=image.size).reshape(
-        image.shape
-    )
+    frac = (centre - base).astype(dtype)
+    a0 = along[:, 0, None].astype(dtype)
+    a1 = along[:, 1, None].astype(dtype)
+    # Offsets of each stamp pixel from the exact centre: d0 down the rows, d1 along
+    # the columns, (n, m) each; u along the segment, w across it, (n, m, m).
+    d0 = offsets[None, :] - frac[:, 0, None]
+    d1 = offsets[None, :] - frac[:, 1, None]
+    u = (d0 * a0)[:, :, None] + (d1 * a1)[:, None, :]
+    w = (d1 * a0)[:, None, :] - (d0 * a1)[:, :, None]
+    inside = np.abs(u, out=u) <= half_length[:, None, None].astype(dtype)
+    del u
+    tent = np.abs(w)
+    tent *= (-1 / half_width[:, None, None]).astype(dtype)
+    tent += 1
+    np.maximum(tent, 0, out=tent)
+    w *= dtype(2 / ramp_pixels)  # the anti-aliasing ramp across the step
+    np.clip(w, -1, 1, out=w)
+    w *= tent
+    del tent
+    w *= (0.5 * amplitude[:, None, None]).astype(dtype)
+    w *= inside
+    rows = (base[:, 0, None] + np.arange(-reach, reach + 1)) % n_pixels
+    cols = (base[:, 1, None] + np.arange(-reach, reach + 1)) % n_pixels
+    index = rows[:, :, None] * n_pixels + cols[:, None, :]
+    # float64 values: add.at has no fast path for a float32 operand into float64.
+    np.add.at(image.reshape(-1), index.reshape(-1), w.reshape(-1).astype(np.float64))
 
 
 def synthesise_strings(
