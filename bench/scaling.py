@@ -2,7 +2,8 @@
 
     python bench/scaling.py [--sizes 250 500 1000 2000] [--repeats 3] [--min-seconds 2]
 
-For an N² log N algorithm a doubling of N costs about 4.2-4.5 times more.
+For an N² log N algorithm a doubling of N costs about 4.2-4.5 times more. Each time
+is the fastest of at least 3 runs that fill at least 2 s (single-core, job environment).
 """
 
 from __future__ import annotations
@@ -14,7 +15,6 @@ reexec_with_job_environment()
 
 import argparse  # noqa: E402
 import json
-import statistics
 import time
 
 import nongauss
@@ -22,18 +22,19 @@ from nongauss.settings import settings_from_config
 from nongauss.sims import compute_cmb_spectrum, simulate
 
 
-def median_seconds(function, repeats: int, min_total: float) -> float:
-    """Median of at least ``repeats`` runs, and of enough runs to fill ``min_total`` s.
+def best_seconds(function, repeats: int, min_total: float) -> float:
+    """Fastest of at least ``repeats`` runs, and of enough runs to fill ``min_total`` s.
 
-    Fast cases (a few ms at N = 250) are repeated more, so that the growth factors
-    are not the noise of a single timer tick or scheduler hiccup.
+    The code is deterministic, so the spread between runs is the machine's (other
+    processes, the VM's neighbours): the fastest run is the cost of the code itself
+    (as timeit advises), and fast cases (a few ms at N = 250) are run more often.
     """
     times: list[float] = []
     while len(times) < repeats or sum(times) < min_total:
         start = time.perf_counter()
         function()
         times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    return min(times)
 
 
 def main() -> None:
@@ -58,7 +59,7 @@ def main() -> None:
             "cs": lambda s=settings: simulate("cs", 1, s),
         }
         for name, function in cases.items():
-            timings[name].append(median_seconds(function, args.repeats, args.min_seconds))
+            timings[name].append(best_seconds(function, args.repeats, args.min_seconds))
         print(f"N = {size:5d}: " + ", ".join(f"{k} {v[-1]:.3f} s" for k, v in timings.items()))
     growth = {
         name: [round(b / a, 2) for a, b in zip(values, values[1:], strict=False)]

@@ -152,15 +152,16 @@ def synthesise_strings(
     )
     image = np.zeros((n_pixels, n_pixels))
     # Stamps are squares of side 2·reach + 1; segments are grouped by slice and by
-    # reach (steps of 25 %) and painted in memory-bounded batches: a loop over a few
-    # dozen groups, never over segments.
+    # reach (steps of 25 %) and painted in batches of bounded size: a loop over a few
+    # dozen groups, never over segments. Within a group, segments go in row order, so
+    # the stamps of one batch touch a band of the map, not all of it (cache).
     extent = np.maximum(
         np.abs(along[:, 0]) * half_length + np.abs(along[:, 1]) * half_width,
         np.abs(along[:, 1]) * half_length + np.abs(along[:, 0]) * half_width,
     )
     reach = np.minimum(np.ceil(extent).astype(np.int64) + 1, (n_pixels - 1) // 2)
     group = slice_of * 1000 + np.ceil(np.log(reach) / np.log(1.25)).astype(np.int64)
-    order = np.argsort(group, kind="stable")
+    order = np.lexsort((centre[:, 0], group))
     boundaries = np.flatnonzero(np.diff(group[order])) + 1
     for members in np.split(order, boundaries):
         group_reach = int(reach[members].max())
