@@ -195,11 +195,10 @@ def draw_clusters(
     mass = np.exp(ln_mass)
     x = rng.random(n) * n_pixels
     y = rng.random(n) * n_pixels
-    z_at = _uniform_grid_position(z, model.z_table)
-    sigma = _lerp(model.sigma_minus1, *_uniform_grid_position(ln_mass, model.ln_mass_table))
-    velocity = rng.standard_normal(n) * (_lerp(model.velocity_factor, *z_at) * sigma)
+    velocity = rng.standard_normal(n) * velocity_dispersion(model, mass, z)
 
     h = model.h
+    z_at = _uniform_grid_position(z, model.z_table)  # one position for every z table
     hubble = _lerp(model.hubble, *z_at)
     omega_m_minus_1 = _lerp(model.omega_m, *z_at) - 1
     delta_vir = 18 * np.pi**2 + (82 - 39 * omega_m_minus_1) * omega_m_minus_1  # Bryan-Norman
