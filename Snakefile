@@ -42,5 +42,7 @@ onstart:
     # scheduling round and each timer starts another round, so rounds multiply with
     # the finished jobs (snakemake PR #3744): 74 s of Snakemake CPU in the default
     # study on 2 cores, 14 s without it. Locally there is nothing to rate-limit.
-    if workflow.local_exec and hasattr(workflow.scheduler, "job_rate_limiter"):
-        workflow.scheduler.job_rate_limiter = None
+    # (Snakemake's internals: if they change, this does nothing and the limiter stays.)
+    scheduler = getattr(workflow, "scheduler", None)
+    if workflow.local_exec and hasattr(scheduler, "job_rate_limiter"):
+        scheduler.job_rate_limiter = None
