@@ -6,6 +6,9 @@ Prints the wall time, the sum of job CPU seconds from the `benchmark:` files (pe
 rule), the workflow overhead (cores × wall − Σ job CPU) / (cores × wall), the peak
 memory of the largest job, the number of jobs and, as its last line, the same
 figures as one JSON object (wall_s, job_cpu_s, overhead, peak_rss_mb, n_jobs).
+Beside them, the CPU of the whole run by the kernel (getrusage) and what of it the
+benchmark files miss: Snakemake's own process, and the end of each job after the
+benchmark's last 0.5 s sample.
 """
 
 from __future__ import annotations
@@ -24,6 +27,20 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 WORKFLOW_FILES = ("Snakefile", "config", "workflow", "profiles")
+SNAKEMAKE_CPU_FILE = "snakemake_cpu.json"
+# `python -m snakemake`, which also writes the CPU of Snakemake's own process (its
+# scheduler, bookkeeping and benchmark sampling, not its jobs) when it exits.
+SNAKEMAKE_WITH_CPU = f"""
+import atexit, json, resource, sys
+def _write():
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    with open({SNAKEMAKE_CPU_FILE!r}, "w") as handle:
+        json.dump({{"cpu_s": usage.ru_utime + usage.ru_stime}}, handle)
+atexit.register(_write)
+from snakemake.cli import main
+sys.argv[0] = "snakemake"
+main()
+"""
 
 
 def copy_workflow(target: Path) -> None:
@@ -57,7 +74,7 @@ def main() -> None:
     folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="nongauss-study-"))
     folder.mkdir(parents=True, exist_ok=True)
     copy_workflow(folder)
-    command = [sys.executable, "-m", "snakemake", "--cores", str(args.cores)]
+    command = [sys.executable, "-c", SNAKEMAKE_WITH_CPU, "--cores", str(args.cores)]
     if args.config:
         shutil.copy(args.config, folder / "config" / "bench.yaml")
         command += ["--configfile", "config/bench.yaml"]
@@ -89,8 +106,12 @@ def main() -> None:
     print(f"sum of job CPU: {job_cpu:.1f} s")
     print(
         f"CPU of the whole run (Snakemake and every job, getrusage): {run_cpu:.1f} s, "
-        f"{run_cpu - job_cpu:.1f} s of it outside the benchmark records (Snakemake's own "
-        "work, interpreter start-up, the benchmark's 0.5 s sampling)"
+        f"{run_cpu - job_cpu:.1f} s of it outside the benchmark records"
+    )
+    snakemake_cpu = json.loads((folder / SNAKEMAKE_CPU_FILE).read_text())["cpu_s"]
+    print(
+        f"  of which Snakemake's own process: {snakemake_cpu:.1f} s; the jobs' CPU that "
+        f"their benchmark sampling missed: {run_cpu - job_cpu - snakemake_cpu:.1f} s"
     )
     print(f"workflow overhead: {100 * overhead:.1f} %")
     print(f"peak memory of one job: {peak_rss:.0f} MB ({peak_rule})")
