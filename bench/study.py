@@ -1,6 +1,6 @@
 """Run the whole study from clean in a temporary folder and print what it cost.
 
-    python bench/study.py [--config FILE] [--cores 2] [--keep DIR]
+    python bench/study.py [--config FILE] [--cores 2] [--keep DIR] [--then-config FILE]
 
 Prints the wall time, the sum of job CPU seconds from the `benchmark:` files (per
 rule), the workflow overhead (cores × wall − Σ job CPU) / (cores × wall), the peak
@@ -9,6 +9,12 @@ figures as one JSON object (wall_s, job_cpu_s, overhead, peak_rss_mb, n_jobs).
 Beside them, the CPU of the whole run by the kernel (getrusage) and what of it the
 benchmark files miss: Snakemake's own process, and the end of each job after the
 benchmark's last 0.5 s sample.
+
+With ``--then-config FILE`` (e.g. ``alphas: [0.82, 0.85]``) the finished study is
+then rerun with that file on top, as a user editing the config would, and the rerun
+is timed too: its wall time as a fraction of the full run's, and its jobs' CPU as a
+fraction of the full run's job CPU (the work it redoes: on the same cores the wall
+fraction cannot go far below it). Its figures join the JSON line (``rerun_*``).
 """
 
 from __future__ import annotations
@@ -52,11 +58,16 @@ def copy_workflow(target: Path) -> None:
             shutil.copy(source, target / name)
 
 
-def read_benchmarks(folder: Path) -> list[tuple[str, float, float]]:
-    """(rule, cpu seconds, max RSS in MB) of every job that left a benchmark file."""
+def read_benchmarks(folder: Path, since: float = 0.0) -> list[tuple[str, float, float]]:
+    """(rule, cpu seconds, max RSS in MB) of every job that left a benchmark file.
+
+    ``since``: only the files written from that time on (time.time(): a rerun's jobs).
+    """
     jobs = []
     top = folder / "results" / "benchmarks"
     for path in sorted(top.rglob("*.tsv")):
+        if path.stat().st_mtime < since:
+            continue
         with open(path) as handle:
             row = next(csv.DictReader(handle, delimiter="\t"))
         rss = float(row["max_rss"]) if row["max_rss"] not in {"", "NA", "-"} else 0.0
@@ -64,29 +75,41 @@ def read_benchmarks(folder: Path) -> list[tuple[str, float, float]]:
     return jobs
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--config", help="a config file on top of config/config.yaml")
-    parser.add_argument("--cores", type=int, default=2)
-    parser.add_argument("--keep", help="run in this folder (kept) instead of a temporary one")
-    args = parser.parse_args()
-
-    folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="nongauss-study-"))
-    folder.mkdir(parents=True, exist_ok=True)
-    copy_workflow(folder)
-    command = [sys.executable, "-c", SNAKEMAKE_WITH_CPU, "--cores", str(args.cores)]
-    if args.config:
-        shutil.copy(args.config, folder / "config" / "bench.yaml")
-        command += ["--configfile", "config/bench.yaml"]
+def run_snakemake(folder: Path, arguments: list[str]) -> tuple[float, float]:
+    """Run Snakemake in ``folder``; (wall seconds, CPU of it and its jobs by getrusage)."""
+    command = [sys.executable, "-c", SNAKEMAKE_WITH_CPU, *arguments]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     result = subprocess.run(command, cwd=folder, capture_output=True, text=True)
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    # Snakemake itself and every job, as the kernel counted them (not sampled).
-    run_cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
     if result.returncode != 0:
         sys.exit(f"the study failed in {folder}:\n{result.stderr[-3000:]}")
+    # Snakemake itself and every job, as the kernel counted them (not sampled).
+    return wall, (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--config", help="a config file on top of config/config.yaml")
+    parser.add_argument("--cores", type=int, default=2)
+    parser.add_argument("--keep", help="run in this folder (kept) instead of a temporary one")
+    parser.add_argument(
+        "--then-config", help="then rerun with this config file on top, and time the rerun"
+    )
+    args = parser.parse_args()
+
+    folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="nongauss-study-"))
+    folder.mkdir(parents=True, exist_ok=True)
+    copy_workflow(folder)
+    arguments = ["--cores", str(args.cores)]
+    config_files = []
+    if args.config:
+        shutil.copy(args.config, folder / "config" / "bench.yaml")
+        config_files.append("config/bench.yaml")
+    if config_files:
+        arguments += ["--configfile", *config_files]
+    wall, run_cpu = run_snakemake(folder, arguments)
 
     jobs = read_benchmarks(folder)
     per_rule: dict[str, list[float]] = defaultdict(list)
@@ -116,17 +139,35 @@ def main() -> None:
     print(f"workflow overhead: {100 * overhead:.1f} %")
     print(f"peak memory of one job: {peak_rss:.0f} MB ({peak_rule})")
     print(f"jobs: {len(jobs)}")
-    print(
-        json.dumps(
-            {
-                "wall_s": round(wall, 1),
-                "job_cpu_s": round(job_cpu, 1),
-                "overhead": round(overhead, 3),
-                "peak_rss_mb": round(peak_rss, 1),
-                "n_jobs": len(jobs),
-            }
+    figures = {
+        "wall_s": round(wall, 1),
+        "job_cpu_s": round(job_cpu, 1),
+        "overhead": round(overhead, 3),
+        "peak_rss_mb": round(peak_rss, 1),
+        "n_jobs": len(jobs),
+    }
+    if args.then_config:
+        shutil.copy(args.then_config, folder / "config" / "then.yaml")
+        edit_arguments = ["--cores", str(args.cores), "--configfile"]
+        edit_arguments += [*config_files, "config/then.yaml"]
+        since = time.time()
+        rerun_wall, _ = run_snakemake(folder, edit_arguments)
+        rerun_jobs = read_benchmarks(folder, since=since)
+        rerun_cpu = sum(cpu for _, cpu, _ in rerun_jobs)
+        rules = sorted({rule for rule, _, _ in rerun_jobs})
+        print(f"rerun with {args.then_config} on top: {len(rerun_jobs)} jobs ({', '.join(rules)})")
+        print(
+            f"  wall time: {rerun_wall:.1f} s = {100 * rerun_wall / wall:.1f} % of the full run; "
+            f"its jobs' CPU: {rerun_cpu:.1f} s = {100 * rerun_cpu / job_cpu:.1f} % of the "
+            "full run's"
         )
-    )
+        figures |= {
+            "rerun_wall_s": round(rerun_wall, 1),
+            "rerun_fraction": round(rerun_wall / wall, 3),
+            "rerun_job_cpu_s": round(rerun_cpu, 1),
+            "rerun_n_jobs": len(rerun_jobs),
+        }
+    print(json.dumps(figures))
     if not args.keep:
         shutil.rmtree(folder)
 
