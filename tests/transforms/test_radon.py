@@ -4,12 +4,12 @@ import numpy as np
 import pytest
 
 from nongauss.transforms.radon import (
-    direction_matrices,
+    half_spectrum_matrices,
     n_ridgelet_scales,
     radon_tables,
     rectopolar,
+    rectopolar_half,
     rectopolar_reference,
-    rectopolar_unphased,
     ridgelet_1d,
     ridgelet_1d_reference,
 )
@@ -33,20 +33,23 @@ def test_tables_are_computed_once():
     assert radon_tables(16) is radon_tables(16)
 
 
-@pytest.mark.parametrize("block_size", [16, 17, 33])
+@pytest.mark.parametrize("block_size", [16, 17, 32, 33, 65])
 def test_fast_paths_equal_the_spec_steps(block_size):
     blocks = np.random.default_rng(0).standard_normal((7, block_size, block_size))
     fast = rectopolar(blocks)
     np.testing.assert_allclose(fast, rectopolar_reference(blocks), atol=1e-10)
     for ours, theirs in zip(ridgelet_1d(fast), ridgelet_1d_reference(fast), strict=True):
         np.testing.assert_allclose(ours, theirs.real, atol=1e-12)
-    # The workflow's path: unphased samples, blocks last, phase folded into the matrices.
-    real, imaginary, widths = direction_matrices(block_size)
-    unphased = rectopolar_unphased(blocks)
-    folded = real @ unphased.real - imaginary @ unphased.imag  # (2B, ΣN_s, n)
+    # The workflow's path: the rfft2 half-spectrum, blocks last, the phase and the
+    # mirror half of each line folded into the matrices.
+    transform = half_spectrum_matrices(block_size)
+    samples = rectopolar_half(blocks)
+    folded = transform.real @ samples.real - transform.imag @ samples.imag  # (2B, ΣN_s, n)
     direct = np.concatenate(ridgelet_1d(fast), axis=-1)  # (n, 2B, ΣN_s)
     np.testing.assert_allclose(np.moveaxis(folded, -1, 0), direct, atol=1e-10)
-    assert sum(widths) == direct.shape[-1]
+    assert sum(transform.widths) == direct.shape[-1]
+    # Each line's two mirror halves share their samples: B//2 + 1 of them, not B.
+    assert samples.shape == (2 * block_size, block_size // 2 + 1, blocks.shape[0])
 
 
 def test_number_of_scales_and_band_lengths():

@@ -22,8 +22,10 @@ __all__ = [
     "radon_tables",
     "rectopolar",
     "rectopolar_reference",
-    "rectopolar_unphased",
     "direction_matrices",
+    "half_spectrum_matrices",
+    "HalfSpectrumTransform",
+    "rectopolar_half",
     "ridgelet_1d",
     "ridgelet_1d_reference",
     "ridgelet_matrices",
@@ -113,16 +115,6 @@ def rectopolar(blocks: np.ndarray) -> np.ndarray:
     tables = radon_tables(blocks.shape[-1])
     spectrum = scipy.fft.fft2(blocks, axes=(-2, -1))
     return spectrum[..., tables.plain_rows, tables.plain_cols] * tables.phase
-
-
-def rectopolar_unphased(blocks: np.ndarray) -> np.ndarray:
-    """:func:`rectopolar` without its phase factor, laid out (2B, B, n) for n blocks.
-
-    The phase ``radon_tables(B).phase`` is folded into :func:`direction_matrices`.
-    """
-    tables = radon_tables(blocks.shape[-1])
-    spectrum = np.moveaxis(scipy.fft.fft2(blocks, axes=(-2, -1)), 0, -1)
-    return spectrum[tables.plain_rows, tables.plain_cols]
 
 
 def rectopolar_reference(blocks: np.ndarray) -> np.ndarray:
@@ -218,6 +210,80 @@ def direction_matrices(
         np.ascontiguousarray(folded.imag, dtype=dtype),
         widths,
     )
+
+
+@dataclass(frozen=True)
+class HalfSpectrumTransform:
+    """Blocks to all 1-D scales of every direction from their ``rfft2`` half-spectrum.
+
+    A block is real, so its FFT is Hermitian, F[−k] = conj(F[k]), and the two halves
+    of each RectoPolar line (T[t, r] and T[t, 2h − r], mirror images) carry the same
+    numbers. Each sample is read where ``rfft2`` keeps it, conjugated if it was in the
+    discarded half, and the weights of a line's samples that land on the same
+    frequency are summed: about B/2 + 1 samples per line instead of B, from an FFT of
+    half the size, for the same coefficients:
+    coefficients[t] = real[t] @ H[t].real − imag[t] @ H[t].imag, H[t] the samples
+    ``rfft2(block)[rows[t], cols[t]]`` (:func:`rectopolar_half`).
+    """
+
+    real: np.ndarray  # (2B, ΣN_s, U)
+    imag: np.ndarray  # (2B, ΣN_s, U)
+    rows: np.ndarray  # (2B, U) row index into the rfft2 half-spectrum (B, B//2 + 1)
+    cols: np.ndarray  # (2B, U)
+    widths: tuple[int, ...]  # N_s of each 1-D scale
+
+
+@cache
+def half_spectrum_matrices(block_size: int, dtype: type = np.float64) -> HalfSpectrumTransform:
+    """:func:`direction_matrices` folded onto the half-spectrum (computed once per B).
+
+    Lines with fewer distinct frequencies than the longest are padded with weight 0
+    on frequency (0, 0).
+    """
+    size = block_size
+    width = size // 2 + 1  # columns of the rfft2 half-spectrum
+    tables = radon_tables(size)
+    real, imag, widths = direction_matrices(size)
+    weights = real + 1j * imag  # coefficients[t] = Re(weights[t] @ samples[t])
+    rows, cols = tables.plain_rows, tables.plain_cols  # (2B, B)
+    # rfft2 keeps columns 0..B//2; columns 0 (and B/2 for even B) whole, of which
+    # the rows above B//2 are the conjugates of those below.
+    whole_column = (cols == 0) | ((size % 2 == 0) & (cols == size // 2))
+    mirrored = (cols > size // 2) | (whole_column & (rows > size // 2))
+    kept_rows = np.where(mirrored, -rows % size, rows)
+    kept_cols = np.where(mirrored, -cols % size, cols)
+    # Re(w·conj(h)) = Re(conj(w)·h): a conjugated sample conjugates its weight.
+    weights = np.where(mirrored[:, None, :], np.conj(weights), weights)
+    n_lines, n_samples = rows.shape
+    line = np.broadcast_to(np.arange(n_lines)[:, None], rows.shape)
+    key = (line * size + kept_rows) * width + kept_cols
+    unique_keys, slot = np.unique(key, return_inverse=True)
+    slot = slot.reshape(key.shape) - np.searchsorted(unique_keys // (size * width), line)
+    n_slots = int(slot.max()) + 1
+    merged = np.zeros((n_lines, n_slots, weights.shape[1]), dtype=np.complex128)
+    np.add.at(merged, (line, slot), np.swapaxes(weights, 1, 2))
+    merged = np.swapaxes(merged, 1, 2)
+    slot_rows = np.zeros((n_lines, n_slots), dtype=np.int64)
+    slot_cols = np.zeros((n_lines, n_slots), dtype=np.int64)
+    slot_rows[line, slot] = kept_rows
+    slot_cols[line, slot] = kept_cols
+    return HalfSpectrumTransform(
+        real=np.ascontiguousarray(merged.real, dtype=dtype),
+        imag=np.ascontiguousarray(merged.imag, dtype=dtype),
+        rows=slot_rows,
+        cols=slot_cols,
+        widths=widths,
+    )
+
+
+def rectopolar_half(blocks: np.ndarray) -> np.ndarray:
+    """The samples that :class:`HalfSpectrumTransform` reads: (2B, U, n) for n blocks.
+
+    One batched ``rfft2`` of the (n, B, B) real blocks, in their precision.
+    """
+    transform = half_spectrum_matrices(blocks.shape[-1])
+    spectrum = np.moveaxis(scipy.fft.rfft2(blocks, axes=(-2, -1)), 0, -1)
+    return spectrum[transform.rows, transform.cols]
 
 
 def ridgelet_1d(slices: np.ndarray) -> list[np.ndarray]:

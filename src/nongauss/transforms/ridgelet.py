@@ -19,7 +19,7 @@ import numpy as np
 from nongauss.flatsky import check_map
 from nongauss.geometry import MIN_BLOCK_SIZE, block_step, min_pixels_blocks
 from nongauss.transforms.bands import Band, check_boundary
-from nongauss.transforms.radon import direction_matrices, n_ridgelet_scales, rectopolar_unphased
+from nongauss.transforms.radon import half_spectrum_matrices, n_ridgelet_scales, rectopolar_half
 
 __all__ = ["WORKING_DTYPE", "BlockGrid", "block_grid", "local_ridgelet_scales", "mad", "ridgelet"]
 
@@ -114,7 +114,7 @@ def local_ridgelet_scales(
 
     Scale s is an array (2B directions, ceil(B/2^s) positions, n_blocks_0, n_blocks_1)
     of ``dtype`` (the working precision, :data:`WORKING_DTYPE` unless asked).
-    All blocks go through one batched FFT, one gather, one matrix product for all
+    All blocks go through one batched half-spectrum FFT, one gather, one matrix product for all
     scales; with ``normalise`` each coefficient is divided by the MAD of its
     (scale, direction, position) over all blocks, in one call.
     """
@@ -123,9 +123,10 @@ def local_ridgelet_scales(
     n0, n1 = grid.n_blocks
     # Blocks on the last axis throughout: (2B, B, n) samples, (2B, ΣN_s, n) coefficients,
     # so that the MAD runs along contiguous memory in one call.
-    samples = rectopolar_unphased(blocks.reshape(n0 * n1, block_size, block_size))
-    real_part, imaginary_part, widths = direction_matrices(block_size, dtype)
-    coefficients = real_part @ samples.real - imaginary_part @ samples.imag
+    samples = rectopolar_half(blocks.reshape(n0 * n1, block_size, block_size))
+    transform = half_spectrum_matrices(block_size, dtype)
+    widths = transform.widths
+    coefficients = transform.real @ samples.real - transform.imag @ samples.imag
     by_coefficient = coefficients.reshape(-1, n0 * n1)
     if normalise:
         scale = mad(by_coefficient)
