@@ -41,3 +41,16 @@ def test_float32_input_is_accumulated_in_float64():
 def test_constant_sample_is_refused():
     with pytest.raises(ValueError, match="zero variance"):
         moments(np.ones(10))
+
+
+def test_chunked_sums_equal_the_one_pass_moments_of_scipy():
+    # Several chunks and a partial last one, off-centre: every chunk must be counted
+    # and centred on the mean of the whole sample.
+    from scipy import stats
+
+    from nongauss.stats.moments import _CHUNK
+
+    x = np.random.default_rng(9).gamma(2.0, size=3 * _CHUNK + 5) + 50.0
+    skew, kurt = moments(x)
+    assert skew == pytest.approx(stats.skew(x, bias=True), rel=1e-10)
+    assert kurt == pytest.approx(stats.kurtosis(x, fisher=True, bias=True), rel=1e-10)

@@ -12,18 +12,32 @@ import numpy as np
 __all__ = ["excess_kurtosis", "moments", "skewness"]
 
 
+#: Values per pass of the central moments: three float64 temporaries of this
+#: length stay in the L2 cache (whole-band temporaries of millions do not: 1.7x slower).
+_CHUNK = 16384
+
+
 def moments(values: np.ndarray) -> tuple[float, float]:
-    """(skewness, excess kurtosis) of ``values`` with population moments, float64."""
-    x = np.asarray(values, dtype=np.float64).ravel()
+    """(skewness, excess kurtosis) of ``values`` with population moments, float64.
+
+    The mean first, then the central sums chunk by chunk, in float64 whatever the
+    input's precision.
+    """
+    x = np.asarray(values).ravel()
     if x.size < 2:
         raise ValueError(f"moments need at least 2 values, got {x.size}")
-    d = x - x.mean()
-    d2 = d * d
-    m2 = d2.mean()
+    mean = np.add.reduce(x, dtype=np.float64) / x.size
+    m2 = m3 = m4 = 0.0
+    for start in range(0, x.size, _CHUNK):
+        d = x[start : start + _CHUNK].astype(np.float64)
+        d -= mean
+        d2 = d * d
+        m2 += float(d2.sum())
+        m3 += float(np.dot(d2, d))
+        m4 += float(np.dot(d2, d2))
+    m2, m3, m4 = m2 / x.size, m3 / x.size, m4 / x.size
     if m2 == 0:
         raise ValueError("moments of a constant sample are undefined (zero variance)")
-    m3 = np.dot(d2, d) / x.size
-    m4 = np.dot(d2, d2) / x.size
     return float(m3 / m2**1.5), float(m4 / m2**2 - 3.0)
 
 
