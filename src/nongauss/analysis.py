@@ -8,9 +8,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from nongauss.flatsky import check_map
+from nongauss.geometry import min_pixels_atrous
 from nongauss.settings import Settings, settings_from_config
 from nongauss.stats.moments import moments
 from nongauss.transforms import Band, atrous, curvelet, owt, ridgelet
+from nongauss.transforms.atrous import starlet_planes
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -66,6 +68,12 @@ def transform_bands(
     options = settings.transforms
     boundary = settings.boundary
     ridgelet_options = {k: v for k, v in options["ridgelet"].items() if k != "block_sizes"}
+    # The à trous and curvelet transforms start from the same starlet planes: made
+    # once, by the first of them (after its own size check).
+    n_planes = options["atrous"]["n_scales"]
+    share_planes = {"atrous", "curvelet"} <= set(chosen)
+    share_planes &= options["curvelet"]["n_scales"] == n_planes
+    planes = None
     bands = {}
     for name in names:
         if name not in chosen:
@@ -73,9 +81,12 @@ def transform_bands(
         if name == "owt":
             bands[name] = owt(image, **options["owt"], boundary=boundary)
         elif name == "atrous":
-            bands[name] = atrous(image, **options["atrous"], boundary=boundary)
+            if share_planes:
+                check_map(image, min_shape=min_pixels_atrous(n_planes))
+                planes = starlet_planes(image, n_planes, boundary)
+            bands[name] = atrous(image, **options["atrous"], boundary=boundary, planes=planes)
         elif name == "curvelet":
-            bands[name] = curvelet(image, **options["curvelet"], boundary=boundary)
+            bands[name] = curvelet(image, **options["curvelet"], boundary=boundary, planes=planes)
         else:
             block_size = int(name.removeprefix("ridgelet"))
             bands[name] = ridgelet(

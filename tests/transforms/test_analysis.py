@@ -78,3 +78,26 @@ def test_analyse_with_twin_is_the_map_and_a_gaussian_twin():
     curvelet = (own["transform"] == "curvelet") & (own["band"] == "1,1")
     assert own.loc[curvelet, "kurtosis"].item() > 0.5  # strings: edges
     assert abs(twin.loc[curvelet, "kurtosis"].item()) < 0.3  # twin: the MAD offset only
+
+
+@pytest.mark.parametrize("curvelet_scales", [5, 4])
+def test_shared_starlet_planes_give_the_bands_of_each_transform_alone(curvelet_scales):
+    # transform_bands makes the starlet planes once for the a trous wavelet and the
+    # curvelets when their n_scales agree (and not otherwise): the same bands as alone.
+    from nongauss.analysis import transform_bands
+    from nongauss.settings import settings_from_config
+    from nongauss.transforms import atrous, curvelet
+
+    settings = settings_from_config(
+        {"map": {"n_pixels": 256}, "transforms": {"curvelet": {"n_scales": curvelet_scales}}}
+    )
+    image = np.random.default_rng(4).standard_normal((256, 256))
+    bands = transform_bands(image, settings, ["atrous", "curvelet"])
+    alone = {
+        "atrous": atrous(image, **settings.transforms["atrous"], boundary=settings.boundary),
+        "curvelet": curvelet(image, **settings.transforms["curvelet"], boundary=settings.boundary),
+    }
+    for name, expected in alone.items():
+        assert [band.label for band in bands[name]] == [band.label for band in expected]
+        for band, reference in zip(bands[name], expected, strict=True):
+            np.testing.assert_array_equal(band.coefficients, reference.coefficients)

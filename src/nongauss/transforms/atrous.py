@@ -53,7 +53,12 @@ def starlet_planes(
     return planes
 
 
-def atrous(image: np.ndarray, n_scales: int = 5, boundary: str = "mirror") -> list[Band]:
+def atrous(
+    image: np.ndarray,
+    n_scales: int = 5,
+    boundary: str = "mirror",
+    planes: list[np.ndarray] | None = None,
+) -> list[Band]:
     """À trous wavelet bands "1".."J", each without its border frame of 2^j pixels.
 
     Parameters
@@ -61,9 +66,12 @@ def atrous(image: np.ndarray, n_scales: int = 5, boundary: str = "mirror") -> li
     image : 2-D array (any shape large enough for the frames)
     n_scales : number of detail bands J (paper: 5); the coarse plane is not returned
     boundary : "mirror" (default), "edge" or "periodic"
+    planes : ``starlet_planes(image, n_scales, boundary)`` if already at hand (the
+        curvelet transform starts from the same planes)
     """
     image = check_map(image, min_shape=min_pixels_atrous(n_scales))
-    planes = starlet_planes(image, n_scales, boundary)
+    if planes is None:
+        planes = starlet_planes(image, n_scales, boundary)
     return [
         Band(label=str(j), coefficients=border_frame(plane, 2**j))
         for j, plane in enumerate(planes[:-1], start=1)

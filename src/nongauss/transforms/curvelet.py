@@ -37,17 +37,20 @@ def curvelet(
     boundary: str = "mirror",
     normalise: bool = True,
     exclude_border: bool = True,
+    planes: list[np.ndarray] | None = None,
 ) -> list[Band]:
     """Curvelet bands "j,r" in the paper's order (3, 4, 4, 4, 4 of them for J = 5).
 
     Parameters are those of :func:`nongauss.transforms.ridgelet`, with ``n_scales``
-    starlet detail planes and ``min_block_size`` B_min.
+    starlet detail planes and ``min_block_size`` B_min; ``planes`` is
+    ``starlet_planes(image, n_scales, boundary)`` if already at hand.
     """
     image = check_map(image)
     sizes = curvelet_block_sizes(n_scales, min_block_size)
     for size in sizes:  # refuse a too-small map before any work
         block_grid(image.shape, size, overlap)
-    planes = starlet_planes(image, n_scales, boundary)
+    if planes is None:
+        planes = starlet_planes(image, n_scales, boundary)
     bands = []
     for j, (plane, size) in enumerate(zip(planes[:-1], sizes, strict=True), start=1):
         scales, _ = local_ridgelet_scales(plane, size, overlap, boundary, normalise)
