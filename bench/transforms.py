@@ -3,18 +3,17 @@
     python bench/transforms.py [--size 500] [--repeats 7]
 
 Prints one line per transform and, last, the same figures as one JSON object.
-Single-threaded FFTs (scipy.fft default), as a workflow job runs.
+One core and the allocator settings of a workflow job (nongauss.runtime), as a job runs.
 """
 
 from __future__ import annotations
 
-import os
+from nongauss.runtime import reexec_with_job_environment
 
-# One core, as a workflow job runs (set before numpy loads its BLAS).
-for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_variable, "1")
+# Set before numpy loads its BLAS and the allocator starts handing out memory.
+reexec_with_job_environment()
 
-import argparse
+import argparse  # noqa: E402
 import json
 import statistics
 import time
