@@ -108,3 +108,18 @@ def test_single_precision_moves_the_kurtosis_by_far_less_than_its_error(block_si
         assert np.abs(ours - exact).max() < 1e-4 * exact.std()
         a, b = (excess_kurtosis(interior_coefficients(s, True)) for s in (ours, exact))
         assert abs(a - b) < 1e-3 * np.sqrt(24 / exact.size)
+
+
+@pytest.mark.parametrize("length", [1, 2, 3, 8, 17, 256, 257])
+def test_mad_is_the_median_absolute_deviation_of_numpy(length):
+    # One sort and a bisection over the two runs of deviations: the same numbers as
+    # the definition, for odd and even rows, ties and constant rows, any leading shape.
+    from nongauss.transforms.ridgelet import mad
+
+    random = np.random.default_rng(length)
+    values = random.standard_t(4, size=(3, 4, length)).astype(np.float32)
+    values[0] = np.round(values[0])  # ties
+    values[1, 0] = 2.5  # a constant row
+    centre = np.median(values, axis=-1, keepdims=True)
+    expected = np.median(np.abs(values - centre), axis=-1) / 0.6745
+    np.testing.assert_array_equal(mad(values), expected.astype(np.float32))
