@@ -44,12 +44,13 @@ def test_fast_paths_equal_the_spec_steps(block_size):
     # mirror half of each line folded into the matrices.
     transform = half_spectrum_matrices(block_size)
     samples = rectopolar_half(blocks)
-    folded = transform.real @ samples.real - transform.imag @ samples.imag  # (2B, ΣN_s, n)
+    folded = transform.weights @ samples  # (2B, ΣN_s, n)
     direct = np.concatenate(ridgelet_1d(fast), axis=-1)  # (n, 2B, ΣN_s)
     np.testing.assert_allclose(np.moveaxis(folded, -1, 0), direct, atol=1e-10)
     assert sum(transform.widths) == direct.shape[-1]
-    # Each line's two mirror halves share their samples: B//2 + 1 of them, not B.
-    assert samples.shape == (2 * block_size, block_size // 2 + 1, blocks.shape[0])
+    # Each line's two mirror halves share their samples: B//2 + 1 of them, not B
+    # (their real and imaginary parts stacked).
+    assert samples.shape == (2 * block_size, 2 * (block_size // 2 + 1), blocks.shape[0])
 
 
 def test_number_of_scales_and_band_lengths():

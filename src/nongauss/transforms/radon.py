@@ -221,15 +221,14 @@ class HalfSpectrumTransform:
     numbers. Each sample is read where ``rfft2`` keeps it, conjugated if it was in the
     discarded half, and the weights of a line's samples that land on the same
     frequency are summed: about B/2 + 1 samples per line instead of B, from an FFT of
-    half the size, for the same coefficients:
-    coefficients[t] = real[t] @ H[t].real − imag[t] @ H[t].imag, H[t] the samples
-    ``rfft2(block)[rows[t], cols[t]]`` (:func:`rectopolar_half`).
+    half the size, for the same coefficients. Real and imaginary parts are stacked, so
+    that each line is one real matrix product:
+    coefficients[t] = weights[t] @ samples[t], samples[t] = [Re H[t]; Im H[t]] the
+    2U values :func:`rectopolar_half` gathers (U samples H[t] of line t).
     """
 
-    real: np.ndarray  # (2B, ΣN_s, U)
-    imag: np.ndarray  # (2B, ΣN_s, U)
-    rows: np.ndarray  # (2B, U) row index into the rfft2 half-spectrum (B, B//2 + 1)
-    cols: np.ndarray  # (2B, U)
+    weights: np.ndarray  # (2B, ΣN_s, 2U): [Re W | −Im W] of the folded complex weights
+    index: np.ndarray  # (2B, 2U) into the half-spectrum's planes (Re, Im) × B × (B//2 + 1)
     widths: tuple[int, ...]  # N_s of each 1-D scale
 
 
@@ -250,40 +249,41 @@ def half_spectrum_matrices(block_size: int, dtype: type = np.float64) -> HalfSpe
     # the rows above B//2 are the conjugates of those below.
     whole_column = (cols == 0) | ((size % 2 == 0) & (cols == size // 2))
     mirrored = (cols > size // 2) | (whole_column & (rows > size // 2))
-    kept_rows = np.where(mirrored, -rows % size, rows)
-    kept_cols = np.where(mirrored, -cols % size, cols)
+    kept = np.where(mirrored, -rows % size, rows) * width + np.where(mirrored, -cols % size, cols)
     # Re(w·conj(h)) = Re(conj(w)·h): a conjugated sample conjugates its weight.
     weights = np.where(mirrored[:, None, :], np.conj(weights), weights)
-    n_lines, n_samples = rows.shape
+    n_lines = rows.shape[0]
     line = np.broadcast_to(np.arange(n_lines)[:, None], rows.shape)
-    key = (line * size + kept_rows) * width + kept_cols
-    unique_keys, slot = np.unique(key, return_inverse=True)
-    slot = slot.reshape(key.shape) - np.searchsorted(unique_keys // (size * width), line)
+    unique_keys, slot = np.unique(line * size * width + kept, return_inverse=True)
+    slot = slot.reshape(kept.shape) - np.searchsorted(unique_keys // (size * width), line)
     n_slots = int(slot.max()) + 1
     merged = np.zeros((n_lines, n_slots, weights.shape[1]), dtype=np.complex128)
     np.add.at(merged, (line, slot), np.swapaxes(weights, 1, 2))
-    merged = np.swapaxes(merged, 1, 2)
-    slot_rows = np.zeros((n_lines, n_slots), dtype=np.int64)
-    slot_cols = np.zeros((n_lines, n_slots), dtype=np.int64)
-    slot_rows[line, slot] = kept_rows
-    slot_cols[line, slot] = kept_cols
+    merged = np.swapaxes(merged, 1, 2)  # (2B, ΣN_s, U)
+    frequency = np.zeros((n_lines, n_slots), dtype=np.int64)
+    frequency[line, slot] = kept
+    # Re(w·h) = Re w·Re h − Im w·Im h: real weights, then minus imaginary ones.
     return HalfSpectrumTransform(
-        real=np.ascontiguousarray(merged.real, dtype=dtype),
-        imag=np.ascontiguousarray(merged.imag, dtype=dtype),
-        rows=slot_rows,
-        cols=slot_cols,
+        weights=np.ascontiguousarray(np.concatenate([merged.real, -merged.imag], axis=2), dtype),
+        index=np.concatenate([frequency, frequency + size * width], axis=1),
         widths=widths,
     )
 
 
 def rectopolar_half(blocks: np.ndarray) -> np.ndarray:
-    """The samples that :class:`HalfSpectrumTransform` reads: (2B, U, n) for n blocks.
+    """The samples that :class:`HalfSpectrumTransform` reads: (2B, 2U, n) for n blocks.
 
-    One batched ``rfft2`` of the (n, B, B) real blocks, in their precision.
+    One batched ``rfft2`` of the (n, B, B) real blocks, in their precision; its real
+    and imaginary planes are laid out blocks last (one transposing copy), so that
+    every sample is a contiguous run of n values to gather.
     """
-    transform = half_spectrum_matrices(blocks.shape[-1])
-    spectrum = np.moveaxis(scipy.fft.rfft2(blocks, axes=(-2, -1)), 0, -1)
-    return spectrum[transform.rows, transform.cols]
+    n, size = blocks.shape[0], blocks.shape[-1]
+    transform = half_spectrum_matrices(size)
+    spectrum = scipy.fft.rfft2(blocks, axes=(-2, -1)).reshape(n, -1)
+    planes = np.empty((2, spectrum.shape[1], n), dtype=spectrum.real.dtype)
+    planes[0] = spectrum.real.T
+    planes[1] = spectrum.imag.T
+    return planes.reshape(-1, n)[transform.index]
 
 
 def ridgelet_1d(slices: np.ndarray) -> list[np.ndarray]:

@@ -158,12 +158,12 @@ def local_ridgelet_scales(
     grid = block_grid(image.shape, block_size, overlap)
     blocks = extract_blocks(np.asarray(image, dtype=dtype), grid, boundary)
     n0, n1 = grid.n_blocks
-    # Blocks on the last axis throughout: (2B, B, n) samples, (2B, ΣN_s, n) coefficients,
+    # Blocks on the last axis throughout: (2B, 2U, n) samples, (2B, ΣN_s, n) coefficients,
     # so that the MAD runs along contiguous memory in one call.
     samples = rectopolar_half(blocks.reshape(n0 * n1, block_size, block_size))
     transform = half_spectrum_matrices(block_size, dtype)
     widths = transform.widths
-    coefficients = transform.real @ samples.real - transform.imag @ samples.imag
+    coefficients = transform.weights @ samples
     by_coefficient = coefficients.reshape(-1, n0 * n1)
     if normalise:
         scale = mad(by_coefficient)
