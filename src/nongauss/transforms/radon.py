@@ -278,8 +278,9 @@ def rectopolar_half(blocks: np.ndarray) -> np.ndarray:
     every sample is a contiguous run of n values to gather.
     """
     n, size = blocks.shape[0], blocks.shape[-1]
-    transform = half_spectrum_matrices(size)
     spectrum = scipy.fft.rfft2(blocks, axes=(-2, -1)).reshape(n, -1)
+    # The index alone is needed: take the cache entry of the caller's precision.
+    transform = half_spectrum_matrices(size, spectrum.real.dtype.type)
     planes = np.empty((2, spectrum.shape[1], n), dtype=spectrum.real.dtype)
     planes[0] = spectrum.real.T
     planes[1] = spectrum.imag.T
