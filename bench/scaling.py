@@ -1,9 +1,10 @@
 """Time analyse_map and each simulator for growing maps, and the growth per doubling.
 
-    python bench/scaling.py [--sizes 250 500 1000 2000] [--repeats 3] [--min-seconds 2]
+    python bench/scaling.py [--sizes 250 500 1000 2000] [--repeats 3] [--min-seconds 2] [--rounds 3]
 
 For an N² log N algorithm a doubling of N costs about 4.2-4.5 times more. Each time
-is the fastest of at least 3 runs that fill at least 2 s (single-core, job environment).
+is the fastest of at least 3 runs that fill at least 2 s (single-core, job environment),
+spread over 3 rounds that sweep every size in turn.
 
 Two library primitives are timed beside them as the machine's own reference: one
 ``scipy.fft.rfft2`` of an N² map, and a scatter-add (``np.bincount``) of N² random
@@ -21,6 +22,7 @@ reexec_with_job_environment()
 import argparse  # noqa: E402
 import json
 import time
+from collections.abc import Callable
 
 import numpy as np
 import scipy.fft
@@ -28,6 +30,10 @@ import scipy.fft
 import nongauss
 from nongauss.settings import settings_from_config
 from nongauss.sims import compute_cmb_spectrum, simulate
+
+#: What is timed: the code, and the library primitives it is measured against.
+CODE = ("analyse_map", "cmb", "ksz", "cs")
+REFERENCE = ("rfft2", "scatter")
 
 
 def best_seconds(function, repeats: int, min_total: float) -> float:
@@ -50,46 +56,59 @@ def growth_factors(seconds: list[float]) -> list[float]:
     return [round(b / a, 2) for a, b in zip(seconds, seconds[1:], strict=False)]
 
 
+def size_cases(size: int, spectrum) -> dict[str, Callable[[], object]]:
+    """What is timed at map side ``size``: the code, then the two reference primitives."""
+    settings = settings_from_config({"map": {"n_pixels": size}})
+    image = simulate("cmb", 0, settings, spectrum=spectrum)
+    simulate("ksz", 0, settings)  # build the cluster model once per size
+    simulate("cs", 0, settings)
+    random = np.random.default_rng(size)
+    pixels = random.integers(0, size * size, size=size * size)
+    values = random.random(size * size)
+    return {
+        "analyse_map": lambda: nongauss.analyse_map(image, settings),
+        "cmb": lambda: simulate("cmb", 1, settings, spectrum=spectrum),
+        "ksz": lambda: simulate("ksz", 1, settings),
+        "cs": lambda: simulate("cs", 1, settings),
+        "rfft2": lambda: scipy.fft.rfft2(image),
+        "scatter": lambda: np.bincount(pixels, weights=values, minlength=size * size),
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[250, 500, 1000, 2000])
-    parser.add_argument("--repeats", type=int, default=3, help="at least this many runs")
+    parser.add_argument("--repeats", type=int, default=3, help="at least this many runs in all")
     parser.add_argument(
         "--min-seconds", type=float, default=2.0, help="and runs enough to fill this time"
     )
+    parser.add_argument(
+        "--rounds", type=int, default=3, help="sweeps over every size; the fastest counts"
+    )
     args = parser.parse_args()
     spectrum = compute_cmb_spectrum(settings_from_config().cosmology)
-    timings: dict[str, list[float]] = {"analyse_map": [], "cmb": [], "ksz": [], "cs": []}
-    reference: dict[str, list[float]] = {"rfft2": [], "scatter": []}
-    for size in args.sizes:
-        settings = settings_from_config({"map": {"n_pixels": size}})
-        image = simulate("cmb", 0, settings, spectrum=spectrum)
-        simulate("ksz", 0, settings)  # build the cluster model once per size
-        simulate("cs", 0, settings)
-        cases = {
-            "analyse_map": lambda m=image, s=settings: nongauss.analyse_map(m, s),
-            "cmb": lambda s=settings: simulate("cmb", 1, s, spectrum=spectrum),
-            "ksz": lambda s=settings: simulate("ksz", 1, s),
-            "cs": lambda s=settings: simulate("cs", 1, s),
-        }
-        for name, function in cases.items():
-            timings[name].append(best_seconds(function, args.repeats, args.min_seconds))
-        random = np.random.default_rng(size)
-        pixels = random.integers(0, size * size, size=size * size)
-        values = random.random(size * size)
-        primitives = {
-            "rfft2": lambda m=image: scipy.fft.rfft2(m),
-            "scatter": lambda p=pixels, v=values, n=size * size: np.bincount(
-                p, weights=v, minlength=n
-            ),
-        }
-        for name, function in primitives.items():
-            reference[name].append(best_seconds(function, args.repeats, args.min_seconds))
+    cases = {size: size_cases(size, spectrum) for size in args.sizes}
+    # The sizes are swept again in each round (a slow spell of the machine then hits
+    # one round of every size, not every run of one size) and each time is the
+    # fastest of its rounds.
+    best: dict[str, dict[int, float]] = {}
+    runs_per_round = -(-args.repeats // args.rounds)  # ceil: at least --repeats in all
+    for round_number in range(args.rounds):
+        for size, functions in cases.items():
+            for name, function in functions.items():
+                seconds = best_seconds(function, runs_per_round, args.min_seconds / args.rounds)
+                by_size = best.setdefault(name, {})
+                by_size[size] = min(seconds, by_size.get(size, seconds))
+        print(f"round {round_number + 1} of {args.rounds} done", flush=True)
+    seconds_of = {name: [by_size[size] for size in args.sizes] for name, by_size in best.items()}
+    timings = {name: seconds_of[name] for name in CODE}
+    reference = {name: seconds_of[name] for name in REFERENCE}
+    for index, size in enumerate(args.sizes):
         print(
             f"N = {size:5d}: "
-            + ", ".join(f"{k} {v[-1]:.3f} s" for k, v in timings.items())
+            + ", ".join(f"{k} {v[index]:.3f} s" for k, v in timings.items())
             + " | reference: "
-            + ", ".join(f"{k} {1e3 * v[-1]:.2f} ms" for k, v in reference.items())
+            + ", ".join(f"{k} {1e3 * v[index]:.2f} ms" for k, v in reference.items())
         )
     growth = {name: growth_factors(values) for name, values in timings.items()}
     reference_growth = {name: growth_factors(values) for name, values in reference.items()}

@@ -8,7 +8,8 @@ memory of the largest job, the number of jobs and, as its last line, the same
 figures as one JSON object (wall_s, job_cpu_s, overhead, peak_rss_mb, n_jobs).
 Beside them, the CPU of the whole run by the kernel (getrusage) and what of it the
 benchmark files miss: Snakemake's own process, and the end of each job after the
-benchmark's last 0.5 s sample.
+benchmark's last 0.5 s sample (~0.25 s a job, whatever its length), and the overhead
+with the jobs' CPU as the kernel counted it.
 
 With ``--then-config FILE`` (e.g. ``alphas: [0.82, 0.85]``) the finished study is
 then rerun with that file on top, as a user editing the config would, and the rerun
@@ -137,12 +138,22 @@ def main() -> None:
         f"their benchmark sampling missed: {run_cpu - job_cpu - snakemake_cpu:.1f} s"
     )
     print(f"workflow overhead: {100 * overhead:.1f} %")
+    # The same with the jobs' CPU as the kernel counted it: what the cores spent on
+    # neither a job nor nothing is Snakemake's process and the idle cores.
+    kernel_job_cpu = run_cpu - snakemake_cpu
+    kernel_overhead = (args.cores * wall - kernel_job_cpu) / (args.cores * wall)
+    print(
+        f"  with the jobs' CPU by getrusage ({kernel_job_cpu:.1f} s) instead: "
+        f"{100 * kernel_overhead:.1f} % (Snakemake {snakemake_cpu:.1f} s, idle cores "
+        f"{args.cores * wall - run_cpu:.1f} s)"
+    )
     print(f"peak memory of one job: {peak_rss:.0f} MB ({peak_rule})")
     print(f"jobs: {len(jobs)}")
     figures = {
         "wall_s": round(wall, 1),
         "job_cpu_s": round(job_cpu, 1),
         "overhead": round(overhead, 3),
+        "kernel_overhead": round(kernel_overhead, 3),
         "peak_rss_mb": round(peak_rss, 1),
         "n_jobs": len(jobs),
     }
