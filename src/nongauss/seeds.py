@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["STREAM_CODES", "generator", "spawn_key"]
+__all__ = ["STREAM_CODES", "bootstrap_generator", "generator", "spawn_key"]
 
 #: Integer code of each random stream; a twin's key also carries the code of
 #: the dataset it is the twin of. Never renumber: it would change every map.
@@ -51,3 +51,16 @@ def generator(root_seed: int, stream: str, *indices: int) -> np.random.Generator
         raise ValueError(f"root_seed must be an integer >= 0, got {root_seed!r}")
     sequence = np.random.SeedSequence(int(root_seed), spawn_key=spawn_key(stream, *indices))
     return np.random.default_rng(sequence)
+
+
+def bootstrap_generator(
+    root_seed: int, dataset: str, alpha_label: str | None
+) -> np.random.Generator:
+    """The bootstrap resamples of one group of a study: (dataset, α) and nothing else.
+
+    Keyed on the group itself, so that its error bars do not change when other groups
+    (another α, component twins) join the study. α enters as the bytes of its label
+    ("0.82"), read as one integer: exact for every label, no rounding.
+    """
+    alpha_key = 0 if alpha_label is None else int.from_bytes(alpha_label.encode(), "big")
+    return generator(root_seed, "bootstrap", STREAM_CODES[dataset], alpha_key)

@@ -79,7 +79,7 @@ def test_study_tables_known_means_scatters_and_normalised_values():
         "d3": base + 1,
         "g3": base,
     }
-    summary, products = study_tables(per_map_table(values), np.random.default_rng(1), 200)
+    summary, products = study_tables(per_map_table(values), 1, 200)
     rows = summary.set_index(["group", "transform", "band"])
     sigma = np.std(np.arange(n), ddof=1)
     assert rows.loc[("ksz", "atrous", "1"), "kurtosis_mean"] == pytest.approx(13.0)
@@ -104,3 +104,29 @@ def test_study_tables_known_means_scatters_and_normalised_values():
 def test_mismatched_twins_are_refused():
     with pytest.raises(ValueError, match="same realisations and bands"):
         normalised_kurtosis(np.zeros((3, 2)), np.zeros((4, 2)))
+
+
+def test_a_groups_bootstrap_errors_do_not_depend_on_the_other_groups():
+    # Adding an alpha to a finished study must not move the error bars of the alphas it
+    # had: each group's resamples are keyed on the group (dataset, alpha), not drawn in
+    # turn from one generator shared by every group of the table.
+    random = np.random.default_rng(3)
+    n = 12
+
+    def sample(shift):
+        return random.normal(shift, 1.0, (n, len(BANDS)))
+
+    first = {"d1": sample(2), "g1": sample(0), "d3": sample(3), "g3": sample(0)}
+    other_alpha = {"d2": sample(1), "g2": sample(0), "d3": sample(2), "g3": sample(0)}
+    alone = per_map_table(first)
+    together = pd.concat([per_map_table(other_alpha, alpha=0.5), alone], ignore_index=True)
+    columns = ["group", "transform", "band", "normalised_kurtosis_error"]
+    errors_alone = study_tables(alone, 7, 300)[0][columns].set_index(columns[:3])
+    errors_together = study_tables(together, 7, 300)[0][columns].set_index(columns[:3])
+    for group in ("d1", "d3/alpha_0.82"):
+        assert errors_alone.loc[group].notna().all().all()
+        pd.testing.assert_frame_equal(errors_together.loc[group], errors_alone.loc[group])
+    # ...and the groups are resampled differently from one another.
+    assert not np.array_equal(
+        errors_together.loc["d3/alpha_0.5"].to_numpy(), errors_alone.loc["d3/alpha_0.82"].to_numpy()
+    )

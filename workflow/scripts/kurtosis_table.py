@@ -7,7 +7,6 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 import pandas as pd
 
 from nongauss.io import CorruptFileError, read_stats, write_kurtosis_table, write_products_table
-from nongauss.seeds import generator
 from nongauss.stats.reduce import add_group_column, study_tables
 
 try:
@@ -18,8 +17,7 @@ try:
 except CorruptFileError as error:
     sys.exit(f"kurtosis_table: {error}")  # the message, without a traceback
 per_map = add_group_column(pd.concat(tables, ignore_index=True))
-rng = generator(snakemake.params.root_seed, "bootstrap", 0)
-summary, products = study_tables(per_map, rng, snakemake.params.n_bootstrap)
+summary, products = study_tables(per_map, snakemake.params.root_seed, snakemake.params.n_bootstrap)
 attrs = {"config_digest": snakemake.params.digest, "n_bootstrap": snakemake.params.n_bootstrap}
 write_kurtosis_table(snakemake.output.kurtosis, summary, per_map, attrs)
 write_products_table(snakemake.output.products, products, attrs)

@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 
 from nongauss.datasets import TWIN_OF, group_path, split_group, twin_group
+from nongauss.seeds import bootstrap_generator
 
 __all__ = [
     "PRODUCT_PAIRS",
@@ -162,13 +163,14 @@ def kurtosis_products(
 
 
 def study_tables(
-    per_map: pd.DataFrame, rng: np.random.Generator, n_bootstrap: int = 1000
+    per_map: pd.DataFrame, root_seed: int, n_bootstrap: int = 1000
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The paper's numbers from the per-map statistics of a study.
 
     Returns ``(summary, products)``. ``summary`` is :func:`summarise` plus
     ``normalised_kurtosis`` and ``normalised_kurtosis_error`` (bootstrap over
-    realisations) for every group that has twins in the table, and, for the
+    realisations, resampled by :func:`nongauss.seeds.bootstrap_generator` of the group and
+    ``root_seed``) for every group that has twins in the table, and, for the
     components, ``kurtosis_over_sigma_gaussian`` = K̄/σ_K of the same band in the
     Gaussian CMB set (the paper's Tables 1-3). ``products`` has a ``group`` column
     and the rows of :func:`kurtosis_products` for every mixture.
@@ -181,13 +183,14 @@ def study_tables(
     key = summary.set_index(["group", "transform", "band"]).index
     products = []
     for group in groups:
-        dataset, _ = split_group(group)
+        dataset, alpha = split_group(group)
         if dataset not in TWIN_OF or twin_group(group) not in groups:
             continue
         bands, kurtosis = kurtosis_matrix(frame, group)
         twin_bands, twin_kurtosis = kurtosis_matrix(frame, twin_group(group))
         if not bands.equals(twin_bands):
             raise ValueError(f"{group} and its twins have different bands")
+        rng = bootstrap_generator(root_seed, dataset, alpha)
         resamples = bootstrap_indices(len(kurtosis), n_bootstrap, rng)
         value, replicates = normalised_kurtosis(kurtosis, twin_kurtosis, resamples)
         rows = key.get_indexer(
