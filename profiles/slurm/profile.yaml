@@ -13,7 +13,8 @@ slurm-keep-successful-logs: true
 slurm-init-seconds-before-status-checks: 5
 
 # Sized from the benchmark files of a full default run (results/benchmarks/*/*.tsv):
-# a per-map job peaks at ~0.55 GB and ~3 s; the reduction reads every per-map table.
+# a sky or mixtures job (ten realisations) peaks at ~0.4 GB and ~20 s; the reduction
+# reads every per-map table.
 default-resources:
   slurm_partition: main        # placeholder: your partition
   runtime: 10                  # minutes
@@ -37,12 +38,14 @@ set-resources:
   fig2_spectra:
     mem_mb: 2000
 
-# Short per-map jobs run in batches, one allocation per batch of 25: a 100-realisation
-# study is tens of submissions, not hundreds.
+# Per-map jobs run in groups, four to an allocation (a sky or mixtures job takes ten
+# realisations, ~15-20 s): a 100-realisation study is a handful of submissions.
 groups:
   sky: maps
+  sky_last: maps
   strings: maps
   analyse_mixtures: mixtures
+  analyse_mixtures_last: mixtures
 group-components:
-  maps: 25
-  mixtures: 25
+  maps: 4
+  mixtures: 4

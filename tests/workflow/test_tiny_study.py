@@ -65,11 +65,45 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
     for kind, suffix in (("logs", "*.log"), ("benchmarks", "*.tsv")):
         top = tiny_run / "results" / kind
         assert {p.relative_to(top).parts[0] for p in top.rglob(suffix)} == rules
-    # One job per realisation for its CMB and KSZ maps and D1, one per string map, one
-    # per (alpha, realisation) for D2 and D3 (workflow.md: a grain that dwarfs start-up).
+    # Realisations go ten to a job (the 3 of the tiny study: one sky job for their CMB,
+    # KSZ and D1, one per alpha for D2 and D3), one job per string map.
     benchmarks = tiny_run / "results" / "benchmarks"
-    for rule in ("sky", "strings", "analyse_mixtures"):
-        assert len(list((benchmarks / rule).rglob("*.tsv"))) == 3
+    counts = {"sky": 1, "strings": 3, "analyse_mixtures": 1}
+    for rule, count in counts.items():
+        assert len(list((benchmarks / rule).rglob("*.tsv"))) == count
+
+
+def test_batches_write_each_realisation_to_its_own_files(tiny_run, tmp_path):
+    """11 realisations: a full batch (rules sky, analyse_mixtures) and a last batch of one.
+
+    Every per-map file holds its own realisation, and the first three come out the same
+    bytes as in the tiny study's single, shorter batch (rules sky_last, analyse_mixtures_last).
+    """
+    from nongauss.io import read_map, read_stats
+
+    folder = tmp_path / "eleven"
+    shutil.copytree(tiny_run, folder, symlinks=True)
+    targets = [
+        f"results/stats/{kind}/{label}.h5"
+        for kind in ("cmb", "ksz", "d1", "d2/alpha_0.82", "d3/alpha_0.82")
+        for label in ("0000", "0002", "0009", "0010")
+    ]
+    eleven = ("--config", "realisations=11", "--", *targets)
+    jobs = scheduled_jobs(folder, "config/tiny.yaml", *eleven)
+    assert jobs == {"sky": 1, "sky_last": 1, "analyse_mixtures": 1, "analyse_mixtures_last": 1}
+    run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", *eleven)
+    results, original = folder / "results", tiny_run / "results"
+    for target in targets:
+        label = Path(target).stem
+        assert set(read_stats(folder / target)["realisation"]) == {int(label)}, target
+        if label in ("0000", "0002"):
+            assert (folder / target).read_bytes() == (tiny_run / target).read_bytes(), target
+    for label in ("0000", "0002"):
+        for component in ("cmb", "ksz"):
+            path = f"maps/{component}/{label}.h5"
+            assert (results / path).read_bytes() == (original / path).read_bytes()
+    image, attributes = read_map(results / "maps" / "cmb" / "0010.h5")
+    assert attributes["realisation"] == 10 and image.shape == (256, 256)
 
 
 def test_figures_are_pngs(tiny_run):
@@ -120,7 +154,7 @@ def test_adding_an_alpha_runs_only_its_mixtures(tiny_run):
     # No simulation, no D1 and no analysis of the existing alpha: only the new alpha's
     # mixtures, the tables they feed and the figures of both alphas.
     tables = {"kurtosis_table", "paper_tables", "summary", "detection", "all"}
-    assert jobs == {"analyse_mixtures": 3, "band_figures": 2} | dict.fromkeys(tables, 1)
+    assert jobs == {"analyse_mixtures_last": 1, "band_figures": 2} | dict.fromkeys(tables, 1)
 
 
 def test_second_run_does_nothing(tiny_run):

@@ -24,6 +24,47 @@ def smk_realisations(count):
 
 
 REALISATIONS = smk_realisations(STUDY["realisations"])
+
+# Sky and mixture jobs take their realisations ten at a time, by the labels' last digit:
+# batch "000" is 0000-0009, so a job's outputs are {batch}0 ... {batch}9, a pattern
+# Snakemake can match. Ten maps a job make the interpreter's start-up (~0.5 s) and the
+# benchmark's last, unsampled half second small beside the job's work (workflow.md).
+# A last, shorter batch has rules of its own (sky_last, analyse_mixtures_last).
+BATCH_SIZE = 10
+
+
+def smk_batches(labels):
+    """{batch: its realisation labels}, the batch being a label without its last digit."""
+    batches = {}
+    for label in labels:
+        batches.setdefault(label[:-1], []).append(label)
+    return batches
+
+
+BATCHES = smk_batches(REALISATIONS)
+FULL_BATCHES = [batch for batch, labels in BATCHES.items() if len(labels) == BATCH_SIZE]
+LAST_BATCH = next(
+    (batch for batch, labels in BATCHES.items() if len(labels) < BATCH_SIZE), None
+)
+
+
+def smk_batch_constraint(batches):
+    """A wildcard constraint matching exactly these batches (none: matches nothing)."""
+    return "|".join(batches) or "(?!)"
+
+
+def smk_batch_realisations(wildcards):
+    """The realisation labels of batch {batch} (params of the batch jobs)."""
+    return BATCHES[wildcards.batch]
+
+
+def smk_batch_files(pattern, size):
+    """pattern's files of realisations {batch}0 ... {batch}<size - 1>."""
+    return [
+        pattern.replace("{realisation}", f"{{batch}}{unit}") for unit in range(size)
+    ]
+
+
 STRING_MAPS = smk_realisations(STUDY["strings"]["n_maps"])
 ALPHAS = [alpha_label(alpha) for alpha in STUDY["alphas"]]
 COMPONENT_REALISATIONS = {"cmb": REALISATIONS, "ksz": REALISATIONS, "cs": STRING_MAPS}
@@ -123,20 +164,35 @@ def smk_sky_digests(components):
     }
 
 
-def smk_component_outputs(components):
-    """Named outputs of a sky job: <component>_map and <component>_stats per component."""
+def smk_component_outputs(components, size=None):
+    """Named outputs of a sky job: <component>_map and <component>_stats per component.
+
+    One file each for a {realisation} job; with ``size``, a list of that many for a
+    {batch} job.
+    """
     outputs = {}
     for component in components:
-        outputs[f"{component}_map"] = COMPONENT_MAP.replace("{component}", component)
-        outputs[f"{component}_stats"] = COMPONENT_STATS.replace(
-            "{component}", component
-        )
+        for kind, pattern in (("map", COMPONENT_MAP), ("stats", COMPONENT_STATS)):
+            pattern = pattern.replace("{component}", component)
+            outputs[f"{component}_{kind}"] = (
+                pattern if size is None else smk_batch_files(pattern, size)
+            )
     return outputs
 
 
-def smk_alpha_outputs(mixtures):
-    """Named outputs of a mixtures job: one statistics file per mixture."""
-    return {mixture: ALPHA_STATS.replace("{mixture}", mixture) for mixture in mixtures}
+def smk_sky_outputs(size):
+    """Named outputs of a sky job over a batch of ``size`` realisations."""
+    return smk_component_outputs(REALISATION_COMPONENTS, size) | {
+        "d1": smk_batch_files(D1_STATS, size)
+    }
+
+
+def smk_alpha_outputs(mixtures, size):
+    """Named outputs of a mixtures job: each mixture's statistics files over a batch."""
+    return {
+        mixture: smk_batch_files(ALPHA_STATS.replace("{mixture}", mixture), size)
+        for mixture in mixtures
+    }
 
 
 def smk_string_map(realisation):
@@ -157,13 +213,20 @@ def smk_mixture_files(mixtures, realisation):
 
 
 def smk_alpha_inputs(wildcards):
-    return smk_mixture_files(ALPHA_MIXTURES, wildcards.realisation)
+    """The component maps of a mixtures job: lists parallel to its batch's realisations."""
+    inputs = {}
+    for realisation in BATCHES[wildcards.batch]:
+        for name, path in smk_mixture_files(ALPHA_MIXTURES, realisation).items():
+            inputs.setdefault(name, []).append(path)
+    inputs["normalisation"] = STRING_NORMALISATION
+    return inputs
 
 
 wildcard_constraints:
     component="cmb|ksz|cs",
     mixture="d2|d3",
-    realisation=r"\d{4}",
+    realisation=r"\d\d\d\d+",
+    batch=r"\d\d\d+",
     alpha=r"[0-9.]+",
     name=r"[A-Za-z0-9_]+?",
     extension="csv|md",

@@ -40,22 +40,24 @@ rule cluster_model:
 
 
 rule sky:
-    """CMB and KSZ maps of realisation {realisation}, D1 = CMB + KSZ and its twin G1,
-    and every transform of each."""
+    """CMB and KSZ maps of the realisations of batch {batch} (ten; sky_last: the rest),
+    D1 = CMB + KSZ and its twin G1, and every transform of each."""
     input:
         spectrum=SPECTRUM,
         cluster_model=CLUSTER_MODEL,
     output:
-        **smk_component_outputs(REALISATION_COMPONENTS),
-        d1=D1_STATS,
+        **smk_sky_outputs(BATCH_SIZE),
     log:
-        smk_log("sky", "realisation"),
+        smk_log("sky", "batch"),
     benchmark:
-        smk_benchmark("sky", "realisation")
+        smk_benchmark("sky", "batch")
+    wildcard_constraints:
+        batch=smk_batch_constraint(FULL_BATCHES),
     priority: 1
     conda:
         ENV
     params:
+        realisations=smk_batch_realisations,
         components=REALISATION_COMPONENTS,
         sky=smk_sky_configs(REALISATION_COMPONENTS),
         sky_digests=smk_sky_digests(REALISATION_COMPONENTS),
@@ -67,6 +69,15 @@ rule sky:
         mixture_digest=config_digest(MIXTURE_CONFIG),
     script:
         "../scripts/sky.py"
+
+
+if LAST_BATCH is not None:
+
+    use rule sky as sky_last with:
+        output:
+            **smk_sky_outputs(len(BATCHES[LAST_BATCH])),
+        wildcard_constraints:
+            batch=LAST_BATCH,
 
 
 rule strings:
@@ -81,6 +92,7 @@ rule strings:
     conda:
         ENV
     params:
+        realisations=lambda wildcards: [wildcards.realisation],
         components=["cs"],
         sky=smk_sky_configs(["cs"]),
         sky_digests=smk_sky_digests(["cs"]),

@@ -1,4 +1,8 @@
-"""Rule analyse_mixtures: D2 and D3 of one (alpha, realisation), each with its twin."""
+"""Rules analyse_mixtures(_last): D2 and D3 at one alpha of a batch of realisations.
+
+Each with its twin; the inputs (cmb, ksz, cs) and outputs (d2, d3) are lists parallel
+to ``params.realisations``.
+"""
 
 import sys
 
@@ -9,12 +13,15 @@ from nongauss.io import read_map, read_scalars, write_stats
 from nongauss.settings import settings_from_config
 
 settings = settings_from_config(snakemake.params.analysis, validate=False)
-realisation = int(snakemake.wildcards.realisation)
-inputs = snakemake.input
-maps = {name: read_map(inputs[name])[0] for name in ("cmb", "ksz", "cs")}
-maps["cs"] *= read_scalars(inputs.normalisation)["factor"]
-for mixture in snakemake.params.mixtures:
-    columns = mixture_statistics(mixture, maps, snakemake.params.alpha, realisation, settings)
-    write_stats(
-        getattr(snakemake.output, mixture), columns, {"config_digest": snakemake.params.digest}
-    )
+inputs, outputs = snakemake.input, snakemake.output
+factor = read_scalars(inputs.normalisation)["factor"]
+string_maps = {}  # a string map serves every n_maps-th realisation: read once
+for index, label in enumerate(snakemake.params.realisations):
+    maps = {name: read_map(inputs[name][index])[0] for name in ("cmb", "ksz")}
+    string_file = inputs.cs[index]
+    if string_file not in string_maps:
+        string_maps[string_file] = read_map(string_file)[0] * factor
+    maps["cs"] = string_maps[string_file]
+    for mixture in snakemake.params.mixtures:
+        columns = mixture_statistics(mixture, maps, snakemake.params.alpha, int(label), settings)
+        write_stats(outputs[mixture][index], columns, {"config_digest": snakemake.params.digest})

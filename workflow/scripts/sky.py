@@ -1,7 +1,9 @@
-"""Rules sky, strings: simulate the component maps of one realisation and analyse each.
+"""Rules sky, sky_last, strings: simulate component maps and analyse each.
 
-The sky job also makes D1 = CMB + KSZ of its realisation (and its twin) from the maps
-it holds, as stored (float32), and analyses it.
+A sky job takes a batch of realisations (``params.realisations``, its named outputs
+lists parallel to them), a strings job one string map. For each realisation the sky job
+also makes D1 = CMB + KSZ (and its twin) from the maps it holds, as stored (float32),
+and analyses it.
 """
 
 import sys
@@ -24,8 +26,8 @@ from nongauss.seeds import STREAM_CODES, generator, spawn_key
 from nongauss.settings import settings_from_config
 from nongauss.sims import simulate
 
-realisation = int(snakemake.wildcards.realisation)
 params = snakemake.params
+outputs = snakemake.output
 present = set(snakemake.input.keys())  # a Namedlist: `in` alone would test its values
 spectrum = cluster_model = None
 if "spectrum" in present:
@@ -35,42 +37,58 @@ if "cluster_model" in present:
         snakemake.input.cluster_model, remedy="snakemake --forcerun cluster_model"
     )
 analysis = settings_from_config(params.analysis, validate=False)
-maps = {}
-for component in params.components:
-    sky = settings_from_config(params.sky[component], check_map_size=False, validate=False)
-    image = simulate(component, realisation, sky, spectrum=spectrum, cluster_model=cluster_model)
-    # Analyse the map as stored (float32), as the mixtures read it.
-    maps[component] = image = image.astype(np.float32).astype(np.float64)
-    write_map(
-        getattr(snakemake.output, f"{component}_map"),
-        image,
-        {
-            "component": component,
-            "realisation": realisation,
-            "root_seed": str(sky.root_seed),
-            "spawn_key": spawn_key(component, realisation),
-            "config_digest": params.sky_digests[component],
-            "pixel_arcmin": sky.map.pixel_arcmin,
-        },
-    )
-    if params.component_twins:
-        rng = generator(analysis.root_seed, "twin", STREAM_CODES[component], realisation)
-        statistics = statistics_with_twin(image, rng, analysis)
-        datasets = (component, TWIN_OF[component])
-    else:
-        statistics, datasets = (band_statistics(image, analysis),), (component,)
-    rows = [
-        stats_rows(dataset, None, realisation, columns)
-        for dataset, columns in zip(datasets, statistics, strict=True)
-    ]
-    write_stats(
-        getattr(snakemake.output, f"{component}_stats"),
-        concat_columns(*rows),
-        {"config_digest": params.digest},
-    )
-for mixture in params.mixtures:  # D1 of this realisation (none in the strings rule)
-    settings = settings_from_config(params.mixture_analysis, validate=False)
-    columns = mixture_statistics(mixture, maps, None, realisation, settings)
-    write_stats(
-        getattr(snakemake.output, mixture), columns, {"config_digest": params.mixture_digest}
-    )
+skies = {
+    component: settings_from_config(params.sky[component], check_map_size=False, validate=False)
+    for component in params.components
+}
+mixture_settings = None
+if params.mixtures:
+    mixture_settings = settings_from_config(params.mixture_analysis, validate=False)
+
+
+def output_file(name: str, index: int) -> str:
+    """The index-th file of a named output (a list in batch jobs, one file otherwise)."""
+    files = getattr(outputs, name)
+    return files if isinstance(files, str) else files[index]
+
+
+# One realisation after the other: a batch job holds one realisation's maps at a time.
+for index, label in enumerate(params.realisations):
+    realisation = int(label)
+    maps = {}
+    for component, sky in skies.items():
+        image = simulate(
+            component, realisation, sky, spectrum=spectrum, cluster_model=cluster_model
+        )
+        # Analyse the map as stored (float32), as the mixtures read it.
+        maps[component] = image = image.astype(np.float32).astype(np.float64)
+        write_map(
+            output_file(f"{component}_map", index),
+            image,
+            {
+                "component": component,
+                "realisation": realisation,
+                "root_seed": str(sky.root_seed),
+                "spawn_key": spawn_key(component, realisation),
+                "config_digest": params.sky_digests[component],
+                "pixel_arcmin": sky.map.pixel_arcmin,
+            },
+        )
+        if params.component_twins:
+            rng = generator(analysis.root_seed, "twin", STREAM_CODES[component], realisation)
+            statistics = statistics_with_twin(image, rng, analysis)
+            datasets = (component, TWIN_OF[component])
+        else:
+            statistics, datasets = (band_statistics(image, analysis),), (component,)
+        rows = [
+            stats_rows(dataset, None, realisation, columns)
+            for dataset, columns in zip(datasets, statistics, strict=True)
+        ]
+        write_stats(
+            output_file(f"{component}_stats", index),
+            concat_columns(*rows),
+            {"config_digest": params.digest},
+        )
+    for mixture in params.mixtures:  # D1 of this realisation (none in the strings rule)
+        columns = mixture_statistics(mixture, maps, None, realisation, mixture_settings)
+        write_stats(output_file(mixture, index), columns, {"config_digest": params.mixture_digest})
