@@ -1,14 +1,18 @@
-rule analyse_mixtures:
-    """D2 and D3 at alpha {alpha} of the realisations of batch {batch} (ten;
-    analyse_mixtures_last: the rest), each with its twin."""
+# A mixture's job analyses one batch of realisations (ten; the *_last rules: the rest):
+# each map and its twin, every transform, ~8 s at 500^2 (one map a second). Jobs stay
+# under 15 s, the part of a job that Snakemake's benchmark samples every 0.5 s.
+
+
+rule analyse_d1:
+    """D1 = CMB + KSZ of the realisations of batch {batch}, each with its twin G1."""
     input:
-        unpack(smk_alpha_inputs),
+        unpack(smk_d1_inputs),
     output:
-        **smk_alpha_outputs(ALPHA_MIXTURES, BATCH_SIZE),
+        stats=smk_batch_files(D1_STATS, BATCH_SIZE),
     log:
-        smk_log("analyse_mixtures", "alpha", "batch"),
+        smk_log("analyse_d1", "batch"),
     benchmark:
-        smk_benchmark("analyse_mixtures", "alpha", "batch")
+        smk_benchmark("analyse_d1", "batch")
     wildcard_constraints:
         batch=smk_batch_constraint(FULL_BATCHES),
     conda:
@@ -17,7 +21,31 @@ rule analyse_mixtures:
         realisations=smk_batch_realisations,
         analysis=MIXTURE_CONFIG,
         digest=config_digest(MIXTURE_CONFIG),
-        mixtures=ALPHA_MIXTURES,
+        mixture="d1",
+        alpha=None,
+    script:
+        "../scripts/analyse_mixtures.py"
+
+
+rule analyse_mixtures:
+    """{mixture} at alpha {alpha} of the realisations of batch {batch}, each with its twin."""
+    input:
+        unpack(smk_alpha_inputs),
+    output:
+        stats=smk_batch_files(ALPHA_STATS, BATCH_SIZE),
+    log:
+        smk_log("analyse_mixtures", "mixture", "alpha", "batch"),
+    benchmark:
+        smk_benchmark("analyse_mixtures", "mixture", "alpha", "batch")
+    wildcard_constraints:
+        batch=smk_batch_constraint(FULL_BATCHES),
+    conda:
+        ENV
+    params:
+        realisations=smk_batch_realisations,
+        analysis=MIXTURE_CONFIG,
+        digest=config_digest(MIXTURE_CONFIG),
+        mixture=lambda wildcards: wildcards.mixture,
         alpha=lambda wildcards: float(wildcards.alpha),
     script:
         "../scripts/analyse_mixtures.py"
@@ -25,8 +53,14 @@ rule analyse_mixtures:
 
 if LAST_BATCH is not None:
 
+    use rule analyse_d1 as analyse_d1_last with:
+        output:
+            stats=smk_batch_files(D1_STATS, len(BATCHES[LAST_BATCH])),
+        wildcard_constraints:
+            batch=LAST_BATCH,
+
     use rule analyse_mixtures as analyse_mixtures_last with:
         output:
-            **smk_alpha_outputs(ALPHA_MIXTURES, len(BATCHES[LAST_BATCH])),
+            stats=smk_batch_files(ALPHA_STATS, len(BATCHES[LAST_BATCH])),
         wildcard_constraints:
             batch=LAST_BATCH,

@@ -144,10 +144,8 @@ ANALYSIS_CONFIG = smk_section("map", "root_seed", "boundary", "transforms")
 # Mixtures also see the instrument (components are analysed as simulated).
 MIXTURE_CONFIG = smk_section("map", "root_seed", "boundary", "transforms", "instrument")
 COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
-# Components simulated per realisation (one sky job each) and the strings (own maps).
+# Components simulated per realisation (by the sky jobs) and the strings (own maps).
 REALISATION_COMPONENTS = ["cmb", "ksz"]
-# Mixtures made per (alpha, realisation), in one job: they share the CMB and string maps.
-ALPHA_MIXTURES = ["d2", "d3"]
 
 
 def smk_sky_configs(components):
@@ -182,17 +180,7 @@ def smk_component_outputs(components, size=None):
 
 def smk_sky_outputs(size):
     """Named outputs of a sky job over a batch of ``size`` realisations."""
-    return smk_component_outputs(REALISATION_COMPONENTS, size) | {
-        "d1": smk_batch_files(D1_STATS, size)
-    }
-
-
-def smk_alpha_outputs(mixtures, size):
-    """Named outputs of a mixtures job: each mixture's statistics files over a batch."""
-    return {
-        mixture: smk_batch_files(ALPHA_STATS.replace("{mixture}", mixture), size)
-        for mixture in mixtures
-    }
+    return smk_component_outputs(REALISATION_COMPONENTS, size)
 
 
 def smk_string_map(realisation):
@@ -212,14 +200,23 @@ def smk_mixture_files(mixtures, realisation):
     return inputs
 
 
-def smk_alpha_inputs(wildcards):
-    """The component maps of a mixtures job: lists parallel to its batch's realisations."""
+def smk_batch_mixture_inputs(mixture, batch):
+    """The component maps of a mixture job: lists parallel to its batch's realisations."""
     inputs = {}
-    for realisation in BATCHES[wildcards.batch]:
-        for name, path in smk_mixture_files(ALPHA_MIXTURES, realisation).items():
+    for realisation in BATCHES[batch]:
+        for name, path in smk_mixture_files([mixture], realisation).items():
             inputs.setdefault(name, []).append(path)
-    inputs["normalisation"] = STRING_NORMALISATION
+    if "normalisation" in inputs:
+        inputs["normalisation"] = STRING_NORMALISATION
     return inputs
+
+
+def smk_d1_inputs(wildcards):
+    return smk_batch_mixture_inputs("d1", wildcards.batch)
+
+
+def smk_alpha_inputs(wildcards):
+    return smk_batch_mixture_inputs(wildcards.mixture, wildcards.batch)
 
 
 wildcard_constraints:

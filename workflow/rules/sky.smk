@@ -41,7 +41,7 @@ rule cluster_model:
 
 rule sky:
     """CMB and KSZ maps of the realisations of batch {batch} (ten; sky_last: the rest),
-    D1 = CMB + KSZ and its twin G1, and every transform of each."""
+    and every transform of each."""
     input:
         spectrum=SPECTRUM,
         cluster_model=CLUSTER_MODEL,
@@ -64,9 +64,6 @@ rule sky:
         analysis=ANALYSIS_CONFIG,
         digest=config_digest(ANALYSIS_CONFIG),
         component_twins=COMPONENT_TWINS,
-        mixtures=["d1"],
-        mixture_analysis=MIXTURE_CONFIG,
-        mixture_digest=config_digest(MIXTURE_CONFIG),
     script:
         "../scripts/sky.py"
 
@@ -99,7 +96,6 @@ rule strings:
         analysis=ANALYSIS_CONFIG,
         digest=config_digest(ANALYSIS_CONFIG),
         component_twins=COMPONENT_TWINS,
-        mixtures=[],
     script:
         "../scripts/sky.py"
 

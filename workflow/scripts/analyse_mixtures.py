@@ -1,7 +1,7 @@
-"""Rules analyse_mixtures(_last): D2 and D3 at one alpha of a batch of realisations.
+"""Rules analyse_d1, analyse_mixtures (and *_last): one mixture of a batch of realisations.
 
-Each with its twin; the inputs (cmb, ksz, cs) and outputs (d2, d3) are lists parallel
-to ``params.realisations``.
+Each map with its twin; the inputs (cmb, and ksz and/or cs) and the output ``stats``
+are lists parallel to ``params.realisations``; ``params.alpha`` is None for D1.
 """
 
 import sys
@@ -12,16 +12,22 @@ from nongauss.analysis import mixture_statistics
 from nongauss.io import read_map, read_scalars, write_stats
 from nongauss.settings import settings_from_config
 
-settings = settings_from_config(snakemake.params.analysis, validate=False)
-inputs, outputs = snakemake.input, snakemake.output
-factor = read_scalars(inputs.normalisation)["factor"]
+params = snakemake.params
+settings = settings_from_config(params.analysis, validate=False)
+inputs = snakemake.input
+present = set(inputs.keys())  # a Namedlist: `in` alone would test its values
+components = [name for name in ("cmb", "ksz", "cs") if name in present]
+factor = read_scalars(inputs.normalisation)["factor"] if "cs" in components else None
 string_maps = {}  # a string map serves every n_maps-th realisation: read once
-for index, label in enumerate(snakemake.params.realisations):
-    maps = {name: read_map(inputs[name][index])[0] for name in ("cmb", "ksz")}
-    string_file = inputs.cs[index]
-    if string_file not in string_maps:
-        string_maps[string_file] = read_map(string_file)[0] * factor
-    maps["cs"] = string_maps[string_file]
-    for mixture in snakemake.params.mixtures:
-        columns = mixture_statistics(mixture, maps, snakemake.params.alpha, int(label), settings)
-        write_stats(outputs[mixture][index], columns, {"config_digest": snakemake.params.digest})
+for index, label in enumerate(params.realisations):
+    maps = {}
+    for name in components:
+        path = inputs[name][index]
+        if name != "cs":
+            maps[name] = read_map(path)[0]
+            continue
+        if path not in string_maps:
+            string_maps[path] = read_map(path)[0] * factor
+        maps[name] = string_maps[path]
+    columns = mixture_statistics(params.mixture, maps, params.alpha, int(label), settings)
+    write_stats(snakemake.output.stats[index], columns, {"config_digest": params.digest})

@@ -1,9 +1,8 @@
 """Rules sky, sky_last, strings: simulate component maps and analyse each.
 
 A sky job takes a batch of realisations (``params.realisations``, its named outputs
-lists parallel to them), a strings job one string map. For each realisation the sky job
-also makes D1 = CMB + KSZ (and its twin) from the maps it holds, as stored (float32),
-and analyses it.
+lists parallel to them), a strings job one string map. Each map is analysed as stored
+(float32), as the mixture jobs read it.
 """
 
 import sys
@@ -12,7 +11,7 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 import numpy as np
 
-from nongauss.analysis import band_statistics, mixture_statistics, statistics_with_twin
+from nongauss.analysis import band_statistics, statistics_with_twin
 from nongauss.datasets import TWIN_OF
 from nongauss.io import (
     concat_columns,
@@ -41,9 +40,6 @@ skies = {
     component: settings_from_config(params.sky[component], check_map_size=False, validate=False)
     for component in params.components
 }
-mixture_settings = None
-if params.mixtures:
-    mixture_settings = settings_from_config(params.mixture_analysis, validate=False)
 
 
 def output_file(name: str, index: int) -> str:
@@ -89,6 +85,3 @@ for index, label in enumerate(params.realisations):
             concat_columns(*rows),
             {"config_digest": params.digest},
         )
-    for mixture in params.mixtures:  # D1 of this realisation (none in the strings rule)
-        columns = mixture_statistics(mixture, maps, None, realisation, mixture_settings)
-        write_stats(output_file(mixture, index), columns, {"config_digest": params.mixture_digest})
