@@ -13,8 +13,8 @@ slurm-keep-successful-logs: true
 slurm-init-seconds-before-status-checks: 5
 
 # Sized from the benchmark files of a full default run (results/benchmarks/*/*.tsv):
-# a sky or mixtures job (ten realisations) peaks at ~0.4 GB and ~20 s; the reduction
-# reads every per-map table.
+# a batch job (ten realisations) peaks at ~0.4 GB and ~8 s; the reduction reads every
+# per-map table.
 default-resources:
   slurm_partition: main        # placeholder: your partition
   runtime: 10                  # minutes
@@ -38,12 +38,14 @@ set-resources:
   fig2_spectra:
     mem_mb: 2000
 
-# Per-map jobs run in groups, four to an allocation (a sky or mixtures job takes ten
-# realisations, ~15-20 s): a 100-realisation study is a handful of submissions.
+# Batch jobs run in groups, four to an allocation (each takes ten realisations, ~8 s):
+# a 100-realisation study is about twenty submissions.
 groups:
   sky: maps
   sky_last: maps
   strings: maps
+  analyse_d1: mixtures
+  analyse_d1_last: mixtures
   analyse_mixtures: mixtures
   analyse_mixtures_last: mixtures
 group-components:

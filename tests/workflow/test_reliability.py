@@ -56,7 +56,7 @@ def test_editing_a_ridgelet_setting_reruns_only_analyses_and_tables(tiny_run):
     # sky and strings jobs analyse the maps they simulate: their maps come out the same
     # bytes, and what reads maps only (the string normalisation, Figs. 1 and 2, ~7 s
     # together) is redone too; never CAMB or the cluster model.
-    analyses = {"sky_last": 1, "strings": 3, "analyse_mixtures_last": 1}
+    analyses = {"sky_last": 1, "strings": 3, "analyse_d1_last": 1, "analyse_mixtures_last": 2}
     analyses |= dict.fromkeys(["string_normalisation", "fig1_maps", "fig2_spectra"], 1)
     tables = dict.fromkeys(
         ["kurtosis_table", "paper_tables", "summary", "band_figures", "detection", "all"], 1
@@ -72,17 +72,15 @@ def test_an_instrument_reruns_only_the_jobs_that_make_mixtures(tiny_run):
     tables = dict.fromkeys(
         ["kurtosis_table", "paper_tables", "summary", "band_figures", "detection", "all"], 1
     )
-    # D1 is made and analysed in the sky job, beside the CMB and KSZ maps it is made
-    # of: those jobs rerun whole (their maps come out the same bytes, Figs. 1-2 redo).
-    maps = dict.fromkeys(["fig1_maps", "fig2_spectra"], 1)
-    assert jobs == {"sky_last": 1, "analyse_mixtures_last": 1} | maps | tables
+    # The mixture jobs only (D1, D2 and D3 of the batch), no simulation, no map.
+    assert jobs == {"analyse_d1_last": 1, "analyse_mixtures_last": 2} | tables
 
 
 def test_editing_the_root_seed_reruns_every_random_thing(tiny_run):
     edit = _edit(tiny_run, "seed.yaml", "root_seed: 7\n")
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)
     assert jobs["sky_last"] == 1 and jobs["strings"] == 3
-    assert jobs["analyse_mixtures_last"] == 1
+    assert jobs["analyse_d1_last"] == 1 and jobs["analyse_mixtures_last"] == 2
     assert jobs["string_normalisation"] == 1
     assert {"fig1_maps", "fig2_spectra", "kurtosis_table", "summary"} <= set(jobs)
     # CAMB and the cluster model draw nothing: they stay.

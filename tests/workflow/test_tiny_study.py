@@ -53,6 +53,7 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
         "sky",
         "strings",
         "string_normalisation",
+        "analyse_d1",
         "analyse_mixtures",
         "kurtosis_table",
         "paper_tables",
@@ -65,19 +66,20 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
     for kind, suffix in (("logs", "*.log"), ("benchmarks", "*.tsv")):
         top = tiny_run / "results" / kind
         assert {p.relative_to(top).parts[0] for p in top.rglob(suffix)} == rules
-    # Realisations go ten to a job (the 3 of the tiny study: one sky job for their CMB,
-    # KSZ and D1, one per alpha for D2 and D3), one job per string map.
+    # Realisations go ten to a job (the 3 of the tiny study: one sky job for their CMB
+    # and KSZ maps, one for D1, one per (mixture, alpha) for D2 and D3), one job per
+    # string map.
     benchmarks = tiny_run / "results" / "benchmarks"
-    counts = {"sky": 1, "strings": 3, "analyse_mixtures": 1}
+    counts = {"sky": 1, "strings": 3, "analyse_d1": 1, "analyse_mixtures": 2}
     for rule, count in counts.items():
         assert len(list((benchmarks / rule).rglob("*.tsv"))) == count
 
 
 def test_batches_write_each_realisation_to_its_own_files(tiny_run, tmp_path):
-    """11 realisations: a full batch (rules sky, analyse_mixtures) and a last batch of one.
+    """11 realisations: a full batch (rules sky, analyse_*) and a last batch of one.
 
     Every per-map file holds its own realisation, and the first three come out the same
-    bytes as in the tiny study's single, shorter batch (rules sky_last, analyse_mixtures_last).
+    bytes as in the tiny study's single, shorter batch (rules sky_last, analyse_*_last).
     """
     from nongauss.io import read_map, read_stats
 
@@ -90,7 +92,11 @@ def test_batches_write_each_realisation_to_its_own_files(tiny_run, tmp_path):
     ]
     eleven = ("--config", "realisations=11", "--", *targets)
     jobs = scheduled_jobs(folder, "config/tiny.yaml", *eleven)
-    assert jobs == {"sky": 1, "sky_last": 1, "analyse_mixtures": 1, "analyse_mixtures_last": 1}
+    batch_rules = ("sky", "analyse_d1", "analyse_mixtures")
+    per_batch = {"sky": 1, "analyse_d1": 1, "analyse_mixtures": 2}  # D2 and D3
+    assert jobs == {
+        f"{rule}{last}": per_batch[rule] for rule in batch_rules for last in ("", "_last")
+    }
     run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", *eleven)
     results, original = folder / "results", tiny_run / "results"
     for target in targets:
@@ -154,7 +160,7 @@ def test_adding_an_alpha_runs_only_its_mixtures(tiny_run):
     # No simulation, no D1 and no analysis of the existing alpha: only the new alpha's
     # mixtures, the tables they feed and the figures of both alphas.
     tables = {"kurtosis_table", "paper_tables", "summary", "detection", "all"}
-    assert jobs == {"analyse_mixtures_last": 1, "band_figures": 2} | dict.fromkeys(tables, 1)
+    assert jobs == {"analyse_mixtures_last": 2, "band_figures": 2} | dict.fromkeys(tables, 1)
 
 
 def test_second_run_does_nothing(tiny_run):
