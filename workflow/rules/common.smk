@@ -29,7 +29,8 @@ REALISATIONS = smk_realisations(STUDY["realisations"])
 # batch "000" is 0000-0009, so a job's outputs are {batch}0 ... {batch}9, a pattern
 # Snakemake can match. Ten maps a job make the interpreter's start-up (~0.5 s) and the
 # benchmark's last, unsampled half second small beside the job's work (workflow.md).
-# A last, shorter batch has rules of its own (sky_last, analyse_mixtures_last).
+# A last, shorter batch has rules of its own (sky_last, analyse_d1_last,
+# analyse_mixtures_last).
 BATCH_SIZE = 10
 
 

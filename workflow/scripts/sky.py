@@ -51,13 +51,12 @@ def output_file(name: str, index: int) -> str:
 # One realisation after the other: a batch job holds one realisation's maps at a time.
 for index, label in enumerate(params.realisations):
     realisation = int(label)
-    maps = {}
     for component, sky in skies.items():
         image = simulate(
             component, realisation, sky, spectrum=spectrum, cluster_model=cluster_model
         )
         # Analyse the map as stored (float32), as the mixtures read it.
-        maps[component] = image = image.astype(np.float32).astype(np.float64)
+        image = image.astype(np.float32).astype(np.float64)
         write_map(
             output_file(f"{component}_map", index),
             image,
