@@ -8,8 +8,10 @@ memory of the largest job, the number of jobs and, as its last line, the same
 figures as one JSON object (wall_s, job_cpu_s, overhead, peak_rss_mb, n_jobs).
 Beside them, the CPU of the whole run by the kernel (getrusage) and what of it the
 benchmark files miss: Snakemake's own process, and the end of each job after the
-benchmark's last 0.5 s sample (~0.25 s a job, whatever its length), and the overhead
-with the jobs' CPU as the kernel counted it.
+benchmark's last sample (Snakemake samples a job every 0.5 s for its first 15 s, then
+every 30 s: up to 0.5 s of a short job, everything after the 15th second of a longer
+one), and the overhead with the jobs' CPU as the kernel counted it; and how long
+Snakemake took to import (a plugin that probes a cluster at import shows there).
 
 With ``--then-config FILE`` (e.g. ``alphas: [0.82, 0.85]``) the finished study is
 then rerun with that file on top, as a user editing the config would, and the rerun
@@ -38,13 +40,15 @@ SNAKEMAKE_CPU_FILE = "snakemake_cpu.json"
 # `python -m snakemake`, which also writes the CPU of Snakemake's own process (its
 # scheduler, bookkeeping and benchmark sampling, not its jobs) when it exits.
 SNAKEMAKE_WITH_CPU = f"""
-import atexit, json, resource, sys
+import atexit, json, resource, sys, time
+started = time.perf_counter()
 def _write():
     usage = resource.getrusage(resource.RUSAGE_SELF)
     with open({SNAKEMAKE_CPU_FILE!r}, "w") as handle:
-        json.dump({{"cpu_s": usage.ru_utime + usage.ru_stime}}, handle)
+        json.dump({{"cpu_s": usage.ru_utime + usage.ru_stime, "import_s": imported}}, handle)
 atexit.register(_write)
 from snakemake.cli import main
+imported = time.perf_counter() - started
 sys.argv[0] = "snakemake"
 main()
 """
@@ -132,7 +136,8 @@ def main() -> None:
         f"CPU of the whole run (Snakemake and every job, getrusage): {run_cpu:.1f} s, "
         f"{run_cpu - job_cpu:.1f} s of it outside the benchmark records"
     )
-    snakemake_cpu = json.loads((folder / SNAKEMAKE_CPU_FILE).read_text())["cpu_s"]
+    snakemake_record = json.loads((folder / SNAKEMAKE_CPU_FILE).read_text())
+    snakemake_cpu = snakemake_record["cpu_s"]
     print(
         f"  of which Snakemake's own process: {snakemake_cpu:.1f} s; the jobs' CPU that "
         f"their benchmark sampling missed: {run_cpu - job_cpu - snakemake_cpu:.1f} s"
@@ -147,6 +152,7 @@ def main() -> None:
         f"{100 * kernel_overhead:.1f} % (Snakemake {snakemake_cpu:.1f} s, idle cores "
         f"{args.cores * wall - run_cpu:.1f} s)"
     )
+    print(f"Snakemake's import before it read the workflow: {snakemake_record['import_s']:.1f} s")
     print(f"peak memory of one job: {peak_rss:.0f} MB ({peak_rule})")
     print(f"jobs: {len(jobs)}")
     figures = {
