@@ -105,6 +105,8 @@ def main() -> None:
     args = parser.parse_args()
 
     folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="nongauss-study-"))
+    if args.keep and folder.exists() and any(folder.iterdir()):
+        sys.exit(f"--keep {folder}: the folder exists and is not empty; the study runs from clean")
     folder.mkdir(parents=True, exist_ok=True)
     copy_workflow(folder)
     arguments = ["--cores", str(args.cores)]
