@@ -77,7 +77,31 @@ def test_profiles_wrap_periodically():
     corner = paint_profiles(
         shape, np.array([0.0]), np.array([0.0]), np.array([2.0]), np.array([1.0]), 10.0
     )
+    assert centre.sum() == pytest.approx(1.0, rel=1e-12)
     np.testing.assert_allclose(np.roll(centre, (-32, -32), axis=(0, 1)), corner, atol=1e-12)
+
+
+def test_a_map_without_point_like_clusters_keeps_every_cluster():
+    # Every cluster resolved (none deposited as a point): numpy's bincount of no weight
+    # is int64, and the patches painted onto it were cut to integers (a map of zeros).
+    rng = np.random.default_rng(5)
+    n = 40
+    x, y = rng.random(n) * 64, rng.random(n) * 64
+    core = rng.uniform(0.3, 3.0, n)
+    weights = rng.uniform(0.1, 0.9, n)
+    painted = paint_profiles((64, 64), x, y, core, weights, 10.0)
+    assert painted.dtype == np.float64
+    assert painted.sum() == pytest.approx(weights.sum(), rel=1e-12)
+
+
+def test_massive_nearby_clusters_only_make_a_real_map():
+    # A valid config whose clusters are all resolved at 1.5': above 1e14 Msun/h, z < 1.
+    config = {"map": {"n_pixels": 128}, "ksz": {"mass_min": 1.0e14, "z_max": 1.0}}
+    image = simulate("ksz", 0, config)
+    assert image.dtype == np.float64
+    signal = image[image != 0]  # the clusters' patches; the rest of the map is empty
+    assert signal.size > 100
+    assert np.all(signal != np.round(signal))  # no value cut to an integer
 
 
 def test_gas_fraction_scales_the_power(study_settings):

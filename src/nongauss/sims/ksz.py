@@ -283,7 +283,10 @@ def _cloud_in_cell(
     share = np.concatenate([(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy]) * np.tile(
         weights, 4
     )
-    return np.bincount(index, weights=share, minlength=shape[0] * shape[1]).reshape(shape)
+    deposit = np.bincount(index, weights=share, minlength=shape[0] * shape[1])
+    # Without any weight numpy counts in int64: the patches added later would be cut to
+    # integers (a map with no point-like cluster lost every cluster).
+    return deposit.astype(np.float64, copy=False).reshape(shape)
 
 
 def _paint_direct(
