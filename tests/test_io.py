@@ -47,3 +47,27 @@ def test_truncated_file_names_itself_and_the_remedy(tmp_path):
     path.write_bytes(path.read_bytes()[:300])
     with pytest.raises(CorruptFileError, match=r"s\.h5.*regenerate it with: make it"):
         read_stats(path, remedy="make it")
+
+
+def test_a_band_whose_mean_is_undefined_reads_back_as_nan(tmp_path):
+    # Empty KSZ maps: the band's mean is left out of the file; the band must stay a row.
+    from nongauss.io import STATS_COLUMNS, read_kurtosis_table, write_kurtosis_table
+    from nongauss.stats.reduce import add_group_column, summarise
+
+    per_map = add_group_column(
+        pd.DataFrame(
+            [
+                ("ksz", np.nan, 0, "atrous", "1", 1.0, 0.5, 10),
+                ("ksz", np.nan, 1, "atrous", "1", 3.0, 1.5, 10),
+                ("ksz", np.nan, 0, "owt", "1,1", np.nan, np.nan, 10),
+                ("ksz", np.nan, 1, "owt", "1,1", np.nan, np.nan, 10),
+            ],
+            columns=list(STATS_COLUMNS),
+        )
+    )
+    write_kurtosis_table(tmp_path / "k.h5", summarise(per_map), per_map, {})
+    table = read_kurtosis_table(tmp_path / "k.h5").set_index("transform")
+    assert list(table.index) == ["atrous", "owt"]
+    assert table.loc["atrous", "kurtosis_mean"] == 2.0
+    assert np.isnan(table.loc["owt", "kurtosis_mean"])
+    assert table.loc["owt", "n_realisations"] == 0

@@ -107,3 +107,13 @@ def test_products_table_puts_the_mixtures_side_by_side():
         "CMB+CS error",
     ]
     assert table.loc[0, "product"] == "𝒦_AT × 𝒦_CUR"
+
+
+def test_maxima_of_empty_maps_are_blank_not_an_error():
+    summary = fake_summary()
+    empty = summary["group"] == "ksz"
+    summary.loc[empty, ["kurtosis_mean", "kurtosis_over_sigma_gaussian"]] = np.nan
+    table = maxima_table(summary, "ksz")
+    assert list(table["method"]) == PAPER_ROWS
+    assert table["kurtosis_mean"].isna().all() and (table["scale"] == "").all()
+    assert "| Curvelets |  |  |  |" in to_markdown(table, "Table 2")

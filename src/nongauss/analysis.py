@@ -10,7 +10,7 @@ import numpy as np
 from nongauss.flatsky import check_map
 from nongauss.geometry import min_pixels_atrous
 from nongauss.settings import Settings, settings_from_config
-from nongauss.stats.moments import moments
+from nongauss.stats.moments import ConstantSampleError, moments
 from nongauss.transforms import Band, atrous, curvelet, owt, ridgelet
 from nongauss.transforms.atrous import starlet_planes
 
@@ -104,7 +104,11 @@ def band_statistics(
     columns: dict[str, list] = {name: [] for name in STATISTICS_COLUMNS}
     for name, bands in transform_bands(image, settings, transforms).items():
         for band in bands:
-            skew, kurt = moments(band.coefficients)
+            try:
+                skew, kurt = moments(band.coefficients)
+            except ConstantSampleError:
+                # An empty band (a KSZ map without any cluster): undefined, not an error.
+                skew = kurt = float("nan")
             for column, value in zip(
                 STATISTICS_COLUMNS,
                 (name, band.label, kurt, skew, band.coefficients.size),
@@ -128,6 +132,8 @@ def analyse_map(image: Any, settings: Settings | dict | None = None) -> pd.DataF
     DataFrame with columns ``transform`` ("owt", "atrous", "ridgelet16",
     "ridgelet32", "curvelet"), ``band`` (the paper's label), ``kurtosis``,
     ``skewness``, ``n_coefficients``, one row per band in the paper's order.
+    A band whose coefficients are all equal (an empty map: a KSZ map without any
+    cluster) has no defined skewness or kurtosis: NaN.
     """
     import pandas as pd
 

@@ -256,7 +256,7 @@ def read_kurtosis_table(path: str | os.PathLike[str]) -> pd.DataFrame:
     rows = []
     with _open_for_reading(path, "kurtosis table", "snakemake --cores 2") as handle:
         for name, node in _walk(handle):
-            if "kurtosis_mean" in node.attrs:
+            if "n_realisations" in node.attrs:  # a band's node (its mean may not apply)
                 group, transform, band = name.rsplit("/", 2)
                 rows.append(
                     {"group": group, "transform": transform, "band": band}

@@ -9,6 +9,7 @@ twins' shows a negative 𝒦.
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
 from nongauss.datasets import split_group
@@ -68,14 +69,20 @@ def maxima_table(summary: pd.DataFrame, group: str) -> pd.DataFrame:
     column = _significance_column(rows)
     out = []
     for transform, bands in rows.groupby("transform", sort=False):
-        top = bands.loc[bands["kurtosis_mean"].idxmax()]
         entry = {
             "method": transform_title(transform),
             "transform": transform,
-            "kurtosis_mean": top["kurtosis_mean"],
-            "kurtosis_std": top["kurtosis_std"],
-            "scale": top["band"],
+            "kurtosis_mean": np.nan,  # stays so for empty maps (KSZ without clusters)
+            "kurtosis_std": np.nan,
+            "scale": "",
         }
+        if bands["kurtosis_mean"].notna().any():
+            top = bands.loc[bands["kurtosis_mean"].idxmax()]
+            entry |= {
+                "kurtosis_mean": top["kurtosis_mean"],
+                "kurtosis_std": top["kurtosis_std"],
+                "scale": top["band"],
+            }
         significance = bands[column]
         if significance.notna().any():
             best = bands.loc[significance.idxmax()]

@@ -185,3 +185,12 @@ def test_patches_and_ffts_paint_the_same_map():
     np.testing.assert_allclose(by_patch, by_fft, atol=1e-12 * scale)
     np.testing.assert_allclose(mixed, by_fft, atol=1e-12 * scale)
     assert by_patch.sum() == pytest.approx(weights.sum(), rel=1e-9, abs=1e-9)
+
+
+def test_a_map_without_any_cluster_is_empty_and_says_so():
+    # Valid: clusters above 3e15 Msun/h are rarer than one a map.
+    config = {"map": {"n_pixels": 128}, "ksz": {"mass_min": 3.0e15}}
+    with pytest.warns(UserWarning, match="KSZ map without any cluster"):
+        image = simulate("ksz", 0, config)
+    assert image.dtype == np.float64
+    assert not image.any()

@@ -106,3 +106,12 @@ def test_summary_markdown_states_each_verdict():
     text = render_summary(findings, ALPHA, "2 realisations.")
     assert text.count("**reproduced**") == 7
     assert "(g) 𝒦_AT·𝒦_CUR separates D1 from D3" in text
+
+
+def test_empty_ksz_maps_leave_finding_a_unjudged_and_say_why():
+    summary, products = paper_like()
+    summary.loc[summary["group"] == "ksz", "kurtosis_mean"] = float("nan")
+    findings = {f.key: f for f in judge_findings(summary, products, ALPHA)}
+    assert findings["a"].holds is False
+    assert findings["a"].evidence == "no defined K̄: every ksz map is empty"
+    assert all(findings[key].holds for key in "bcdefg")

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from nongauss.stats import excess_kurtosis, moments, skewness
+from nongauss.stats import ConstantSampleError, excess_kurtosis, moments, skewness
 
 N = 400_000
 
@@ -39,7 +39,7 @@ def test_float32_input_is_accumulated_in_float64():
 
 
 def test_constant_sample_is_refused():
-    with pytest.raises(ValueError, match="zero variance"):
+    with pytest.raises(ConstantSampleError, match="zero variance"):
         moments(np.ones(10))
 
 

@@ -34,3 +34,24 @@ def test_duplicate_realisations_are_refused():
     row = ("cmb", np.nan, 0, "atrous", "1", 1.0, 0.0, 10)
     with pytest.raises(ValueError, match="realisation 0 of cmb/atrous/1 appears more than once"):
         summarise(_per_map([row, row]))
+
+
+def test_means_and_scatters_skip_the_realisations_where_the_moments_are_undefined():
+    # Realisation 1's KSZ map had no cluster: its kurtosis is NaN, not a number to average.
+    frame = _per_map(
+        [
+            ("ksz", np.nan, 0, "atrous", "1", 1.0, 0.5, 10),
+            ("ksz", np.nan, 1, "atrous", "1", np.nan, np.nan, 10),
+            ("ksz", np.nan, 2, "atrous", "1", 3.0, 1.5, 10),
+            ("ksz", np.nan, 0, "owt", "1,1", np.nan, np.nan, 10),
+            ("ksz", np.nan, 1, "owt", "1,1", np.nan, np.nan, 10),
+        ]
+    )
+    summary = summarise(frame).set_index("transform")
+    assert summary.loc["atrous", "kurtosis_mean"] == 2.0
+    assert summary.loc["atrous", "kurtosis_std"] == pytest.approx(np.sqrt(2.0))
+    assert summary.loc["atrous", "skewness_std"] == pytest.approx(np.sqrt(0.5))
+    assert summary.loc["atrous", "n_realisations"] == 2
+    assert np.isnan(summary.loc["owt", "kurtosis_mean"])
+    assert np.isnan(summary.loc["owt", "kurtosis_std"])
+    assert summary.loc["owt", "n_realisations"] == 0

@@ -26,6 +26,14 @@ def test_every_transform_runs_on_a_rectangular_map():
     assert wide["n_coefficients"].sum() == table["n_coefficients"].sum()
 
 
+def test_an_empty_map_has_undefined_moments_not_an_error():
+    # A KSZ map without any cluster: every band is constant, its moments undefined.
+    table = nongauss.analyse_map(np.zeros((256, 256)))
+    assert table.groupby("transform", sort=False).size().to_dict() == EXPECTED_BANDS
+    assert table["kurtosis"].isna().all() and table["skewness"].isna().all()
+    assert (table["n_coefficients"] > 0).all()
+
+
 def test_a_200_pixel_axis_is_too_short_for_five_owt_levels():
     with pytest.raises(ValueError, match="too small for 5 OWT levels"):
         nongauss.analyse_map(np.zeros((300, 200)))

@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from smk_helpers import copy_workflow, run_snakemake, scheduled_jobs
 
@@ -99,3 +100,28 @@ def test_a_truncated_intermediate_names_itself_and_its_remedy(repo, tiny_run, tm
     assert "results/stats/cmb/0001.h5" in log
     assert "regenerate it with: snakemake --cores 2 --force results/stats/cmb/0001.h5" in log
     assert "Traceback" not in log  # the message, not a traceback from inside h5py
+
+
+def test_a_study_whose_ksz_maps_are_all_empty_runs_to_the_end(repo, tmp_path):
+    # Clusters above 3e15 Msun/h: rarer than one a map, every KSZ map is empty. A valid
+    # config: its KSZ bands have no moments (NaN, left blank), the rest of the study stands.
+    folder = copy_workflow(repo, tmp_path / "empty")
+    (folder / "config" / "empty_ksz.yaml").write_text(
+        "realisations: 2\nksz:\n  mass_min: 3.0e+15\n"
+    )
+    run_snakemake(
+        folder, "--cores", "2", "--configfile", "config/tiny.yaml", "config/empty_ksz.yaml"
+    )
+    from nongauss.io import read_kurtosis_table, read_stats
+
+    stats = read_stats(folder / "results" / "stats" / "ksz" / "0001.h5")
+    assert stats["kurtosis"].isna().all()
+    summary = read_kurtosis_table(folder / "results" / "tables" / "kurtosis.h5")
+    ksz = summary[summary["group"] == "ksz"]
+    assert len(ksz) == 44 and ksz["kurtosis_mean"].isna().all()
+    assert (ksz["n_realisations"] == 0).all()
+    d1 = summary[summary["group"] == "d1"]
+    assert np.isfinite(d1["normalised_kurtosis"]).all()
+    assert "| Curvelets |  |  |  |" in (folder / "results/tables/table2_ksz.md").read_text()
+    assert "every ksz map is empty" in (folder / "results" / "summary.md").read_text()
+    assert "KSZ map without any cluster" in (folder / "results/logs/sky/000.log").read_text()

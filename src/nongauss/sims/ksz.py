@@ -13,6 +13,7 @@ so the map conserves every cluster's integrated optical depth.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from functools import cache
 
@@ -397,6 +398,14 @@ def synthesise_ksz(
     if model is None:
         model = cluster_model(cosmology, parameters, map_solid_angle(n_pixels, pixel_arcmin))
     clusters = draw_clusters(model, parameters, n_pixels, rng)
+    if clusters.x.size == 0:
+        # Valid (few massive clusters on a small map) but worth saying: every band of
+        # this map is empty and its moments undefined (NaN in the tables).
+        warnings.warn(
+            f"a KSZ map without any cluster ({model.mean_count:.3g} expected per map "
+            f"for ksz.mass_min = {parameters.mass_min:g}): an empty map",
+            stacklevel=2,
+        )
     # ΔT summed over a cluster's pixels: −T_CMB (v/c) ∫τ dΩ / Ω_pixel.
     weights = -model.t_cmb_uk * clusters.velocity / constants.C_KM_S * clusters.tau_integral
     weights /= dx**2

@@ -7,9 +7,16 @@ findings (``nongauss.stats.findings``) need pandas and load on first use.
 from importlib import import_module
 from typing import Any
 
-from nongauss.stats.moments import excess_kurtosis, moments, skewness
+from nongauss.stats.moments import ConstantSampleError, excess_kurtosis, moments, skewness
 
-__all__ = ["excess_kurtosis", "moments", "skewness", "study_tables", "summarise"]
+__all__ = [
+    "ConstantSampleError",
+    "excess_kurtosis",
+    "moments",
+    "skewness",
+    "study_tables",
+    "summarise",
+]
 
 
 def __getattr__(name: str) -> Any:

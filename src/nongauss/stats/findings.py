@@ -51,12 +51,14 @@ def _rows(summary: pd.DataFrame, group: str, transform: str | None = None) -> pd
     return rows
 
 
-def _best_transform_by_kurtosis(summary: pd.DataFrame, group: str) -> tuple[str, str]:
+def _best_transform_by_kurtosis(summary: pd.DataFrame, group: str) -> tuple[str | None, str]:
     rows = _rows(summary, group)
+    if rows["kurtosis_mean"].isna().all():
+        return None, f"no defined K̄: every {group} map is empty"
     best = rows.loc[rows["kurtosis_mean"].idxmax()]
     per_transform = rows.groupby("transform", sort=False)["kurtosis_mean"].max()
     listing = ", ".join(f"{t} {v:.3g}" for t, v in per_transform.items())
-    return best["transform"], f"largest K̄ per transform: {listing}"
+    return best["transform"], f"largest K̄ per transform: {listing}; largest: {best['transform']}"
 
 
 def _best_band(rows: pd.DataFrame, column: str = "normalised_kurtosis") -> pd.Series:
@@ -80,7 +82,7 @@ def judge_findings(
         Finding(
             "a",
             "For KSZ alone the à trous transform gives the largest kurtosis.",
-            f"{evidence}; largest: {best}",
+            evidence,
             best == "atrous",
         )
     )
@@ -89,7 +91,7 @@ def judge_findings(
         Finding(
             "b",
             "For strings alone the bi-orthogonal wavelet gives the largest kurtosis.",
-            f"{evidence}; largest: {best}",
+            evidence,
             best == "owt",
         )
     )

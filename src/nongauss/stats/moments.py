@@ -9,7 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["excess_kurtosis", "moments", "skewness"]
+__all__ = ["ConstantSampleError", "excess_kurtosis", "moments", "skewness"]
+
+
+class ConstantSampleError(ValueError):
+    """The sample has no variance: its skewness and kurtosis are undefined."""
 
 
 #: Values per pass of the central moments: three float64 temporaries of this
@@ -37,7 +41,7 @@ def moments(values: np.ndarray) -> tuple[float, float]:
         m4 += float(np.dot(d2, d2))
     m2, m3, m4 = m2 / x.size, m3 / x.size, m4 / x.size
     if m2 == 0:
-        raise ValueError("moments of a constant sample are undefined (zero variance)")
+        raise ConstantSampleError("moments of a constant sample are undefined (zero variance)")
     return float(m3 / m2**1.5), float(m4 / m2**2 - 3.0)
 
 

@@ -30,13 +30,22 @@ def add_group_column(per_map: pd.DataFrame) -> pd.DataFrame:
     return frame
 
 
+def _defined_scatter(values: pd.Series) -> float:
+    """Sample standard deviation (ddof = 1) of the defined (finite) values; NaN if < 2."""
+    defined = values.to_numpy(dtype=np.float64)
+    defined = defined[np.isfinite(defined)]
+    return float(np.std(defined, ddof=1)) if defined.size > 1 else np.nan
+
+
 def summarise(per_map: pd.DataFrame) -> pd.DataFrame:
     """Mean and standard deviation over realisations of kurtosis and skewness.
 
     One row per (group, transform, band), in the order they first appear.
     The scatter is the sample standard deviation (ddof = 1), as the spread of
     one realisation's value; the standard error of the mean is it / sqrt(n).
-    Duplicated realisations are an error, not silently averaged.
+    Both run over the realisations where the band's moments are defined (NaN: an
+    empty band, e.g. a KSZ map without any cluster), and ``n_realisations`` counts
+    those. Duplicated realisations are an error, not silently averaged.
     """
     frame = per_map if "group" in per_map else add_group_column(per_map)
     duplicated = frame.duplicated([*_KEYS, "realisation"])
@@ -49,16 +58,10 @@ def summarise(per_map: pd.DataFrame) -> pd.DataFrame:
     grouped = frame.groupby(_KEYS, sort=False)
     summary = grouped.agg(
         kurtosis_mean=("kurtosis", "mean"),
-        kurtosis_std=(
-            "kurtosis",
-            lambda v: float(np.std(v, ddof=1)) if len(v) > 1 else np.nan,
-        ),
+        kurtosis_std=("kurtosis", _defined_scatter),
         skewness_mean=("skewness", "mean"),
-        skewness_std=(
-            "skewness",
-            lambda v: float(np.std(v, ddof=1)) if len(v) > 1 else np.nan,
-        ),
-        n_realisations=("kurtosis", "size"),
+        skewness_std=("skewness", _defined_scatter),
+        n_realisations=("kurtosis", "count"),
     )
     return summary.reset_index()
 
