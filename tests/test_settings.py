@@ -60,6 +60,17 @@ def test_map_too_small_for_largest_scale():
         complete_config({"map": {"n_pixels": 200}})
 
 
+@pytest.mark.parametrize(
+    ("wavelet", "reason"),
+    [("bogus", "unknown wavelet 'bogus'"), ("db4", "cannot be aligned with the reference")],
+)
+def test_a_wavelet_the_owt_cannot_use_is_refused_before_any_work(wavelet, reason):
+    # db4 is a PyWavelets wavelet, but its coefficients cannot be placed where the
+    # reference's are: it used to pass the config check and fail inside every job.
+    with pytest.raises(ConfigError, match=rf"'transforms.owt.wavelet': .*{reason}"):
+        complete_config({"transforms": {"owt": {"wavelet": wavelet}}})
+
+
 def test_lmax_below_nyquist():
     with pytest.raises(ConfigError, match="'cosmology.lmax' = 6000"):
         complete_config({"cosmology": {"lmax": 6000}})

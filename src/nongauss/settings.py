@@ -213,15 +213,12 @@ def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
             f"config key 'map.n_pixels' = {n_pixels} is too small for the largest "
             f"transform scale (set by {setting}): expected >= {needed}"
         )
-    try:
-        import pywt
+    from nongauss.transforms.owt import check_wavelet
 
-        pywt.Wavelet(config["transforms"]["owt"]["wavelet"])
-    except ValueError:
-        raise ConfigError(
-            f"config key 'transforms.owt.wavelet' = {config['transforms']['owt']['wavelet']!r} "
-            "is not a PyWavelets discrete wavelet (see pywt.wavelist(kind='discrete'))"
-        ) from None
+    try:
+        check_wavelet(config["transforms"]["owt"]["wavelet"])
+    except ValueError as error:
+        raise ConfigError(f"config key 'transforms.owt.wavelet': {error}") from None
     nyquist = math.pi / math.radians(config["map"]["pixel_arcmin"] / 60.0)
     lmax = config["cosmology"]["lmax"]
     if lmax < nyquist:

@@ -20,7 +20,7 @@ from nongauss.flatsky import check_map
 from nongauss.geometry import OWT_BORDER, min_pixels_owt
 from nongauss.transforms.bands import Band, border_frame, check_boundary
 
-__all__ = ["owt", "owt_bands"]
+__all__ = ["check_wavelet", "owt", "owt_bands"]
 
 _PYWT_MODES = {"mirror": "reflect", "edge": "constant", "periodic": "periodization"}
 
@@ -41,7 +41,23 @@ def _leading_extra(name: str) -> int:
     for shift in range(extended.size - reference.size + 1):
         if np.allclose(extended[shift + interior], reference[interior]):
             return shift
-    raise ValueError(f"wavelet {name!r}: cannot align its coefficients with the reference")
+    raise ValueError(
+        f"wavelet {name!r}: its coefficients cannot be aligned with the reference's "
+        "positions (pywt downsamples it at another phase in its non-periodic modes than "
+        "in 'periodization'): expected a wavelet such as rbio4.4, bior4.4, haar or db3"
+    )
+
+
+def check_wavelet(name: str):
+    """The pywt wavelet ``name``, or a ValueError saying why it cannot serve the OWT."""
+    import pywt
+
+    try:
+        basis = pywt.Wavelet(name)
+    except ValueError:
+        raise ValueError(f"unknown wavelet {name!r}: see pywt.wavelist(kind='discrete')") from None
+    _leading_extra(basis.name)
+    return basis
 
 
 def _dwt_axis(data: np.ndarray, wavelet, mode: str, axis: int) -> tuple[np.ndarray, np.ndarray]:
@@ -59,16 +75,10 @@ def owt_bands(
     image: np.ndarray, n_scales: int = 5, wavelet: str = "rbio4.4", boundary: str = "mirror"
 ) -> list[dict[int, np.ndarray]]:
     """Per level j = 1..J the detail planes {1: d1, 2: d2, 3: d3}, before the border rule."""
-    import pywt
 
     image = check_map(image)
     check_boundary(boundary)
-    try:
-        basis = pywt.Wavelet(wavelet)
-    except ValueError:
-        raise ValueError(
-            f"unknown wavelet {wavelet!r}: see pywt.wavelist(kind='discrete')"
-        ) from None
+    basis = check_wavelet(wavelet)
     mode = _PYWT_MODES[boundary]
     levels = []
     approximation = image
