@@ -25,8 +25,16 @@ def test_mixtures_by_hand():
 def test_string_map_of_a_realisation_and_the_ensemble_factor():
     assert [string_map_index(i, 3) for i in range(7)] == [0, 1, 2, 0, 1, 2, 0]
     assert string_normalisation(np.array([1.0, 3.0]), 8.0) == pytest.approx(2.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="at least one string map"):
         string_normalisation(np.array([]), 1.0)
+
+
+def test_an_empty_string_map_counts_in_the_ensemble_factor():
+    # A sparse network leaves some maps without strings: they are members of the
+    # ensemble (variance 0), not a reason to stop; only an ensemble of empty maps is.
+    assert string_normalisation(np.array([0.0, 4.0]), 8.0) == pytest.approx(2.0)
+    with pytest.raises(ValueError, match="every string map is empty"):
+        string_normalisation(np.array([0.0, 0.0]), 8.0)
 
 
 def test_twin_has_the_same_periodogram_and_new_phases():

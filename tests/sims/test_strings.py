@@ -116,3 +116,12 @@ def test_overlapping_stamps_of_one_batch_add_up():
     np.testing.assert_allclose(thrice, 3 * once, rtol=1e-6, atol=1e-9)
     # ... and wrap around the torus: the stamp crosses the right edge (col 40.7 + 12).
     assert np.abs(once[:, :5]).sum() > 0
+
+
+def test_a_network_too_sparse_for_the_map_paints_an_empty_map():
+    # strings.per_hubble_volume is only bounded below by 0: few enough strings and a
+    # map gets none (np.split of no segment used to fail on an empty maximum).
+    config = {"map": {"n_pixels": 128}, "strings": {"per_hubble_volume": 1.0e-6}}
+    image = simulate("cs", 0, config)
+    assert image.shape == (128, 128) and image.dtype == np.float64
+    assert not image.any()

@@ -17,7 +17,14 @@ cmb_variance = expected_pixel_variance(
 variances = np.array([read_map(path)[0].var() for path in snakemake.input.strings])
 factor = 1.0
 if settings.string_normalisation == "cmb_variance":
-    factor = string_normalisation(variances, cmb_variance)
+    try:
+        factor = string_normalisation(variances, cmb_variance)
+    except ValueError as error:
+        density = settings.config["strings"]["per_hubble_volume"]
+        sys.exit(
+            f"string_normalisation: {error}; strings.per_hubble_volume = {density:g} draws "
+            "no string on these maps: raise it, or set strings.normalisation: g_mu"
+        )
 write_scalars(
     snakemake.output[0],
     {

@@ -22,8 +22,13 @@ def string_normalisation(string_variances: np.ndarray, cmb_variance: float) -> f
     sqrt(cmb_variance / mean(string_variances)).
     """
     variances = np.asarray(string_variances, dtype=np.float64)
-    if variances.size == 0 or not np.all(variances > 0):
-        raise ValueError("string normalisation needs at least one string map of variance > 0")
+    if variances.size == 0:
+        raise ValueError("string normalisation needs at least one string map")
+    if not np.all(np.isfinite(variances) & (variances >= 0)):
+        raise ValueError(f"string map variances must be finite and >= 0, got {variances}")
+    # An empty map (a sparse network) is a member of the ensemble like any other.
+    if variances.mean() == 0:
+        raise ValueError("every string map is empty (variance 0): nothing to normalise")
     return math.sqrt(cmb_variance / variances.mean())
 
 

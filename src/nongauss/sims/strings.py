@@ -151,6 +151,8 @@ def synthesise_strings(
         slices, parameters, n_pixels, dx, cosmology.t_cmb * 1e6, rng
     )
     image = np.zeros((n_pixels, n_pixels))
+    if slice_of.size == 0:  # a sparse network (small strings.per_hubble_volume): no string
+        return image
     # Stamps are squares of side 2·reach + 1; segments are grouped by slice and by
     # reach (steps of 25 %) and painted in batches of bounded size: a loop over a few
     # dozen groups, never over segments. Within a group, segments go in row order, so
