@@ -71,6 +71,13 @@ def test_a_wavelet_the_owt_cannot_use_is_refused_before_any_work(wavelet, reason
         complete_config({"transforms": {"owt": {"wavelet": wavelet}}})
 
 
+def test_an_alpha_with_more_digits_than_its_file_names_is_refused():
+    # 0.8200001 used to be accepted and run as 0.82, under the same name as 0.82.
+    with pytest.raises(ConfigError, match=r"'alphas\[1\]' = 0.8200001 .* expected 0.82"):
+        complete_config({"alphas": [0.82, 0.8200001]})
+    assert complete_config({"alphas": [0.82, 0.823457]})["alphas"] == [0.82, 0.823457]
+
+
 def test_lmax_below_nyquist():
     with pytest.raises(ConfigError, match="'cosmology.lmax' = 6000"):
         complete_config({"cosmology": {"lmax": 6000}})

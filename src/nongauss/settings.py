@@ -202,6 +202,16 @@ def min_map_pixels(config: dict[str, Any]) -> tuple[int, str]:
 
 
 def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
+    from nongauss.datasets import alpha_label
+
+    for index, alpha in enumerate(config["alphas"]):
+        # Paths, groups and the jobs' α all come from the label: it must be α itself
+        # (0.8200001 would run as 0.82, beside a 0.82 of the same name).
+        if float(alpha_label(alpha)) != alpha:
+            raise ConfigError(
+                f"config key 'alphas[{index}]' = {alpha!r} has more digits than the 6 "
+                f"significant ones its file names keep: expected {alpha_label(alpha)}"
+            )
     try:
         KSZParameters(**config["ksz"])
     except ValueError as error:
