@@ -38,6 +38,7 @@ def test_workflow_schema_is_the_package_schema(repo):
         ({"map": {"n_pixels": 100.5}}, "map.n_pixels", "integer"),
         ({"boundary": "zero"}, "boundary", "'mirror'"),
         ({"map": {"pixel_arcmin": 0}}, "map.pixel_arcmin", "> 0"),
+        ({"results_dir": "out dir"}, "results_dir", "letters, digits and _ . / - only"),
     ],
 )
 def test_bad_values_name_the_key_and_the_range(config, key, expected):

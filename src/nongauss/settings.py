@@ -73,6 +73,10 @@ def _key_path(path: Any) -> str:
     return text or "<top level>"
 
 
+#: The schema's pattern for folder names (results_dir, comparison).
+_PATH_PATTERN = "^[A-Za-z0-9_./-]+$"
+
+
 def _describe(error: Any) -> str:
     """One sentence naming the key, the value and what the schema allows."""
     key = _key_path(error.absolute_path)
@@ -101,6 +105,9 @@ def _describe(error: Any) -> str:
         expected = "one of " + ", ".join(map(repr, sub["enum"]))
     elif error.validator == "type":
         expected = f"of type {sub['type']}" + (f" ({' and '.join(bounds)})" if bounds else "")
+    elif error.validator == "pattern" and sub.get("pattern") == _PATH_PATTERN:
+        # Paths go into Snakemake rules and shell commands: no spaces, no quotes.
+        expected = "a path of letters, digits and _ . / - only (no spaces)"
     else:
         expected = error.message
     return f"config key {key!r} = {value!r} is invalid: expected {expected}"
