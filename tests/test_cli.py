@@ -112,6 +112,20 @@ def test_unknown_transform_and_bad_options(tmp_path, string_map, capsys):
     assert "expected a .csv" in capsys.readouterr().err
 
 
+def test_an_output_in_a_missing_folder_is_refused_before_work(tmp_path, string_map, capsys):
+    # It used to simulate (or analyse) first and fail on the write with a traceback.
+    missing = tmp_path / "no such folder"
+    np.save(tmp_path / "map.npy", string_map)
+    assert main(["simulate", "ksz", "--seed", "1", "--out", str(missing / "k.npy")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert main(["analyse", str(tmp_path / "map.npy"), "--out", str(missing / "t.csv")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    (tmp_path / "taken.h5").mkdir()
+    assert main(["simulate", "cmb", "--seed", "1", "--out", str(tmp_path / "taken.h5")]) == 2
+    assert "is a folder" in capsys.readouterr().err
+    assert not missing.exists()
+
+
 def test_simulate_writes_one_map(tmp_path, capsys):
     config = tmp_path / "small.yaml"
     config.write_text("map:\n  n_pixels: 128\n")

@@ -162,6 +162,15 @@ def _settings(config_path: str | None, image_shape: tuple[int, int] | None = Non
     return settings_from_config(config)
 
 
+def check_output_path(out: Path) -> None:
+    """Refuse, before any work, an --out whose folder is missing or that is a folder."""
+    folder = out.parent if str(out.parent) else Path(".")
+    if not folder.is_dir():
+        raise InputError(f"--out {str(out)!r}: the folder {str(folder)!r} does not exist")
+    if out.is_dir():
+        raise InputError(f"--out {str(out)!r} is a folder: expected a file name")
+
+
 def analyse_command(args: argparse.Namespace) -> int:
     from nongauss.analysis import analyse_against_twins, transform_names
     from nongauss.seeds import generator
@@ -169,6 +178,8 @@ def analyse_command(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else None
     if out is not None and _suffix(out) not in OUTPUT_SUFFIXES:
         raise InputError(f"--out {args.out!r}: expected a .csv, .h5 or .hdf5 file")
+    if out is not None:
+        check_output_path(out)
     if args.twins < 0:
         raise InputError(f"--twins must be >= 0, got {args.twins}")
     image = read_user_map(args.map, args.dataset)
@@ -236,6 +247,7 @@ def simulate_command(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if _suffix(out) not in {".npy", ".h5", ".hdf5", ".fits"}:
         raise InputError(f"--out {args.out!r}: expected a .npy, .h5, .hdf5 or .fits file")
+    check_output_path(out)
     from nongauss.settings import load_config_file, settings_from_config
 
     settings = settings_from_config(
