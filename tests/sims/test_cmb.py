@@ -67,3 +67,14 @@ def test_simulate_is_deterministic_and_differs_between_realisations(cmb_spectrum
 def test_unknown_component_is_refused(cmb_spectrum):
     with pytest.raises(ValueError, match="component must be one of"):
         simulate("dust", 0, spectrum=cmb_spectrum)
+
+
+def test_camb_runs_once_per_cosmology_and_its_spectrum_stays_intact(cmb_spectrum, study_settings):
+    # simulate("cmb", i) without a spectrum used to run CAMB (seconds) for every map.
+    from nongauss.sims import compute_cmb_spectrum
+
+    assert compute_cmb_spectrum(study_settings.cosmology) is cmb_spectrum
+    with pytest.raises(ValueError, match="read-only"):
+        cmb_spectrum.cl_tt[100] = 0.0  # shared by every later caller
+    first = simulate("cmb", 5, {"map": {"n_pixels": 64}}, spectrum=cmb_spectrum)
+    np.testing.assert_array_equal(simulate("cmb", 5, {"map": {"n_pixels": 64}}), first)

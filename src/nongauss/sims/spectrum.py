@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
@@ -50,10 +51,13 @@ def _camb_params(cosmology: Cosmology, scalar_amplitude: float):
     return params
 
 
+@cache
 def compute_cmb_spectrum(cosmology: Cosmology) -> CMBSpectrum:
     """Run CAMB for ``cosmology`` with A_s tuned so that σ8 equals ``cosmology.sigma8``.
 
-    Unlensed scalar C_ℓ by default, lensed when ``cosmology.lensed``; μK².
+    Unlensed scalar C_ℓ by default, lensed when ``cosmology.lensed``; μK². Computed
+    once per cosmology in a process (CAMB takes seconds: ``simulate("cmb", i)`` in a
+    loop would pay it at every map); the arrays are read-only, being shared.
     """
     import camb
 
@@ -65,9 +69,11 @@ def compute_cmb_spectrum(cosmology: Cosmology) -> CMBSpectrum:
     else:
         cls = results.get_unlensed_scalar_cls(CMB_unit="muK", raw_cl=True, lmax=cosmology.lmax)
     ell = np.arange(cls.shape[0], dtype=np.float64)
+    cl_tt = np.array(cls[:, 0], dtype=np.float64)
+    ell.flags.writeable = cl_tt.flags.writeable = False
     return CMBSpectrum(
         ell=ell,
-        cl_tt=np.ascontiguousarray(cls[:, 0], dtype=np.float64),
+        cl_tt=cl_tt,
         scalar_amplitude=float(amplitude),
         sigma8=float(results.get_sigma8_0()),
     )
