@@ -48,11 +48,12 @@ def simulate(
     The generator is ``SeedSequence(root_seed, spawn_key=(component, seed))``
     (see :mod:`nongauss.seeds`), so a map is fixed by the config and its number.
     ``config`` overrides the study's settings. For "cmb", ``spectrum`` is a CAMB
-    spectrum to use (otherwise CAMB runs, ~5 s, once per cosmology in a process). A "cs" map is in μK for
-    the configured ``strings.g_mu``; the study's default normalisation (one factor
-    for the whole string ensemble, :func:`string_normalisation`) is applied when
-    the mixtures are made. For "ksz", ``cluster_model`` reuses the cluster population
-    model of these settings (:func:`nongauss.sims.ksz.cluster_model`, ~0.6 s to build).
+    spectrum to use (otherwise CAMB runs, ~5 s, once per cosmology in a process).
+    A "cs" map is in μK for the configured ``strings.g_mu``; the study's default
+    normalisation (one factor for the whole string ensemble,
+    :func:`string_normalisation`) is applied when the mixtures are made. For "ksz",
+    ``cluster_model`` reuses the cluster population model of these settings
+    (:func:`nongauss.sims.ksz.cluster_model`, ~0.6 s to build).
     """
     if not isinstance(config, Settings):
         config = settings_from_config(config, check_map_size=False)
