@@ -28,7 +28,7 @@ import numpy as np
 import scipy.fft
 
 import nongauss
-from nongauss.settings import settings_from_config
+from nongauss.settings import ConfigError, settings_from_config
 from nongauss.sims import compute_cmb_spectrum, simulate
 
 #: What is timed: the code, and the library primitives it is measured against.
@@ -86,6 +86,13 @@ def main() -> None:
         "--rounds", type=int, default=3, help="sweeps over every size; the fastest counts"
     )
     args = parser.parse_args()
+    if min(args.repeats, args.rounds) < 1:
+        parser.error("--repeats and --rounds must be >= 1")
+    for size in args.sizes:
+        try:
+            settings_from_config({"map": {"n_pixels": size}})
+        except ConfigError as error:
+            parser.error(f"--sizes {size}: {error}")
     spectrum = compute_cmb_spectrum(settings_from_config().cosmology)
     cases = {size: size_cases(size, spectrum) for size in args.sizes}
     # The sizes are swept again in each round (a slow spell of the machine then hits

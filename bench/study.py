@@ -103,6 +103,11 @@ def main() -> None:
         "--then-config", help="then rerun with this config file on top, and time the rerun"
     )
     args = parser.parse_args()
+    if args.cores < 1:
+        parser.error(f"--cores must be >= 1, got {args.cores}")
+    for option, path in (("--config", args.config), ("--then-config", args.then_config)):
+        if path and not Path(path).is_file():
+            parser.error(f"{option} {path}: no such file")
 
     folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="nongauss-study-"))
     if args.keep and folder.exists() and any(folder.iterdir()):

@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 import nongauss
-from nongauss.settings import settings_from_config
+from nongauss.settings import ConfigError, settings_from_config
 from nongauss.transforms import atrous, curvelet, owt, ridgelet
 
 BUDGET_MS = {
@@ -49,8 +49,13 @@ def main() -> None:
     parser.add_argument("--size", type=int, default=500)
     parser.add_argument("--repeats", type=int, default=7)
     args = parser.parse_args()
+    if args.repeats < 1:
+        parser.error(f"--repeats must be >= 1, got {args.repeats}")
+    try:
+        settings = settings_from_config({"map": {"n_pixels": args.size}})
+    except ConfigError as error:
+        parser.error(f"--size {args.size}: {error}")
     image = np.random.default_rng(0).standard_normal((args.size, args.size))
-    settings = settings_from_config({"map": {"n_pixels": args.size}})
     cases = {
         "owt": lambda: owt(image),
         "atrous": lambda: atrous(image),

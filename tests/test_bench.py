@@ -1,0 +1,28 @@
+"""The benchmark scripts refuse bad arguments with a message, before any work."""
+
+import subprocess
+import sys
+
+import pytest
+
+
+@pytest.mark.parametrize(
+    ("script", "arguments", "message"),
+    [
+        ("study.py", ["--config", "no-such-config.yaml"], "--config no-such-config.yaml: no such"),
+        ("study.py", ["--cores", "0"], "--cores must be >= 1"),
+        ("scaling.py", ["--sizes", "100"], "--sizes 100: config key 'map.n_pixels' = 100"),
+        ("transforms.py", ["--size", "50"], "--size 50: config key 'map.n_pixels' = 50"),
+        ("transforms.py", ["--repeats", "0"], "--repeats must be >= 1"),
+    ],
+)
+def test_bad_arguments_name_themselves(repo, script, arguments, message):
+    result = subprocess.run(
+        [sys.executable, str(repo / "bench" / script), *arguments],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert result.returncode == 2
+    assert message in result.stderr
+    assert "Traceback" not in result.stderr
