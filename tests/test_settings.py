@@ -1,3 +1,5 @@
+import re
+
 import pytest
 import yaml
 
@@ -47,6 +49,24 @@ def test_bad_values_name_the_key_and_the_range(config, key, expected):
     message = str(caught.value)
     assert repr(key) in message
     assert expected in message
+
+
+@pytest.mark.parametrize(
+    ("text", "hint"),
+    [
+        ("2e13", "YAML reads 2e13 as text: write it with a dot and a signed exponent, 2.0e+13"),
+        ("1.5e-3", "write it with a dot and a signed exponent, 1.5e-3"),
+        ("0.1", "'0.1' is text: write it without quotes"),
+    ],
+)
+def test_a_number_that_yaml_read_as_text_says_how_to_write_it(text, hint):
+    # `mass_min: 2e13` in a config file is a string to PyYAML (YAML 1.1 wants 2.0e+13).
+    with pytest.raises(ConfigError, match=re.escape(hint)):
+        complete_config({"ksz": {"gas_fraction": text}})
+    written = hint.rsplit(" ", 1)[-1]
+    if "exponent" in hint:
+        value = yaml.safe_load(f"x: {written}")["x"]
+        assert isinstance(value, float) and value == float(text)
 
 
 def test_unknown_key_is_an_error():

@@ -73,6 +73,26 @@ def _key_path(path: Any) -> str:
     return text or "<top level>"
 
 
+def _reads_as_number(value: Any) -> bool:
+    """A text that Python reads as a finite number ("1e13", "5e-3")."""
+    if not isinstance(value, str):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except ValueError:
+        return False
+
+
+def _yaml_number(text: str) -> str:
+    """``text`` as YAML 1.1 reads a float: "1e13" → "1.0e+13", "5.5e-3" stays."""
+    mantissa, _, exponent = text.strip().lower().partition("e")
+    if "." not in mantissa:
+        mantissa += ".0"
+    if exponent and exponent[0] not in "+-":
+        exponent = "+" + exponent
+    return f"{mantissa}e{exponent}" if exponent else mantissa
+
+
 #: The schema's pattern for folder names (results_dir, comparison).
 _PATH_PATTERN = "^[A-Za-z0-9_./-]+$"
 
@@ -105,6 +125,15 @@ def _describe(error: Any) -> str:
         expected = "one of " + ", ".join(map(repr, sub["enum"]))
     elif error.validator == "type":
         expected = f"of type {sub['type']}" + (f" ({' and '.join(bounds)})" if bounds else "")
+        if sub.get("type") in {"number", "integer"} and _reads_as_number(value):
+            if "e" in value.lower():
+                # PyYAML (YAML 1.1) takes 1e13 or 5e-3 for text: only 1.0e+13 is a number.
+                expected += (
+                    f"; YAML reads {value} as text: write it with a dot and a signed "
+                    f"exponent, {_yaml_number(value)}"
+                )
+            else:
+                expected += f"; {value!r} is text: write it without quotes"
     elif error.validator == "pattern" and sub.get("pattern") == _PATH_PATTERN:
         # Paths go into Snakemake rules and shell commands: no spaces, no quotes.
         expected = "a path of letters, digits and _ . / - only (no spaces)"
