@@ -4,6 +4,7 @@ import pytest
 
 from nongauss.io import STATS_COLUMNS
 from nongauss.stats import summarise
+from nongauss.stats.reduce import normalised_kurtosis
 
 
 def _per_map(rows):
@@ -55,3 +56,31 @@ def test_means_and_scatters_skip_the_realisations_where_the_moments_are_undefine
     assert np.isnan(summary.loc["owt", "kurtosis_mean"])
     assert np.isnan(summary.loc["owt", "kurtosis_std"])
     assert summary.loc["owt", "n_realisations"] == 0
+
+
+def test_a_resample_repeating_one_realisation_gives_no_replicate():
+    # The std of three equal values 0.1 is 1.7e-17, not 0: the replicate was 5e16 and
+    # swamped the bootstrap error of small studies (the tiny config has 3 realisations).
+    kurtosis = np.array([[1.0], [2.0], [3.0]])
+    twins = np.array([[0.1], [0.2], [0.4]])
+    resamples = np.array([[0, 0, 0], [0, 1, 2], [1, 1, 2]])
+    value, replicates = normalised_kurtosis(kurtosis, twins, resamples)
+    assert np.isnan(replicates[0, 0])
+    assert replicates[1, 0] == pytest.approx(value[0])
+    assert np.isfinite(replicates[2, 0])
+
+
+def test_normalised_kurtosis_uses_the_realisations_where_map_and_twin_are_defined():
+    # Realisation 1's map is empty (NaN): band 0 comes from realisations 0, 2, 3 alone;
+    # band 1 has a single defined realisation, so no value.
+    kurtosis = np.array([[1.0, 5.0], [np.nan, np.nan], [3.0, np.nan], [2.0, np.nan]])
+    twins = np.array([[0.1, 0.2], [0.5, 0.3], [0.3, 0.1], [0.2, 0.4]])
+    value, replicates = normalised_kurtosis(kurtosis, twins, np.array([[0, 2, 3, 0], [1, 1, 1, 0]]))
+    defined = [0, 2, 3]
+    expected = (kurtosis[defined, 0].mean() - twins[defined, 0].mean()) / twins[defined, 0].std(
+        ddof=1
+    )
+    assert value[0] == pytest.approx(expected)
+    assert np.isnan(value[1])
+    assert np.isfinite(replicates[0, 0]) and np.isnan(replicates[1, 0])  # one distinct defined
+    assert np.isnan(replicates[:, 1]).all()

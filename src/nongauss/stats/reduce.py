@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pandas as pd
 
@@ -71,11 +73,16 @@ def kurtosis_matrix(per_map: pd.DataFrame, group: str) -> tuple[pd.DataFrame, np
     rows = per_map[per_map["group"] == group]
     if rows.empty:
         raise ValueError(f"no statistics for group {group!r}")
-    table = rows.pivot_table(
-        index="realisation", columns=["transform", "band"], values="kurtosis", sort=False
+    # Bands in their first order, realisations ascending; a band undefined in some or
+    # all realisations (an empty map) keeps its NaN (pivot_table drops all-NaN bands).
+    bands = rows[["transform", "band"]].drop_duplicates().reset_index(drop=True)
+    column = pd.MultiIndex.from_frame(bands).get_indexer(
+        pd.MultiIndex.from_frame(rows[["transform", "band"]])
     )
-    bands = pd.DataFrame(list(table.columns), columns=["transform", "band"])
-    return bands, table.to_numpy(dtype=np.float64)
+    realisations, row = np.unique(rows["realisation"].to_numpy(), return_inverse=True)
+    kurtosis = np.full((realisations.size, len(bands)), np.nan)
+    kurtosis[row, column] = rows["kurtosis"].to_numpy(dtype=np.float64)
+    return bands, kurtosis
 
 
 def bootstrap_indices(
@@ -99,15 +106,35 @@ def normalised_kurtosis(
             f"maps and twins must have the same realisations and bands: {kurtosis.shape} "
             f"against {twin_kurtosis.shape}"
         )
-    value = (kurtosis.mean(axis=0) - twin_kurtosis.mean(axis=0)) / twin_kurtosis.std(axis=0, ddof=1)
-    if resamples is None:
-        return value, None
-    drawn, drawn_twin = kurtosis[resamples], twin_kurtosis[resamples]
-    scatter = drawn_twin.std(axis=1, ddof=1)
-    # A resample that repeats one realisation has no scatter: it gives no replicate.
-    scatter[scatter == 0] = np.nan
-    replicates = (drawn.mean(axis=1) - drawn_twin.mean(axis=1)) / scatter
+    defined = ~(np.isnan(kurtosis) | np.isnan(twin_kurtosis))
+    mean, std = np.mean, np.std
+    if not defined.all():
+        # Empty maps have no moments: each band over the realisations where both the map
+        # and its twin have them (NaN where fewer than two do).
+        kurtosis = np.where(defined, kurtosis, np.nan)
+        twin_kurtosis = np.where(defined, twin_kurtosis, np.nan)
+        mean, std = np.nanmean, np.nanstd
+    with warnings.catch_warnings(), np.errstate(divide="ignore", invalid="ignore"):
+        warnings.simplefilter("ignore", RuntimeWarning)  # bands with < 2 defined values
+        value = (mean(kurtosis, axis=0) - mean(twin_kurtosis, axis=0)) / std(
+            twin_kurtosis, axis=0, ddof=1
+        )
+        if resamples is None:
+            return value, None
+        drawn, drawn_twin = kurtosis[resamples], twin_kurtosis[resamples]
+        scatter = std(drawn_twin, axis=1, ddof=1)
+        replicates = (mean(drawn, axis=1) - mean(drawn_twin, axis=1)) / scatter
+    # A resample that repeats one realisation has no scatter: its std is 0 or a rounding
+    # residue (the mean of three equal values need not be that value), so no replicate.
+    replicates[(scatter == 0) | (_distinct_defined(resamples, defined) < 2)] = np.nan
     return value, replicates
+
+
+def _distinct_defined(resamples: np.ndarray, defined: np.ndarray) -> np.ndarray:
+    """(n_bootstrap, n_bands): how many distinct realisations of a resample define a band."""
+    drawn = np.zeros(resamples.shape, dtype=np.float64)
+    drawn[np.arange(resamples.shape[0])[:, None], resamples] = 1.0
+    return drawn @ defined.astype(np.float64)
 
 
 def replicate_scatter(replicates: np.ndarray) -> np.ndarray:
