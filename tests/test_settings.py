@@ -99,6 +99,18 @@ def test_an_alpha_with_more_digits_than_its_file_names_is_refused():
     assert complete_config({"alphas": [0.82, 0.823457]})["alphas"] == [0.82, 0.823457]
 
 
+def test_pixels_finer_than_any_lmax_allows_name_the_pixel_size():
+    # No cosmology.lmax (at most 20000) reaches the Nyquist multipole of 0.1' pixels:
+    # the message used to ask for lmax >= 108000, a value the schema refuses.
+    with pytest.raises(ConfigError, match=r"'map.pixel_arcmin' = 0.1 .* at least 0.54 arcmin"):
+        complete_config({"map": {"pixel_arcmin": 0.1}})
+
+
+def test_a_single_value_where_a_list_is_expected_says_so():
+    with pytest.raises(ConfigError, match=r"write a list, \[0.82\]"):
+        complete_config({"alphas": 0.82})
+
+
 def test_lmax_below_nyquist():
     with pytest.raises(ConfigError, match="'cosmology.lmax' = 6000"):
         complete_config({"cosmology": {"lmax": 6000}})

@@ -125,6 +125,8 @@ def _describe(error: Any) -> str:
         expected = "one of " + ", ".join(map(repr, sub["enum"]))
     elif error.validator == "type":
         expected = f"of type {sub['type']}" + (f" ({' and '.join(bounds)})" if bounds else "")
+        if sub.get("type") == "array" and not isinstance(value, (list, dict)):
+            expected += f"; write a list, [{value}]"
         if sub.get("type") in {"number", "integer"} and _reads_as_number(value):
             if "e" in value.lower():
                 # PyYAML (YAML 1.1) takes 1e13 or 5e-3 for text: only 1.0e+13 is a number.
@@ -267,6 +269,15 @@ def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
         raise ConfigError(f"config key 'transforms.owt.wavelet': {error}") from None
     nyquist = math.pi / math.radians(config["map"]["pixel_arcmin"] / 60.0)
     lmax = config["cosmology"]["lmax"]
+    largest = _parsed_schema()["properties"]["cosmology"]["properties"]["lmax"]["maximum"]
+    if nyquist > largest:
+        # No lmax would do: the pixels are finer than the CAMB spectrum can reach.
+        finest = 60.0 * math.degrees(math.pi / largest)
+        raise ConfigError(
+            f"config key 'map.pixel_arcmin' = {config['map']['pixel_arcmin']} asks for the "
+            f"CMB spectrum up to multipole {nyquist:.0f}, beyond cosmology.lmax's largest "
+            f"value {largest}: expected pixels of at least {finest:.3g} arcmin"
+        )
     if lmax < nyquist:
         raise ConfigError(
             f"config key 'cosmology.lmax' = {lmax} is below the map's Nyquist "
