@@ -69,6 +69,24 @@ def test_a_number_that_yaml_read_as_text_says_how_to_write_it(text, hint):
         assert isinstance(value, float) and value == float(text)
 
 
+def test_an_integer_written_as_a_float_becomes_an_int():
+    # JSON Schema counts 10.0 as an integer; it reached range() and np.zeros() as a float.
+    config = complete_config(
+        {
+            "realisations": 10.0,
+            "map": {"n_pixels": 256.0},
+            "transforms": {"ridgelet": {"block_sizes": [16.0, 32]}},
+        }
+    )
+    assert type(config["realisations"]) is int and type(config["map"]["n_pixels"]) is int
+    assert config["transforms"]["ridgelet"]["block_sizes"] == [16, 32]
+    assert all(type(b) is int for b in config["transforms"]["ridgelet"]["block_sizes"])
+    small = settings_from_config({"map": {"n_pixels": 128.0}}, check_map_size=False)
+    assert type(small.map.n_pixels) is int
+    with pytest.raises(ConfigError, match="'1e3' is text: write it as an integer, 1000"):
+        complete_config({"realisations": "1e3"})
+
+
 def test_unknown_key_is_an_error():
     with pytest.raises(ConfigError, match="realizations"):
         complete_config({"realizations": 10})

@@ -66,6 +66,23 @@ def _fill_defaults(instance: dict[str, Any], schema: dict[str, Any]) -> None:
             _fill_defaults(instance[key], sub)
 
 
+def _integral_floats_as_int(value: Any, schema: dict[str, Any]) -> Any:
+    """``value`` with every integer-typed number as an int (validated: 10.0 is an integer
+    to JSON Schema, but range(10.0) or np.zeros((256.0, 256.0)) fail deep in a job)."""
+    kind = schema.get("type")
+    if kind == "integer" and isinstance(value, float) and value.is_integer():
+        return int(value)
+    if kind == "object" and isinstance(value, dict):
+        properties = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        for key, item in value.items():
+            sub = properties.get(key, extra if isinstance(extra, dict) else {})
+            value[key] = _integral_floats_as_int(item, sub)
+    if kind == "array" and isinstance(value, list) and isinstance(schema.get("items"), dict):
+        return [_integral_floats_as_int(item, schema["items"]) for item in value]
+    return value
+
+
 def _key_path(path: Any) -> str:
     text = ""
     for part in path:
@@ -128,7 +145,9 @@ def _describe(error: Any) -> str:
         if sub.get("type") == "array" and not isinstance(value, (list, dict)):
             expected += f"; write a list, [{value}]"
         if sub.get("type") in {"number", "integer"} and _reads_as_number(value):
-            if "e" in value.lower():
+            if sub["type"] == "integer" and float(value).is_integer():
+                expected += f"; {value!r} is text: write it as an integer, {int(float(value))}"
+            elif "e" in value.lower():
                 # PyYAML (YAML 1.1) takes 1e13 or 5e-3 for text: only 1.0e+13 is a number.
                 expected += (
                     f"; YAML reads {value} as text: write it with a dot and a signed "
@@ -183,6 +202,7 @@ def complete_config(
     errors = sorted(validator.iter_errors(filled), key=lambda e: list(e.absolute_path))
     if errors:
         raise ConfigError(_describe(errors[0]))
+    filled = _integral_floats_as_int(filled, schema)
     _check_consistency(filled, check_map_size)
     return filled
 
