@@ -84,3 +84,18 @@ def test_normalised_kurtosis_uses_the_realisations_where_map_and_twin_are_define
     assert np.isnan(value[1])
     assert np.isfinite(replicates[0, 0]) and np.isnan(replicates[1, 0])  # one distinct defined
     assert np.isnan(replicates[:, 1]).all()
+
+
+def test_bootstrap_blocks_give_the_replicates_of_one_block(monkeypatch):
+    # Resamples go a block at a time (memory bounded for any statistics.n_bootstrap):
+    # the replicates must not depend on the block size, to the bit.
+    import nongauss.stats.reduce as reduce
+
+    rng = np.random.default_rng(11)
+    kurtosis, twins = rng.normal(size=(30, 6)), rng.normal(size=(30, 6))
+    resamples = rng.integers(0, 30, size=(2500, 30))
+    monkeypatch.setattr(reduce, "_RESAMPLES_PER_BLOCK", 10_000)
+    _, whole = normalised_kurtosis(kurtosis, twins, resamples)
+    monkeypatch.setattr(reduce, "_RESAMPLES_PER_BLOCK", 7)
+    _, blocks = normalised_kurtosis(kurtosis, twins, resamples)
+    np.testing.assert_array_equal(blocks, whole)

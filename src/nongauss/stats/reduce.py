@@ -92,6 +92,10 @@ def bootstrap_indices(
     return rng.integers(0, n_realisations, size=(n_bootstrap, n_realisations))
 
 
+#: Bootstrap resamples evaluated together by :func:`normalised_kurtosis`.
+_RESAMPLES_PER_BLOCK = 1000
+
+
 def normalised_kurtosis(
     kurtosis: np.ndarray, twin_kurtosis: np.ndarray, resamples: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray | None]:
@@ -121,12 +125,18 @@ def normalised_kurtosis(
         )
         if resamples is None:
             return value, None
-        drawn, drawn_twin = kurtosis[resamples], twin_kurtosis[resamples]
-        scatter = std(drawn_twin, axis=1, ddof=1)
-        replicates = (mean(drawn, axis=1) - mean(drawn_twin, axis=1)) / scatter
-    # A resample that repeats one realisation has no scatter: its std is 0 or a rounding
-    # residue (the mean of three equal values need not be that value), so no replicate.
-    replicates[(scatter == 0) | (_distinct_defined(resamples, defined) < 2)] = np.nan
+        replicates = np.empty((len(resamples), kurtosis.shape[1]))
+        # The resampled values are (resamples, realisations, bands): a block of resamples
+        # at a time keeps them to ~40 MB whatever statistics.n_bootstrap is.
+        for start in range(0, len(resamples), _RESAMPLES_PER_BLOCK):
+            block = resamples[start : start + _RESAMPLES_PER_BLOCK]
+            drawn, drawn_twin = kurtosis[block], twin_kurtosis[block]
+            scatter = std(drawn_twin, axis=1, ddof=1)
+            replicate = (mean(drawn, axis=1) - mean(drawn_twin, axis=1)) / scatter
+            # A resample that repeats one realisation has no scatter: its std is 0 or a
+            # rounding residue (the mean of three equal values need not be that value).
+            replicate[(scatter == 0) | (_distinct_defined(block, defined) < 2)] = np.nan
+            replicates[start : start + len(block)] = replicate
     return value, replicates
 
 
