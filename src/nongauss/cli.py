@@ -164,7 +164,7 @@ def _settings(config_path: str | None, image_shape: tuple[int, int] | None = Non
 
 def check_output_path(out: Path) -> None:
     """Refuse, before any work, an --out whose folder is missing or that is a folder."""
-    folder = out.parent if str(out.parent) else Path(".")
+    folder = out.parent  # "." for a bare file name
     if not folder.is_dir():
         raise InputError(f"--out {str(out)!r}: the folder {str(folder)!r} does not exist")
     if out.is_dir():

@@ -110,8 +110,9 @@ def _yaml_number(text: str) -> str:
     return f"{mantissa}e{exponent}" if exponent else mantissa
 
 
-#: The schema's pattern for folder names (results_dir, comparison).
-_PATH_PATTERN = "^[A-Za-z0-9_./-]+$"
+def _path_pattern() -> str:
+    """The schema's pattern for folder names (results_dir, comparison)."""
+    return _parsed_schema()["properties"]["results_dir"]["pattern"]
 
 
 def _describe(error: Any) -> str:
@@ -155,7 +156,7 @@ def _describe(error: Any) -> str:
                 )
             else:
                 expected += f"; {value!r} is text: write it without quotes"
-    elif error.validator == "pattern" and sub.get("pattern") == _PATH_PATTERN:
+    elif error.validator == "pattern" and sub.get("pattern") == _path_pattern():
         # Paths go into Snakemake rules and shell commands: no spaces, no quotes.
         expected = "a path of letters, digits and _ . / - only (no spaces)"
     else:
