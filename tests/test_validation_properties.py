@@ -12,7 +12,12 @@ from nongauss.settings import ConfigError, complete_config
 
 KEYS = {
     "alphas": st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=0, max_size=3),
-    "realisations": st.one_of(st.integers(-(10**6), 1), st.floats(), st.text(max_size=3)),
+    # A float is invalid unless it is a whole number in range (10.0 is the integer 10).
+    "realisations": st.one_of(
+        st.integers(-(10**6), 1),
+        st.floats().filter(lambda f: not (f.is_integer() and 2 <= f <= 100_000)),
+        st.text(max_size=3),
+    ),
     "root_seed": st.one_of(st.integers(max_value=-1), st.text(max_size=3), st.none()),
     "boundary": st.text(max_size=8).filter(lambda b: b not in {"mirror", "edge", "periodic"}),
     "map": st.fixed_dictionaries({"n_pixels": st.integers(-100, 223)}),
