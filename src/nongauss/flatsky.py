@@ -1,6 +1,6 @@
 """Flat-sky geometry on the periodic torus: multipole grids and power spectra.
 
-Conventions (shared/specs/simulations.md §1): a map of N_0 × N_1 pixels of side
+Conventions (docs/simulations.md): a map of N_0 × N_1 pixels of side
 dx radians has the multipole grid ℓ = 2π·fftfreq(N, dx) along each axis; for a
 map whose spectrum is C_ℓ, ⟨|FFT(T)_k|²⟩ = N_0·N_1·C(|ℓ_k|)/dx².
 """
@@ -8,10 +8,18 @@ map whose spectrum is C_ℓ, ⟨|FFT(T)_k|²⟩ = N_0·N_1·C(|ℓ_k|)/dx².
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["binned_power_spectrum", "check_map", "ell_modulus", "pixel_radians"]
+__all__ = [
+    "binned_power_spectrum",
+    "check_map",
+    "ell_modulus",
+    "pixel_averaged_power",
+    "pixel_radians",
+    "pixel_window",
+]
 
 
 def pixel_radians(pixel_arcmin: float) -> float:
@@ -50,6 +58,44 @@ def ell_modulus(shape: tuple[int, int], pixel_arcmin: float, real: bool = True) 
     ell_0 = 2 * np.pi * np.fft.fftfreq(shape[0], dx)
     ell_1 = 2 * np.pi * (np.fft.rfftfreq(shape[1], dx) if real else np.fft.fftfreq(shape[1], dx))
     return np.hypot(ell_0[:, None], ell_1[None, :])
+
+
+def pixel_window(ell_0: np.ndarray, ell_1: np.ndarray, dx: float) -> np.ndarray:
+    """Transfer function of averaging over a square pixel of side ``dx`` radians.
+
+    sinc(ℓ_0·dx/2)·sinc(ℓ_1·dx/2), the Fourier transform of the pixel's box: every
+    simulated component is a map of pixel averages (the paper's maps are pixel images,
+    section 3), so every one carries this window.
+    """
+    return np.sinc(ell_0 * dx / (2 * np.pi)) * np.sinc(ell_1 * dx / (2 * np.pi))
+
+
+def pixel_averaged_power(
+    sky_power: Callable[[np.ndarray], np.ndarray],
+    shape: tuple[int, int],
+    pixel_arcmin: float,
+    n_alias: int = 1,
+    real: bool = True,
+) -> np.ndarray:
+    """Expected C on the FFT grid of a map of pixel averages of a sky of ``sky_power``.
+
+    Sampling the pixel-averaged sky folds every multipole ℓ + 2π·n/dx onto ℓ (n an
+    integer pair): the map's power is Σ_n C(|ℓ_n|)·W²(ℓ_n), W the :func:`pixel_window`,
+    summed over |n_i| ≤ ``n_alias``. Exact for a Gaussian field and for Poisson-placed
+    sources (independent modes add their power); ``⟨|FFT(T)_k|²⟩ = N_0 N_1 C_k / dx²``.
+    """
+    dx = pixel_radians(pixel_arcmin)
+    ell_0 = 2 * np.pi * np.fft.fftfreq(shape[0], dx)
+    ell_1 = 2 * np.pi * (np.fft.rfftfreq(shape[1], dx) if real else np.fft.fftfreq(shape[1], dx))
+    period = 2 * np.pi / dx
+    total = np.zeros((ell_0.size, ell_1.size))
+    for shift_0 in range(-n_alias, n_alias + 1):  # a few alias images, not pixels
+        aliased_0 = ell_0 + shift_0 * period
+        for shift_1 in range(-n_alias, n_alias + 1):
+            aliased_1 = ell_1 + shift_1 * period
+            window = pixel_window(aliased_0[:, None], aliased_1[None, :], dx)
+            total += sky_power(np.hypot(aliased_0[:, None], aliased_1[None, :])) * window**2
+    return total
 
 
 def binned_power_spectrum(

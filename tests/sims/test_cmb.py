@@ -1,4 +1,4 @@
-"""CMB synthesis against its known answers (shared/specs/simulations.md §1)."""
+"""CMB synthesis against its known answers (docs/simulations.md)."""
 
 import numpy as np
 import pytest
@@ -6,6 +6,7 @@ import pytest
 from nongauss.flatsky import binned_power_spectrum, ell_modulus
 from nongauss.seeds import generator
 from nongauss.sims import expected_pixel_variance, simulate, synthesise_cmb
+from nongauss.sims.cmb import pixel_averaged_cmb_power
 
 N_MAPS = 24
 N_PIXELS = 256
@@ -25,9 +26,25 @@ def cmb_maps(cmb_spectrum):
 def test_spectrum_is_the_wmap1_model(cmb_spectrum, study_settings):
     assert cmb_spectrum.sigma8 == pytest.approx(0.9, rel=1e-3)
     assert cmb_spectrum.scalar_amplitude == pytest.approx(2.567e-9, rel=0.01)
-    # The spec's known answer for the 500x500, 1.5' map: 10513 uK^2 (200 maps: 10521 +- 50).
+    # The 500x500, 1.5' map of pixel averages: 10459 uK^2 (10495 sampled at pixel centres).
     variance = expected_pixel_variance(cmb_spectrum, 500, 1.5)
-    assert variance == pytest.approx(10513, abs=100)
+    assert variance == pytest.approx(10459, abs=20)
+
+
+def test_pixel_averaged_variance_equals_averaging_a_finer_sky(cmb_spectrum):
+    # Independent method: the sky sampled on a grid 4x finer, then averaged over 4x4
+    # blocks (a real-space pixel average), has variance Σ C(|k|) |D(k)|² over the fine
+    # grid's modes, D the block average's transfer. It must equal the Fourier-space
+    # pixel window with its aliases to the precision of a 4x4 box (0.02 %; without the
+    # window it is 0.36 % off).
+    n, sub = 250, 4
+    fine_dx = np.radians(1.5 / 60) / sub
+    k = 2 * np.pi * np.fft.fftfreq(n * sub, fine_dx)
+    box = np.abs(np.exp(1j * np.outer(k, np.arange(sub)) * fine_dx).mean(axis=1)) ** 2
+    cl = cmb_spectrum.at(np.hypot(k[:, None], k[None, :]))
+    cl[0, 0] = 0.0
+    block_averaged = (cl * box[:, None] * box[None, :]).sum() / (n * sub * fine_dx) ** 2
+    assert expected_pixel_variance(cmb_spectrum, n, 1.5) == pytest.approx(block_averaged, rel=5e-4)
 
 
 def test_mean_pixel_variance_within_three_standard_errors(cmb_maps, cmb_spectrum):
@@ -43,7 +60,10 @@ def test_band_averaged_spectrum_matches_input_within_cosmic_variance(cmb_maps, c
     ell = ell_modulus((N_PIXELS, N_PIXELS), PIXEL_ARCMIN, real=False).ravel()
     index = np.digitize(ell, edges) - 1
     inside = (index >= 0) & (index < len(edges) - 1)
-    input_cl = cmb_spectrum.at(ell)
+    # Maps of pixel averages: the input spectrum times the pixel window (and aliases).
+    input_cl = pixel_averaged_cmb_power(
+        cmb_spectrum, (N_PIXELS, N_PIXELS), PIXEL_ARCMIN, real=False
+    ).ravel()
     expected = np.bincount(index[inside], input_cl[inside], len(edges) - 1)
     n_modes = np.bincount(index[inside], minlength=len(edges) - 1)
     expected /= n_modes

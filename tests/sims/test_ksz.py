@@ -1,15 +1,23 @@
-"""KSZ clusters against the spec's known answers (simulations.md §2)."""
+"""KSZ clusters against their known answers (docs/simulations.md)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from nongauss.flatsky import binned_power_spectrum
+from nongauss.flatsky import binned_power_spectrum, ell_modulus, pixel_averaged_power
 from nongauss.seeds import generator
 from nongauss.settings import KSZParameters, settings_from_config
 from nongauss.sims import simulate
-from nongauss.sims.ksz import cluster_model, draw_clusters, paint_profiles, velocity_dispersion
+from nongauss.sims.ksz import (
+    _offset_count,
+    cluster_model,
+    draw_clusters,
+    one_halo_spectrum,
+    paint_profiles,
+    profile_transform,
+    velocity_dispersion,
+)
 from nongauss.stats import excess_kurtosis
 
 N_PIXELS = 500
@@ -40,18 +48,131 @@ def test_velocity_dispersion_of_a_1e14_halo_today(model):
     assert sigma == pytest.approx(290, rel=0.05)
 
 
-def test_map_rms_kurtosis_and_band_power(ksz_maps):
-    rms = np.mean([m.std() for m in ksz_maps])
-    assert 0.8 < rms < 1.3  # spec: about 1.0 uK
+def test_map_kurtosis_and_peak(ksz_maps):
     kurtosis = np.mean([excess_kurtosis(m) for m in ksz_maps])
-    assert 10 < kurtosis < 20  # spec: 12-16
+    assert 10 < kurtosis < 20  # docs/simulations.md: 12-16
     peak = np.mean([np.abs(m).max() for m in ksz_maps])
-    assert 12 < peak < 30  # spec: 20-26 uK; our pixel-averaged profiles peak a little lower
-    edges = np.array([2500.0, 3500.0])
-    band = [binned_power_spectrum(m, 1.5, edges) for m in ksz_maps]
-    ell = band[0][0][0]
-    d_ell = ell * (ell + 1) * np.mean([b[1][0] for b in band]) / (2 * np.pi)
-    assert 0.3 < d_ell < 0.8  # spec: about 0.5 uK^2 at l = 3000
+    assert 12 < peak < 30  # 20-26 uK; pixel averages of the profiles peak a little lower
+
+
+KNOWN_ANSWER_MAPS = 40
+BAND_CENTRES = (1000, 2000, 3000, 5000, 7000)
+
+
+@pytest.fixture(scope="module")
+def one_halo_prediction(model, study_settings):
+    """The model's own one-halo Limber sum with the pixel window and its aliases.
+
+    Computed from the cluster model (mass function, profile, velocities) alone,
+    never from a painted map: the painter is what is under test.
+    """
+    solid_angle = (N_PIXELS * PIXEL) ** 2
+    ell_grid = np.geomspace(10, 3e5, 300)
+    sky = one_halo_spectrum(model, study_settings.ksz, ell_grid, solid_angle)
+
+    def sky_power(ell):
+        return np.exp(np.interp(np.log(np.maximum(ell, 1.0)), np.log(ell_grid), np.log(sky)))
+
+    power = pixel_averaged_power(sky_power, (N_PIXELS, N_PIXELS), 1.5, n_alias=4, real=False)
+    power[0, 0] = 0.0
+    return power
+
+
+@pytest.mark.slow
+def test_band_power_and_pixel_variance_match_the_one_halo_prediction(
+    study_settings, one_halo_prediction
+):
+    # Known answer (docs/simulations.md): 40 maps against the Limber sum of the same
+    # model, within 3 standard errors of their mean (a few %). Cloud-in-cell painting
+    # failed this by 10-48 % at l = 2000-7000, nearest-pixel painting by +5-85 %.
+    maps = [simulate("ksz", i, study_settings) for i in range(KNOWN_ANSWER_MAPS)]
+    ell = ell_modulus((N_PIXELS, N_PIXELS), 1.5, real=False)
+    for centre in BAND_CENTRES:
+        edges = np.array([0.9 * centre, min(1.1 * centre, 7200.0)])
+        inside = (ell >= edges[0]) & (ell < edges[1])
+        predicted = one_halo_prediction[inside].mean()
+        measured = np.array([binned_power_spectrum(m, 1.5, edges)[1][0] for m in maps])
+        error = measured.std(ddof=1) / math.sqrt(len(maps))
+        assert error < 0.05 * predicted  # the window is a few %, not a wide one
+        assert abs(measured.mean() - predicted) < 3 * error, (centre, measured.mean() / predicted)
+    variances = np.array([m.var() for m in maps])
+    predicted_variance = one_halo_prediction.sum() / (N_PIXELS * PIXEL) ** 2
+    error = variances.std(ddof=1) / math.sqrt(len(maps))
+    assert error < 0.05 * predicted_variance
+    assert abs(variances.mean() - predicted_variance) < 3 * error
+
+
+def test_the_profile_transform_is_the_hankel_transform_of_the_profile():
+    # Independent of the table: direct quadrature at a few q, and u(0) = 1.
+    from scipy.integrate import quad
+    from scipy.special import j0
+
+    from nongauss.sims.ksz import beta_profile
+
+    p = 10.0
+    norm = quad(lambda x: x * beta_profile(np.array(x), p), 0, p)[0]
+    for q in (0.01, 0.3, 2.0, 15.0):
+        exact = quad(lambda x, q=q: x * j0(q * x) * beta_profile(np.array(x), p), 0, p, limit=400)
+        assert profile_transform(np.array([q]), p)[0] == pytest.approx(exact[0] / norm, abs=2e-4)
+    assert profile_transform(np.array([0.0]), p)[0] == 1.0
+
+
+def test_a_cluster_inside_one_pixel_stays_in_that_pixel():
+    # A profile 0.2 px across, 0.3 px from the pixel's centre, lies wholly inside it:
+    # pixel integration puts all of it there (cloud-in-cell spread 30 % over neighbours).
+    painted = paint_profiles(
+        (16, 16), np.array([5.3]), np.array([9.72]), np.array([0.01]), np.array([1.0]), 10.0
+    )
+    assert painted[5, 10] == pytest.approx(1.0, abs=1e-12)
+    painted = paint_profiles(
+        (16, 16), np.array([5.3]), np.array([9.7]), np.array([0.017]), np.array([1.0]), 10.0
+    )
+    assert painted[5, 10] == pytest.approx(1.0, abs=1e-12)
+
+
+def _pixel_integrals(shape, x, y, core, core_ratio, sub=48):
+    """Brute force: the unit profile integrated over each pixel by a sub×sub midpoint rule.
+
+    Distances are taken to the nearest periodic image (the profile fits in the map).
+    """
+    from nongauss.sims.ksz import beta_profile
+
+    offsets = (np.arange(sub) + 0.5) / sub - 0.5
+
+    def separation(n, centre):
+        fine = (np.arange(n)[:, None] + offsets[None, :]).ravel() - centre
+        return (fine + n / 2) % n - n / 2
+
+    d0, d1 = separation(shape[0], x), separation(shape[1], y)
+    fine = beta_profile(np.hypot(d0[:, None], d1[None, :]) / core, core_ratio)
+    image = fine.reshape(shape[0], sub, shape[1], sub).sum(axis=(1, 3))
+    return image / image.sum()
+
+
+@pytest.mark.parametrize(
+    ("core", "x", "y"),
+    [(0.3, 10.37, 20.81), (0.06, 5.49, 5.02), (1.7, 31.1, 2.6), (2.5, 3.0, 58.2)],
+)
+def test_a_painted_cluster_is_its_profile_integrated_over_the_pixels(core, x, y):
+    # At its true sub-pixel position: the stamps' offsets (1/32 px) and core bins (±5 %)
+    # are the only approximations; bilinear placement was off by up to 40 % of the peak.
+    shape = (64, 64) if core > 2 else (40, 40)
+    painted = paint_profiles(
+        shape, np.array([x]), np.array([y]), np.array([core]), np.array([1.0]), 10.0
+    )
+    exact = _pixel_integrals(shape, x, y, core, 10.0)
+    assert np.abs(painted - exact).max() < 0.1 * exact.max()
+    assert np.abs(painted - exact).sum() < 0.1
+    # On an offset's centre and a bin's core the stamp is the exact pixel integral.
+    step = math.log(1.1)
+    centred_core = math.exp((math.floor(math.log(core) / step) + 0.5) * step)
+    offsets = _offset_count(2 * math.ceil(10 * centred_core) + 1)
+    x0, y0 = 11 + (1.5 / offsets) - 0.5, 7 + (offsets - 0.5) / offsets - 0.5
+    painted = paint_profiles(
+        shape, np.array([x0]), np.array([y0]), np.array([centred_core]), np.array([1.0]), 10.0
+    )
+    exact = _pixel_integrals(shape, x0, y0, centred_core, 10.0, sub=64)
+    assert np.abs(painted - exact).max() < 2e-3 * exact.max()
 
 
 def test_painting_conserves_the_summed_optical_depth(model, study_settings):
@@ -167,24 +288,6 @@ def test_a_truncated_cluster_model_names_itself(tmp_path):
     path.write_bytes(b"not hdf5")
     with pytest.raises(CorruptFileError, match="model.h5.*snakemake --forcerun cluster_model"):
         read_cluster_model(path, remedy="snakemake --forcerun cluster_model")
-
-
-def test_patches_and_ffts_paint_the_same_map():
-    # Sparse bins are painted patch by patch, dense ones by FFT: the same sum either
-    # way, including cores whose profile is capped at half the map and wraps.
-    rng = np.random.default_rng(4)
-    shape = (96, 96)
-    n = 300
-    x, y = rng.random(n) * 96, rng.random(n) * 96
-    core = np.exp(rng.uniform(np.log(0.03), np.log(12.0), n))
-    weights = rng.standard_normal(n)
-    by_fft = paint_profiles(shape, x, y, core, weights, 10.0, direct_fraction=0.0)
-    by_patch = paint_profiles(shape, x, y, core, weights, 10.0, direct_fraction=np.inf)
-    mixed = paint_profiles(shape, x, y, core, weights, 10.0)
-    scale = np.abs(by_fft).max()
-    np.testing.assert_allclose(by_patch, by_fft, atol=1e-12 * scale)
-    np.testing.assert_allclose(mixed, by_fft, atol=1e-12 * scale)
-    assert by_patch.sum() == pytest.approx(weights.sum(), rel=1e-9, abs=1e-9)
 
 
 def test_a_map_without_any_cluster_is_empty_and_says_so():

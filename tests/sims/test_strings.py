@@ -1,4 +1,6 @@
-"""Cosmic strings against the spec's known answers (simulations.md §3)."""
+"""Cosmic strings against their known answers (docs/simulations.md)."""
+
+import math
 
 import numpy as np
 import pytest
@@ -6,6 +8,7 @@ import pytest
 from nongauss.flatsky import binned_power_spectrum
 from nongauss.settings import ConfigError, settings_from_config
 from nongauss.sims import gaussian_twin, simulate
+from nongauss.sims.cosmo import MPC_PER_GYR_C
 from nongauss.sims.strings import _paint_batch, string_slices
 from nongauss.stats import excess_kurtosis, moments
 
@@ -24,13 +27,120 @@ def string_maps(study_settings):
 
 def test_slices_double_in_time_from_last_scattering(study_settings):
     slices = string_slices(study_settings.cosmology, study_settings.strings, 0.01)
-    assert slices.time_gyr[0] * 1e3 == pytest.approx(0.374, rel=0.02)  # Myr at z = 1089
-    np.testing.assert_allclose(slices.time_gyr[1:] / slices.time_gyr[:-1], 2.0)
+    assert slices.edges_gyr[0] * 1e3 == pytest.approx(0.374, rel=0.02)  # Myr at z = 1089
+    np.testing.assert_allclose(slices.edges_gyr[1:-1] / slices.edges_gyr[:-2], 2.0)
+    # Each slice's geometry is taken at its middle in ln t.
+    middle = np.sqrt(slices.edges_gyr[1:] * slices.edges_gyr[:-1])
+    np.testing.assert_allclose(slices.time_gyr, middle, rtol=1e-12)
     assert 14 <= slices.time_gyr.size <= 17
 
 
-def test_rms_for_g_mu_1e6(string_maps):
-    assert 60 < np.mean([m.std() for m in string_maps]) < 85  # spec: about 71 uK
+MAP_SOLID_ANGLE = (500 * math.radians(1.5 / 60)) ** 2
+
+
+def test_expected_segment_count_is_the_models_integral(study_settings):
+    # N_H ∫ Ω D² (c/H) dz / ℓ_H³ from today to last scattering, on a fine grid in
+    # ln(1 + z) with D = ∫ c/H dz integrated here: independent of the slices' ln t nodes.
+    from scipy.integrate import cumulative_trapezoid, simpson
+
+    from nongauss.sims.cosmo import colossus_cosmology
+
+    cosmology = study_settings.cosmology
+    cosmo = colossus_cosmology(cosmology, interpolation=False)
+    z = np.expm1(np.linspace(0.0, math.log1p(study_settings.strings.z_last_scattering), 20001))
+    c_over_h = 299792.458 / cosmo.Hz(z)  # Mpc
+    distance = cumulative_trapezoid(c_over_h, z, initial=0.0)
+    # Age t(z) = ∫_z^∞ dz / ((1 + z) H), integrated here in ln(1 + z) up to z = 1e8.
+    ln_1pz = np.linspace(math.log1p(z[-1]), math.log(1e8), 20001)
+    gyr_km_s_mpc = 3.0856775814913673e19 / 3.15576e16  # 1/H in Gyr for H in km/s/Mpc
+    tail = gyr_km_s_mpc * np.trapezoid(1 / cosmo.Hz(np.expm1(ln_1pz)), ln_1pz)
+    ln_grid = np.log1p(z)
+    inverse_h = gyr_km_s_mpc / cosmo.Hz(z)
+    age = tail + (
+        np.trapezoid(inverse_h, ln_grid) - cumulative_trapezoid(inverse_h, ln_grid, initial=0.0)
+    )
+    hubble_length = MPC_PER_GYR_C * age * (1 + z)
+    density = distance**2 * c_over_h / hubble_length**3
+    integral = simpson(density, x=z)
+    expected = study_settings.strings.per_hubble_volume * MAP_SOLID_ANGLE * integral
+    slices = string_slices(cosmology, study_settings.strings, MAP_SOLID_ANGLE)
+    assert slices.mean_count.sum() == pytest.approx(expected, rel=0.01)
+    assert 6_500 < expected < 7_700  # about 7,200 a 500² map at N_H = 10
+
+
+def test_a_map_draws_its_expected_number_of_segments(study_settings):
+    from nongauss.seeds import generator
+    from nongauss.sims.strings import _draw_segments
+
+    slices = string_slices(study_settings.cosmology, study_settings.strings, MAP_SOLID_ANGLE)
+    counts = [
+        _draw_segments(
+            slices,
+            study_settings.strings,
+            500,
+            math.radians(1.5 / 60),
+            2.725e6,
+            generator(1, "cs", i),
+        )[0].size
+        for i in range(5)
+    ]
+    expected = slices.mean_count.sum()
+    assert abs(np.mean(counts) - expected) < 3 * math.sqrt(expected / len(counts))
+
+
+def _tent_step_square_integral(half_width, ramp):
+    """∫ clip(2w/ramp, −1, 1)² (1 − |w|/h)² dw over |w| < h: the profile's square across."""
+    a = np.minimum(ramp / 2, half_width)
+    h = half_width
+    ramp_part = 4 / ramp**2 * (a**3 / 3 - a**4 / (2 * h) + a**5 / (5 * h**2))
+    flat_part = h / 3 * (1 - a / h) ** 3
+    return 2 * (ramp_part + flat_part)
+
+
+def expected_string_variance(settings, n_pixels):
+    """The model's pixel variance: (1/N²) Σ_slices μ E[(A/2)² · 2L · ∫g²] over orientations.
+
+    A = 8πGμ γv T_CMB (v̂ × ŝ)_z, whose square averages to s_⊥²/2 over the velocity's
+    phase; L = ½ (ℓ_H/D) s_⊥, H = ½ ℓ_H/D, both shrunk to fit the torus; a Gauss-Legendre
+    average over cos θ of ŝ. Segments do not interfere on average (random signs).
+    """
+    strings = settings.strings
+    dx = math.radians(settings.map.pixel_arcmin / 60)
+    slices = string_slices(settings.cosmology, strings, (n_pixels * dx) ** 2)
+    nodes, weights = np.polynomial.legendre.leggauss(400)
+    cos_theta, weights = 0.5 * (nodes + 1), 0.5 * weights  # on [0, 1]
+    s_perp = np.sqrt(1 - cos_theta**2)
+    scale = (slices.hubble_length / slices.distance / dx)[:, None]
+    half_length, half_width = 0.5 * scale * s_perp, 0.5 * scale + 0 * s_perp
+    shrink = np.minimum(1.0, 0.5 * n_pixels / (half_length + half_width))
+    square = (
+        s_perp**2
+        / 2
+        * 2
+        * half_length
+        * shrink
+        * _tent_step_square_integral(half_width * shrink, strings.ramp_pixels)
+    )
+    amplitude = 8 * np.pi * strings.g_mu * strings.gamma_v * settings.cosmology.t_cmb * 1e6
+    per_segment = amplitude**2 / 4 * (square * weights).sum(axis=1)
+    return float((slices.mean_count * per_segment).sum() / n_pixels**2)
+
+
+@pytest.mark.slow
+def test_pixel_variance_per_g_mu_squared_is_the_models_integral():
+    settings = settings_from_config({"map": {"n_pixels": 256}}, check_map_size=False)
+    variances = np.array([simulate("cs", i, settings).var() for i in range(30)])
+    expected = expected_string_variance(settings, 256)
+    error = variances.std(ddof=1) / math.sqrt(variances.size)
+    assert error < 0.06 * expected
+    assert abs(variances.mean() - expected) < 3 * error, (variances.mean(), expected, error)
+
+
+def test_rms_for_g_mu_1e6(string_maps, study_settings):
+    # About 69 uK for the model's 7,200 segments a 500² map.
+    expected = math.sqrt(expected_string_variance(study_settings, 500))
+    assert 60 < expected < 78
+    assert np.mean([m.std() for m in string_maps]) == pytest.approx(expected, rel=0.15)
 
 
 def test_pixel_histogram_is_nearly_gaussian_but_the_edges_are_not(string_maps, study_settings):

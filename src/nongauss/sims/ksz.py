@@ -18,7 +18,6 @@ from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
-import scipy.fft
 
 from nongauss.settings import Cosmology, KSZParameters
 from nongauss.sims import cosmo as constants
@@ -31,13 +30,15 @@ __all__ = [
     "cluster_model",
     "map_solid_angle",
     "draw_clusters",
+    "cluster_profiles",
+    "one_halo_spectrum",
     "paint_profiles",
+    "profile_transform",
     "synthesise_ksz",
 ]
 
 _MASS_FUNCTION_MODELS = {"press_schechter": "press74", "sheth_tormen": "sheth99"}
 _ELECTRON_MU = 1.14  # mean mass per electron, in proton masses (spec §2)
-_MAX_STAMP_ELEMENTS = 500_000  # patch pixels per batch: temporaries stay in cache
 
 
 @dataclass(frozen=True)
@@ -198,6 +199,26 @@ def draw_clusters(
     y = rng.random(n) * n_pixels
     velocity = rng.standard_normal(n) * velocity_dispersion(model, mass, z)
 
+    core_radius, tau_integral = cluster_profiles(model, parameters, mass, z)
+    return ClusterCatalogue(
+        mass=mass,
+        z=z,
+        x=x,
+        y=y,
+        core_radius=core_radius,
+        tau_integral=tau_integral,
+        velocity=velocity,
+    )
+
+
+def cluster_profiles(
+    model: ClusterModel, parameters: KSZParameters, mass: np.ndarray, z: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Angular core radius θ_c (rad) and ∫τ dΩ = σ_T N_e / D_A² (sr) of clusters.
+
+    Bryan-Norman virial radius, r_c = R_vir/p, N_e = f_gas·M/(μ_e m_p) (section 3 of
+    the paper; Aghanim et al. 2001).
+    """
     h = model.h
     z_at = _uniform_grid_position(z, model.z_table)  # one position for every z table
     hubble = _lerp(model.hubble, *z_at)
@@ -214,15 +235,7 @@ def draw_clusters(
         / (_ELECTRON_MU * constants.PROTON_MASS_KG)
     )
     tau_integral = constants.SIGMA_T_M2 * n_electrons / (angular_distance * constants.MPC_M) ** 2
-    return ClusterCatalogue(
-        mass=mass,
-        z=z,
-        x=x,
-        y=y,
-        core_radius=r_vir / parameters.core_ratio / angular_distance,
-        tau_integral=tau_integral,
-        velocity=velocity,
-    )
+    return r_vir / parameters.core_ratio / angular_distance, tau_integral
 
 
 def beta_profile(x: np.ndarray, core_ratio: float) -> np.ndarray:
@@ -236,95 +249,88 @@ def beta_profile(x: np.ndarray, core_ratio: float) -> np.ndarray:
     return np.arctan(np.sqrt(ratio)) / np.sqrt(1 + x * x)
 
 
-@cache
-def _profile_stamp(core_pixels: float, core_ratio: float, max_reach: int) -> np.ndarray:
-    """Unit-sum pixelised profile of core radius ``core_pixels``, side 2·reach + 1.
+_OFFSETS_MAX = 16  # sub-pixel offsets per axis for small stamps (position to 1/32 pixel)
+_OFFSETS_MIN = 4  # ... and for the largest, whose power lies far below the pixel scale
+_OFFSET_STAMP_SIDE = 640  # offsets × stamp side at most: a bin's stamps stay a few MB
+_FINE_PER_PIXEL_MAX = 128  # fine samples per pixel side when integrating a stamp
+_POINT_RADIUS = 0.05  # truncation radius (pixels) below which a cluster is a point
+_MAX_PATCH_ELEMENTS = 2_000_000  # patch pixels per bincount: bounded temporaries
 
-    Centred on the middle pixel; sub-pixel sampling resolves cores smaller than a
-    pixel; the reach is capped at ``max_reach`` (half the map: the profile then wraps).
+
+def _offset_count(side: int) -> int:
+    """Sub-pixel offsets per axis for stamps of ``side`` pixels (16, 8 or 4)."""
+    count = _OFFSETS_MAX
+    while count > _OFFSETS_MIN and count * side > _OFFSET_STAMP_SIDE:
+        count //= 2
+    return count
+
+
+@cache
+def _offset_stamps(core_pixels: float, core_ratio: float, max_reach: int) -> np.ndarray:
+    """Pixel integrals of a unit β profile centred at each of S × S sub-pixel offsets.
+
+    Returns ``(S, S, m, m)``, m = 2·reach + 1: entry ``[u, v]`` is the profile of core
+    radius ``core_pixels`` (truncated at ``core_ratio`` cores) centred at
+    ``((u + ½)/S − ½, (v + ½)/S − ½)`` pixels from the middle pixel's centre,
+    integrated over every pixel of the stamp and normalised to unit sum. The integrals
+    are box sums of one fine grid of F = S·q samples per pixel (its summed-area table):
+    with q even, every pixel edge of every offset falls on a fine-cell edge. The reach
+    is capped at ``max_reach`` (half the map: such a profile wraps and is cut there).
     """
-    reach = min(int(math.ceil(core_ratio * core_pixels)) + 1, max_reach)
-    sub = int(np.clip(math.ceil(4.0 / core_pixels), 1, 16))
-    offsets = (np.arange(sub) + 0.5) / sub - 0.5
-    grid = np.arange(-reach, reach + 1)
-    fine = (grid[:, None] + offsets[None, :]).ravel()
-    radius = np.hypot(fine[:, None], fine[None, :]) / core_pixels
-    values = beta_profile(radius, core_ratio)
-    size = grid.size
-    stamp = values.reshape(size, sub, size, sub).sum(axis=(1, 3))
-    return stamp / stamp.sum()
+    reach = min(max(1, math.ceil(core_ratio * core_pixels)), max_reach)
+    side = 2 * reach + 1
+    offsets = _offset_count(side)
+    # At least 4 fine samples across a core, at most _FINE_PER_PIXEL_MAX per pixel.
+    q = 2 * math.ceil(2.0 / (core_pixels * offsets))
+    q = int(np.clip(q, 2, max(2, 2 * (_FINE_PER_PIXEL_MAX // (2 * offsets)))))
+    fine = offsets * q
+    half = (reach + 1) * fine  # fine cells on each side of the profile centre
+    centres = (np.arange(-half, half) + 0.5) / (fine * core_pixels)
+    profile = beta_profile(np.hypot(centres[:, None], centres[None, :]), core_ratio)
+    table = np.zeros((2 * half + 1, 2 * half + 1))
+    np.cumsum(np.cumsum(profile, axis=0), axis=1, out=table[1:, 1:])
+    # Seen from the profile centre, pixel k spans [k − (u + ½)/S, k + 1 − (u + ½)/S)
+    # pixels: fine indices from half + k·F − (u·q + q/2).
+    shift = np.arange(offsets) * q + q // 2
+    edges = half + np.arange(-reach, reach + 2)[None, :] * fine - shift[:, None]
+    corners = table[edges[:, :, None, None], edges[None, None, :, :]]  # (S, m+1, S, m+1)
+    boxes = corners[:, 1:, :, 1:] - corners[:, :-1, :, 1:] - corners[:, 1:, :, :-1]
+    boxes += corners[:, :-1, :, :-1]
+    stamps = np.ascontiguousarray(boxes.transpose(0, 2, 1, 3))
+    stamps /= stamps.sum(axis=(2, 3), keepdims=True)
+    stamps.flags.writeable = False
+    return stamps
 
 
-@cache
-def _profile_fourier(shape: tuple[int, int], core_pixels: float, core_ratio: float) -> np.ndarray:
-    """rfft2 of :func:`_profile_stamp` centred at pixel (0, 0) of a map of ``shape``."""
-    stamp = _profile_stamp(core_pixels, core_ratio, max(shape) // 2)
-    reach = stamp.shape[0] // 2
-    grid = np.arange(-reach, reach + 1)
-    kernel = np.zeros(shape)
-    np.add.at(kernel, (np.mod(grid, shape[0])[:, None], np.mod(grid, shape[1])[None, :]), stamp)
-    return scipy.fft.rfft2(kernel)
+def _nearest_pixel(coordinate: np.ndarray, offsets: int) -> tuple[np.ndarray, np.ndarray]:
+    """The pixel holding each position (pixel i spans [i − ½, i + ½)) and its offset bin."""
+    pixel = np.floor(coordinate + 0.5)
+    offset = np.minimum(((coordinate - pixel + 0.5) * offsets).astype(np.int64), offsets - 1)
+    return pixel.astype(np.int64), offset
 
 
-def _cloud_in_cell(
-    shape: tuple[int, int], x: np.ndarray, y: np.ndarray, weights: np.ndarray
-) -> np.ndarray:
-    """Deposit weights at continuous pixel positions on the torus; the sum is conserved."""
-    x0 = np.floor(x)
-    y0 = np.floor(y)
-    fx = x - x0
-    fy = y - y0
-    i0 = x0.astype(np.int64) % shape[0]
-    k0 = y0.astype(np.int64) % shape[1]
-    i1 = (i0 + 1) % shape[0]
-    k1 = (k0 + 1) % shape[1]
-    index = np.concatenate(
-        [i0 * shape[1] + k0, i1 * shape[1] + k0, i0 * shape[1] + k1, i1 * shape[1] + k1]
-    )
-    share = np.concatenate([(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy]) * np.tile(
-        weights, 4
-    )
-    deposit = np.bincount(index, weights=share, minlength=shape[0] * shape[1])
-    # Without any weight numpy counts in int64: the patches added later would be cut to
-    # integers (a map with no point-like cluster lost every cluster).
-    return deposit.astype(np.float64, copy=False).reshape(shape)
-
-
-def _paint_direct(
-    image: np.ndarray,
+def _paint_stamps(
+    flat: np.ndarray,
+    shape: tuple[int, int],
     x: np.ndarray,
     y: np.ndarray,
     weights: np.ndarray,
-    stamp: np.ndarray,
+    stamps: np.ndarray,
 ) -> None:
-    """Add, for each cluster, its cloud-in-cell deposit convolved with ``stamp``.
-
-    The same sum as :func:`_cloud_in_cell` followed by a circular convolution with
-    the stamp, written out pixel by pixel: each cluster adds a (m + 1)² patch, its
-    stamp shifted by the four cloud-in-cell weights. Batched to bound memory.
-    """
-    shape = image.shape
-    reach = stamp.shape[0] // 2
-    padded = np.zeros((stamp.shape[0] + 1, stamp.shape[1] + 1))
-    padded[:-1, :-1] = stamp
-    below = np.roll(padded, 1, axis=0)  # the stamp one row down
-    flat = image.reshape(-1)
-    offsets = np.arange(-reach, reach + 2)
-    per_batch = max(1, _MAX_STAMP_ELEMENTS // padded.size)
+    """Add each cluster's stamp for its sub-pixel offset, times its weight, to ``flat``."""
+    offsets, side = stamps.shape[0], stamps.shape[2]
+    reach = side // 2
+    steps = np.arange(-reach, reach + 1)
+    per_batch = max(1, _MAX_PATCH_ELEMENTS // (side * side))
     for start in range(0, x.size, per_batch):
         batch = slice(start, start + per_batch)
-        x0 = np.floor(x[batch])
-        y0 = np.floor(y[batch])
-        fx = (x[batch] - x0)[:, None, None]
-        fy = (y[batch] - y0)[:, None, None]
-        rows_shifted = (1 - fx) * padded + fx * below  # (n, m + 1, m + 1)
-        patch = (1 - fy) * rows_shifted
-        patch[:, :, 1:] += fy * rows_shifted[:, :, :-1]
-        patch *= weights[batch][:, None, None]
-        rows = (x0.astype(np.int64)[:, None] + offsets) % shape[0]
-        cols = (y0.astype(np.int64)[:, None] + offsets) % shape[1]
+        row, u = _nearest_pixel(x[batch], offsets)
+        col, v = _nearest_pixel(y[batch], offsets)
+        patch = stamps[u, v] * weights[batch][:, None, None]  # (n, m, m)
+        rows = (row[:, None] + steps) % shape[0]
+        cols = (col[:, None] + steps) % shape[1]
         index = rows[:, :, None] * shape[1] + cols[:, None, :]
-        np.add.at(flat, index.reshape(-1), patch.reshape(-1))
+        flat += np.bincount(index.ravel(), weights=patch.ravel(), minlength=flat.size)
 
 
 def paint_profiles(
@@ -335,50 +341,96 @@ def paint_profiles(
     weights: np.ndarray,
     core_ratio: float,
     bin_ratio: float = 1.1,
-    direct_fraction: float = 1.0,
 ) -> np.ndarray:
     """Sum of truncated β profiles of total ``weights`` at (x, y) on a periodic grid.
 
-    Profiles whose truncation radius is below half a pixel are deposited as points;
-    the others are grouped in logarithmic bins of core radius (width ``bin_ratio``),
-    each bin deposited by cloud-in-cell and convolved with the profile of the bin's
-    geometric-mean core radius. A bin whose patches would cover fewer pixels than
-    ``direct_fraction`` maps is painted patch by patch (cost per cluster); the others
-    by one FFT each (cost per map): the same sum either way, to rounding, and a cost
-    that grows as the number of clusters, N² (0 forces the FFT everywhere, ``inf``
-    the patches). ``painted.sum() == weights.sum()`` to rounding.
+    Positions are in pixels, pixel i spanning [i − ½, i + ½). Each profile is
+    integrated over the pixels at its own sub-pixel position, to 1/32 pixel for
+    stamps up to 40 pixels wide (1/8 for the largest): clusters are grouped in
+    logarithmic bins of core radius (width ``bin_ratio``, anchored at one pixel, so a
+    bin has the same profile in every map) and each bin's S × S offset stamps are
+    computed once (:func:`_offset_stamps`). A profile truncated within
+    ``_POINT_RADIUS`` of its centre is a point: all of it in the pixel that holds it.
+    Nothing is interpolated between pixels (cloud-in-cell deposits are a second
+    low-pass filter that cost 10–48 % of the power at ℓ = 2000–7000).
+    ``painted.sum() == weights.sum()`` to rounding.
     """
-    points = core_ratio * core_pixels < 0.5
-    total = _cloud_in_cell(shape, x[points], y[points], weights[points])
-    resolved = ~points
-    if not resolved.any():
-        return total
-    log_core = np.log(core_pixels[resolved])
+    flat = np.zeros(shape[0] * shape[1])
+    points = core_ratio * core_pixels < _POINT_RADIUS
+    if points.any():
+        row = np.floor(x[points] + 0.5).astype(np.int64) % shape[0]
+        col = np.floor(y[points] + 0.5).astype(np.int64) % shape[1]
+        flat += np.bincount(row * shape[1] + col, weights[points], minlength=flat.size)
+    resolved = np.flatnonzero(~points)
     step = math.log(bin_ratio)
-    # Bins anchored at one pixel, so the same bin has the same profile in every map.
-    bins = np.floor(log_core / step).astype(np.int64)
-    fourier = None
-    xr, yr, wr = x[resolved], y[resolved], weights[resolved]
+    bins = np.floor(np.log(core_pixels[resolved]) / step).astype(np.int64)
     order = np.argsort(bins, kind="stable")
-    bins_sorted = bins[order]
-    boundaries = np.flatnonzero(np.diff(bins_sorted)) + 1
-    max_reach = max(shape) // 2
-    # One patch batch or one FFT per occupied bin (a few tens), never one per cluster.
-    for chunk in np.split(order, boundaries):
-        core = math.exp((bins[chunk[0]] + 0.5) * step)
-        stamp = _profile_stamp(core, core_ratio, max_reach)
-        if chunk.size * (stamp.shape[0] + 1) ** 2 <= direct_fraction * total.size:
-            _paint_direct(total, xr[chunk], yr[chunk], wr[chunk], stamp)
-            continue
-        term = scipy.fft.rfft2(_cloud_in_cell(shape, xr[chunk], yr[chunk], wr[chunk]))
-        term *= _profile_fourier(shape, core, core_ratio)
-        if fourier is None:
-            fourier = term
-        else:
-            fourier += term
-    if fourier is None:
-        return total
-    return total + scipy.fft.irfft2(fourier, s=shape)
+    boundaries = np.flatnonzero(np.diff(bins[order])) + 1
+    max_reach = (min(shape) - 1) // 2
+    # One batch of patches per occupied bin (a few dozen), never a loop over clusters.
+    for chunk in np.split(resolved[order], boundaries) if resolved.size else []:
+        core = math.exp((math.floor(math.log(core_pixels[chunk[0]]) / step) + 0.5) * step)
+        stamps = _offset_stamps(core, core_ratio, max_reach)
+        _paint_stamps(flat, shape, x[chunk], y[chunk], weights[chunk], stamps)
+    return flat.reshape(shape)
+
+
+@cache
+def _profile_transform_table(core_ratio: float) -> tuple[np.ndarray, np.ndarray]:
+    """ln q and u(q) of :func:`profile_transform` on a grid (Hankel transforms by quadrature)."""
+    from scipy.special import j0
+
+    x = np.linspace(0.0, core_ratio, 40_001)
+    weight = x * beta_profile(x, core_ratio)
+    ln_q = np.linspace(math.log(1e-3), math.log(3e3), 400)
+    # 8 or more samples per period of J0 up to q = 3000 (a loop-free matrix of 1.6e7).
+    kernel = j0(np.exp(ln_q)[:, None] * x[None, :]) * weight[None, :]
+    values = np.trapezoid(kernel, x, axis=1) / np.trapezoid(weight, x)
+    return ln_q, values
+
+
+def profile_transform(q: np.ndarray, core_ratio: float) -> np.ndarray:
+    """Normalised 2-D Fourier transform u(q) of the truncated projected β profile.
+
+    u(q) = ∫₀^p 2πx J₀(qx) τ(x) dx / ∫₀^p 2πx τ(x) dx with q = ℓ·θ_c (u(0) = 1); zero
+    beyond q = 3000, where it has fallen below 10⁻⁵.
+    """
+    ln_q, values = _profile_transform_table(float(core_ratio))
+    with np.errstate(divide="ignore"):
+        log_q = np.log(np.asarray(q, dtype=np.float64))
+    return np.interp(log_q, ln_q, values, left=1.0, right=0.0)
+
+
+def one_halo_spectrum(
+    model: ClusterModel,
+    parameters: KSZParameters,
+    ell: np.ndarray,
+    map_solid_angle: float,
+    points_per_cell: int = 3,
+) -> np.ndarray:
+    """The KSZ power C_ℓ of the sky (μK², before any pixel window) of this cluster model.
+
+    Poisson-placed clusters with independent Gaussian velocities: only the one-halo
+    term, C_ℓ = (1/Ω) Σ λ (T_CMB/c)² σ_v² (∫τ dΩ)² u²(ℓθ_c), a Limber sum over the
+    model's (z, ln M) cells, each cell's expected count λ spread uniformly over
+    ``points_per_cell``² midpoints as :func:`draw_clusters` spreads its clusters.
+    ``model`` is :func:`cluster_model` for a map of ``map_solid_angle`` sr.
+    """
+    fractions = (np.arange(points_per_cell) + 0.5) / points_per_cell
+    z_low, z_width = model.z_edges[:-1], np.diff(model.z_edges)
+    m_low, m_width = model.ln_mass_edges[:-1], np.diff(model.ln_mass_edges)
+    z = (z_low[:, None] + fractions[None, :] * z_width[:, None]).ravel()  # (n_z·k,)
+    ln_mass = (m_low[:, None] + fractions[None, :] * m_width[:, None]).ravel()  # (n_m·k,)
+    z_points = np.repeat(z, ln_mass.size)
+    mass_points = np.exp(np.tile(ln_mass, z.size))
+    counts = np.repeat(np.repeat(model.expected_counts, points_per_cell, axis=0), points_per_cell)
+    counts = counts / points_per_cell**2
+    core_radius, tau_integral = cluster_profiles(model, parameters, mass_points, z_points)
+    sigma_v = velocity_dispersion(model, mass_points, z_points)
+    amplitude = counts * (model.t_cmb_uk * sigma_v / constants.C_KM_S * tau_integral) ** 2
+    ell = np.asarray(ell, dtype=np.float64)
+    profile = profile_transform(ell.reshape(-1, 1) * core_radius[None, :], parameters.core_ratio)
+    return ((profile**2) @ amplitude / map_solid_angle).reshape(ell.shape)
 
 
 def synthesise_ksz(

@@ -1,9 +1,10 @@
-"""Cosmic strings: the Kaiser-Stebbins segment model (simulations.md §3).
+"""Cosmic strings: the Kaiser-Stebbins segment model (docs/simulations.md).
 
-Time slices double from last scattering to today. In slice k (time t_k, redshift
-z_k, comoving distance D_k), the number of straight string segments is Poisson
-with mean N_H·V_shell/ℓ_H³, ℓ_H = c·t_k·(1+z_k) the comoving Hubble length and
-V_shell the comoving volume of the map's light-cone shell between D_{k+1} and D_k.
+Time slices double in time from last scattering to today. In each slice the number
+of straight string segments is Poisson with mean N_H ∫ dV/ℓ_H³ over the map's
+light-cone shell of the slice, ℓ_H = c·t·(1+z) the comoving Hubble length; every
+segment of a slice takes ℓ_H and the comoving distance D at the slice's middle in
+ln t (one consistent point).
 Each segment has an isotropic direction ŝ, a velocity v along a direction v̂
 uniform in the plane ⊥ ŝ, and imprints a step of height
 A = 8πGμ·γv·ẑ·(v̂ × ŝ)·T_CMB across its projection (half-length ½ℓ_H|ŝ_⊥|/D,
@@ -30,39 +31,62 @@ _MAX_STAMP_ELEMENTS = 500_000  # stamp pixels per batch: temporaries stay in cac
 
 @dataclass(frozen=True)
 class StringSlices:
-    """Per time slice: mean segment count, Hubble length and distance (Mpc)."""
+    """Per time slice: its mid-time (in ln t) geometry and its mean segment count.
+
+    ``time_gyr``, ``redshift``, ``distance`` (comoving, Mpc) and ``hubble_length``
+    (comoving ℓ_H = c·t·(1+z), Mpc) are taken at one point of the slice, its middle
+    in ln t, and set every segment's size (ℓ_H/D); ``mean_count`` is the model's
+    integral of N_H dV/ℓ_H³ over the slice's light-cone shell.
+    """
 
     time_gyr: np.ndarray
     redshift: np.ndarray
     distance: np.ndarray
     hubble_length: np.ndarray
     mean_count: np.ndarray
+    edges_gyr: np.ndarray  # slice boundaries in time, last scattering to today
+
+
+_STEPS_PER_SLICE = 64  # quadrature nodes in ln t within a slice (a doubling of t)
 
 
 @cache
 def string_slices(
     cosmology: Cosmology, parameters: StringParameters, map_solid_angle: float
 ) -> StringSlices:
-    """Time slices t_k = 2^k t_ls up to today, and the mean number of strings in each."""
+    """Time slices [t_k, t_{k+1}), t_k = 2^k t_ls up to today, and the strings in each.
+
+    The mean count is N_H ∫ dV/ℓ_H(t)³ over the shell of comoving volume
+    dV = Ω D² dD that the slice's times cover (a quadrature in ln t). Taking ℓ_H at a
+    slice's start and D at its far edge, as the first version did, gave 50 % more
+    segments (10,651 a map instead of the model's 7,100).
+    """
     cosmo = colossus_cosmology(cosmology, interpolation=False)
     z_grid = np.concatenate([[0.0], np.geomspace(1e-4, parameters.z_last_scattering, 400)])
-    age = cosmo.age(z_grid)  # Gyr, decreasing with z; smooth enough for 400 nodes
+    age = cosmo.age(z_grid)  # Gyr, decreasing with z
+    distance_grid = cosmo.comovingDistance(z_min=0.0, z_max=z_grid) / cosmology.h  # Mpc
     t_ls, t_0 = age[-1], age[0]
     n_slices = int(math.floor(math.log2(t_0 / t_ls))) + 1
-    times = t_ls * 2.0 ** np.arange(n_slices)
-    edges = np.append(times, t_0)
-    redshift = np.interp(edges, age[::-1], z_grid[::-1])
-    distance = (
-        np.array([cosmo.comovingDistance(z_min=0.0, z_max=z) for z in redshift]) / cosmology.h
-    )  # Mpc; a loop over ~16 slices
-    hubble_length = constants.MPC_PER_GYR_C * times * (1 + redshift[:-1])
-    volume = map_solid_angle / 3 * (distance[:-1] ** 3 - distance[1:] ** 3)
+    edges = np.append(t_ls * 2.0 ** np.arange(n_slices), t_0)
+    # ln t nodes: the edges of each slice and _STEPS_PER_SLICE - 1 points between.
+    fractions = np.linspace(0.0, 1.0, _STEPS_PER_SLICE + 1)
+    ln_t = np.log(edges[:-1])[:, None] + fractions[None, :] * np.diff(np.log(edges))[:, None]
+    times = np.exp(ln_t)  # (n_slices, steps + 1)
+    ln_age = np.log(age[::-1])  # increasing
+    redshift = np.interp(ln_t, ln_age, z_grid[::-1])
+    distance = np.interp(ln_t, ln_age, distance_grid[::-1])
+    hubble_length = constants.MPC_PER_GYR_C * times * (1 + redshift)
+    # dN = N_H Ω D² |dD| / ℓ_H³, by the trapezoidal rule in D along each slice.
+    density = parameters.per_hubble_volume * map_solid_angle * distance**2 / hubble_length**3
+    counts = np.sum(0.5 * (density[:, 1:] + density[:, :-1]) * -np.diff(distance, axis=1), axis=1)
+    middle = _STEPS_PER_SLICE // 2
     return StringSlices(
-        time_gyr=times,
-        redshift=redshift[:-1],
-        distance=distance[:-1],
-        hubble_length=hubble_length,
-        mean_count=parameters.per_hubble_volume * volume / hubble_length**3,
+        time_gyr=times[:, middle],
+        redshift=redshift[:, middle],
+        distance=distance[:, middle],
+        hubble_length=hubble_length[:, middle],
+        mean_count=counts,
+        edges_gyr=edges,
     )
 
 
