@@ -44,6 +44,14 @@ def test_kurtosis_table_structure(tiny_run):
         # The clusters are non-Gaussian at the finest scale, their mixture's twin is not.
         assert table["ksz/atrous/1"].attrs["kurtosis_mean"] > 3
         assert abs(table["g1/atrous/1"].attrs["kurtosis_mean"]) < 0.5
+        # Every alpha carries the string tension of its normalised strings.
+        with h5py.File(tiny_run / "results" / "maps" / "cs" / "normalisation.h5") as scalars:
+            factor = float(scalars.attrs["factor"])
+        g_mu = table["d2/alpha_0.82/owt/1,3"].attrs["g_mu"]
+        assert g_mu == pytest.approx(np.sqrt(1 - 0.82) * factor * 1e-6, rel=1e-12)
+        assert "g_mu" not in table["d1/owt/1,3"].attrs
+    summary = (tiny_run / "results" / "summary.md").read_text()
+    assert f"| 0.82 | 0.18 | {g_mu:.3g} |" in summary
 
 
 def test_every_job_left_a_log_and_a_benchmark(tiny_run):

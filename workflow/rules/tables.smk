@@ -1,7 +1,8 @@
 rule kurtosis_table:
     """Means, scatters, normalised kurtosis (bootstrap errors) and products, all bands."""
     input:
-        smk_all_stats(),
+        stats=smk_all_stats(),
+        normalisation=STRING_NORMALISATION,
     output:
         kurtosis=KURTOSIS_TABLE,
         products=PRODUCTS_TABLE,
@@ -14,6 +15,7 @@ rule kurtosis_table:
     params:
         root_seed=STUDY["root_seed"],
         n_bootstrap=STUDY["statistics"]["n_bootstrap"],
+        g_mu=STUDY["strings"]["g_mu"],
         digest=STUDY_DIGEST,
     script:
         "../scripts/kurtosis_table.py"
@@ -69,6 +71,7 @@ rule detection:
     input:
         kurtosis=KURTOSIS_TABLE,
         products=PRODUCTS_TABLE,
+        normalisation=STRING_NORMALISATION,
     output:
         table=DETECTION_TABLE,
         curves=report(
@@ -94,6 +97,7 @@ rule detection:
         ENV
     params:
         alphas=ALPHAS,
+        g_mu=STUDY["strings"]["g_mu"],
     script:
         "../scripts/detection.py"
 

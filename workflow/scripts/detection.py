@@ -9,6 +9,7 @@ from nongauss.io import (
     read_kurtosis_table,
     read_per_map_kurtosis,
     read_products_table,
+    read_scalars,
     write_frames,
 )
 from nongauss.plots import plot_detection, plot_roc, plot_single_map_rates
@@ -18,13 +19,17 @@ from nongauss.stats.detection import (
     single_map_by_fraction,
     single_map_table,
 )
+from nongauss.stats.reduce import add_string_tension
 
 summary = read_kurtosis_table(snakemake.input.kurtosis)
 products = read_products_table(snakemake.input.products)
 alphas = snakemake.params.alphas
+factor = read_scalars(snakemake.input.normalisation)["factor"]
 frames, curves, rocs, rates = {}, {}, {}, {}
 for mixture in ("d2", "d3"):
-    curves[TITLES[mixture]] = detection_curves(summary, products, mixture)
+    curves[TITLES[mixture]] = add_string_tension(
+        detection_curves(summary, products, mixture), factor, snakemake.params.g_mu
+    )
     frames[f"curves/{mixture}"] = curves[TITLES[mixture]]
     frames[f"limits/{mixture}"] = detection_limits(curves[TITLES[mixture]])
 groups = {"d1": "d1"} | {f"{m}/alpha_{a}": f"{m}/alpha_{a}" for m in ("d2", "d3") for a in alphas}

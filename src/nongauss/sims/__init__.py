@@ -1,4 +1,4 @@
-"""Simulated skies on the periodic flat-sky torus (shared/specs/simulations.md).
+"""Simulated skies on the periodic flat-sky torus (docs/simulations.md).
 
 ``simulate(component, seed)`` returns one map with the study's settings; the
 workflow's simulation jobs call the same function.
@@ -14,7 +14,13 @@ from nongauss.seeds import generator
 from nongauss.settings import Settings, settings_from_config
 from nongauss.sims.cmb import expected_pixel_variance, synthesise_cmb
 from nongauss.sims.ksz import ClusterModel, synthesise_ksz
-from nongauss.sims.mixtures import gaussian_twin, mix, string_map_index, string_normalisation
+from nongauss.sims.mixtures import (
+    gaussian_twin,
+    mix,
+    string_map_index,
+    string_normalisation,
+    string_tension,
+)
 from nongauss.sims.spectrum import CMBSpectrum, compute_cmb_spectrum
 from nongauss.sims.strings import synthesise_strings
 
@@ -28,6 +34,7 @@ __all__ = [
     "simulate",
     "string_map_index",
     "string_normalisation",
+    "string_tension",
     "synthesise_cmb",
     "synthesise_ksz",
     "synthesise_strings",

@@ -32,6 +32,21 @@ def string_normalisation(string_variances: np.ndarray, cmb_variance: float) -> f
     return math.sqrt(cmb_variance / variances.mean())
 
 
+def string_tension(alpha: float | np.ndarray, factor: float, g_mu: float) -> float | np.ndarray:
+    """The string tension Gμ of the strings in a mixture of mixing ratio ``alpha``.
+
+    A mixture holds √(1 − α)·``factor``·CS, CS the string maps made for ``g_mu``
+    (``strings.g_mu``) and ``factor`` the ensemble normalisation
+    (:func:`string_normalisation`, 1 with ``strings.normalisation: g_mu``). The maps
+    are linear in Gμ, and the mixture as a whole has the observed CMB's power (the
+    paper's section 3), so its strings are those of Gμ = √(1 − α)·factor·g_mu: the
+    number to set beside published limits on Gμ.
+    """
+    if not factor > 0 or not g_mu > 0:
+        raise ValueError(f"factor and g_mu must be > 0, got {factor!r} and {g_mu!r}")
+    return np.sqrt(1.0 - np.asarray(alpha, dtype=np.float64)) * factor * g_mu
+
+
 def mix(
     mixture: str,
     cmb: np.ndarray,

@@ -83,26 +83,27 @@ def detection_curves(
 def detection_limits(curves: pd.DataFrame, threshold: float = DETECTION_SIGMA) -> pd.DataFrame:
     """Per estimator, the smallest string fraction 1 − α detected at ``threshold`` σ.
 
-    NaN when no fraction of the sweep is detected. Also reports whether the null
-    (α = 1, no strings) is detected, which would be a false alarm.
+    With a ``g_mu`` column in ``curves`` (:func:`nongauss.stats.reduce.add_string_tension`),
+    also the Gμ of that fraction. NaN when no fraction of the sweep is detected. Also
+    reports whether the null (α = 1, no strings) is detected, which would be a false alarm.
     """
     out = []
     for (estimator, band), rows in curves.groupby(["estimator", "band"], sort=False):
         positive = rows[rows["string_fraction"] > 0]
         detected = positive[positive["significance"] > threshold]
         null = rows[rows["string_fraction"] == 0]
-        out.append(
-            {
-                "estimator": estimator,
-                "band": band,
-                "smallest_detected_fraction": detected["string_fraction"].min()
-                if not detected.empty
-                else np.nan,
-                "null_significance": float(null["significance"].iloc[0])
-                if not null.empty
-                else np.nan,
-            }
-        )
+        smallest = detected.loc[detected["string_fraction"].idxmin()] if len(detected) else None
+        limit = {
+            "estimator": estimator,
+            "band": band,
+            "smallest_detected_fraction": np.nan
+            if smallest is None
+            else smallest["string_fraction"],
+            "null_significance": float(null["significance"].iloc[0]) if not null.empty else np.nan,
+        }
+        if "g_mu" in rows:  # the same limit as a string tension
+            limit["smallest_detected_g_mu"] = np.nan if smallest is None else smallest["g_mu"]
+        out.append(limit)
     return pd.DataFrame(out)
 
 

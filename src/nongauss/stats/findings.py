@@ -234,21 +234,43 @@ def render_summary(findings: list[Finding], alpha_label: str, provenance: str) -
 def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
     """The summary's section beyond the paper: string-fraction limits and single-map rates."""
     lines = ["# Beyond the paper: detection power", ""]
+    curves = frames.get("curves/d2")
+    if curves is not None and "g_mu" in curves:
+        tension = curves.drop_duplicates("alpha").sort_values("alpha")
+        lines += [
+            "## The string tension of each α",
+            "",
+            "The normalised string maps of a mixture of ratio α are those of "
+            "Gμ = √(1 − α)·factor·strings.g_mu, to set beside published limits on Gμ.",
+            "",
+            "| α | 1 − α | Gμ |",
+            "|---|---|---|",
+        ]
+        lines += [
+            f"| {row.alpha:g} | {row.string_fraction:.3g} | {row.g_mu:.3g} |"
+            for row in tension.itertuples(index=False)
+        ]
+        lines.append("")
     for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
         limits = frames.get(f"limits/{mixture}")
         if limits is None:
             continue
+        with_tension = "smallest_detected_g_mu" in limits
         lines += [
             f"## Smallest string power fraction 1 − α detected at 3σ, {title}",
             "",
-            "| estimator | band | smallest detected 1 − α | significance at α = 1 (null) |",
-            "|---|---|---|---|",
+            "| estimator | band | smallest detected 1 − α | its Gμ "
+            "| significance at α = 1 (null) |",
+            "|---|---|---|---|---|",
         ]
         for row in limits.itertuples(index=False):
             fraction = row.smallest_detected_fraction
             shown = "none in the sweep" if fraction != fraction else f"{fraction:.3g}"
+            g_mu = row.smallest_detected_g_mu if with_tension else float("nan")
+            shown_g_mu = "–" if g_mu != g_mu else f"{g_mu:.3g}"
             lines.append(
-                f"| {row.estimator} | {row.band} | {shown} | {row.null_significance:.2f} |"
+                f"| {row.estimator} | {row.band} | {shown} | {shown_g_mu} | "
+                f"{row.null_significance:.2f} |"
             )
         lines.append("")
     lines += [

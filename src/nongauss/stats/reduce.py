@@ -202,6 +202,27 @@ def kurtosis_products(
     return pd.DataFrame(rows, columns=["product", "band_a", "band_b", "value", "error"])
 
 
+def add_string_tension(table: pd.DataFrame, factor: float, g_mu: float) -> pd.DataFrame:
+    """``table`` with a ``g_mu`` column: the Gμ of the strings of each row's α.
+
+    α comes from an ``alpha`` column, or else from the ``group`` names
+    (``d2/alpha_0.82``); rows without an α (D1, the components) get NaN. ``factor``
+    and ``g_mu`` are the string normalisation and ``strings.g_mu``
+    (:func:`nongauss.sims.mixtures.string_tension`).
+    """
+    from nongauss.sims.mixtures import string_tension
+
+    if "alpha" in table:
+        alpha = table["alpha"].to_numpy(dtype=np.float64)
+    else:
+        alpha = np.array(
+            [np.nan if a is None else float(a) for _, a in map(split_group, table["group"])]
+        )
+    out = table.copy()
+    out["g_mu"] = string_tension(alpha, factor, g_mu)
+    return out
+
+
 def study_tables(
     per_map: pd.DataFrame, root_seed: int, n_bootstrap: int = 1000
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
