@@ -204,7 +204,7 @@ properties:
             type: boolean
             default: true
   ksz:
-    description: Kinetic SZ of galaxy clusters (shared/specs/simulations.md section 2).
+    description: Kinetic SZ of galaxy clusters (docs/simulations.md).
     type: object
     additionalProperties: false
     default: {}
@@ -248,7 +248,7 @@ properties:
         maximum: 100
         default: 10
   strings:
-    description: Cosmic strings, Kaiser-Stebbins segment model (simulations.md section 3).
+    description: Cosmic strings, Kaiser-Stebbins segment model (docs/simulations.md).
     type: object
     additionalProperties: false
     default: {}

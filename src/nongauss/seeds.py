@@ -3,7 +3,7 @@
 Every draw of the study comes from ``SeedSequence(root_seed, spawn_key=key)``
 where ``key`` names what is being drawn (component, realisation), never the
 job order or a file path: the same config gives the same bytes whatever the
-number of cores (shared/specs/simulations.md, preamble).
+number of cores (docs/simulations.md).
 """
 
 from __future__ import annotations

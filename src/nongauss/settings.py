@@ -327,7 +327,7 @@ class MapGeometry:
 
 @dataclass(frozen=True)
 class Cosmology:
-    """Flat ΛCDM parameters (shared/specs/simulations.md §1)."""
+    """Flat ΛCDM parameters (docs/simulations.md)."""
 
     h: float
     ombh2: float
@@ -342,7 +342,7 @@ class Cosmology:
 
 @dataclass(frozen=True)
 class KSZParameters:
-    """Cluster-population settings (config section ``ksz``, simulations.md §2)."""
+    """Cluster-population settings (config section ``ksz``, docs/simulations.md)."""
 
     gas_fraction: float
     mass_min: float  # M⊙/h
@@ -376,7 +376,7 @@ class KSZParameters:
 
 @dataclass(frozen=True)
 class StringParameters:
-    """String-network settings (config section ``strings``, simulations.md §3)."""
+    """String-network settings (config section ``strings``, docs/simulations.md)."""
 
     per_hubble_volume: float
     speed: float  # units of c

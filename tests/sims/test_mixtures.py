@@ -1,4 +1,4 @@
-"""Mixtures and Gaussian twins (paper §4.2, simulations.md §4)."""
+"""Mixtures and Gaussian twins (paper §4.2, docs/simulations.md)."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Kinetic Sunyaev-Zel'dovich effect of galaxy clusters (simulations.md §2).
+"""Kinetic Sunyaev-Zel'dovich effect of galaxy clusters (docs/simulations.md).
 
 The model of Aghanim et al. (2001) in its standard form: Press-Schechter (or
 Sheth-Tormen) halo counts per (z, ln M) cell, Poisson-drawn, uniform positions on

@@ -1,4 +1,4 @@
-"""Mixtures D1, D2, D3 and their Gaussian twins (paper §4.2, simulations.md §4)."""
+"""Mixtures D1, D2, D3 and their Gaussian twins (paper §4.2, docs/simulations.md)."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ def string_map_index(realisation: int, n_string_maps: int) -> int:
 def string_normalisation(string_variances: np.ndarray, cmb_variance: float) -> float:
     """One factor for the whole string ensemble: its mean pixel variance becomes the CMB's.
 
-    Never map by map (simulations.md §3): the factor is
+    Never map by map (docs/simulations.md): the factor is
     sqrt(cmb_variance / mean(string_variances)).
     """
     variances = np.asarray(string_variances, dtype=np.float64)
@@ -82,7 +82,7 @@ def gaussian_twin(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
 
     G = irfft2(|rfft2(D)|·e^{iφ}) with φ the phases of the FFT of a fresh white-noise
     map, so that Hermitian symmetry holds; the ℓ = 0 coefficient is kept as it is.
-    The whole 2-D periodogram is kept, anisotropy included (simulations.md §4).
+    The whole 2-D periodogram is kept, anisotropy included (docs/simulations.md).
     """
     image = np.asarray(image, dtype=np.float64)
     spectrum = scipy.fft.rfft2(image)

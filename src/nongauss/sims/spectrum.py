@@ -1,4 +1,4 @@
-"""The primary CMB temperature power spectrum, from CAMB (simulations.md §1)."""
+"""The primary CMB temperature power spectrum, from CAMB (docs/simulations.md)."""
 
 from __future__ import annotations
 
