@@ -22,12 +22,12 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from nongauss.analysis import mixture_statistics
 from nongauss.settings import settings_from_config
 from nongauss.sims import compute_cmb_spectrum, simulate
 from nongauss.sims.ksz import cluster_model, map_solid_angle
 from nongauss.stats import excess_kurtosis
 from nongauss.stats.reduce import study_tables
+from nongauss.study import mixture_statistics
 from nongauss.transforms import atrous
 
 DOCS = Path(__file__).resolve().parent

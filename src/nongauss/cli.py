@@ -172,7 +172,8 @@ def check_output_path(out: Path) -> None:
 
 
 def analyse_command(args: argparse.Namespace) -> int:
-    from nongauss.analysis import analyse_against_twins, transform_names
+    from nongauss.analysis import analyse_against_twins
+    from nongauss.registry import transform_instances
     from nongauss.seeds import generator
 
     out = Path(args.out) if args.out else None
@@ -184,7 +185,7 @@ def analyse_command(args: argparse.Namespace) -> int:
         raise InputError(f"--twins must be >= 0, got {args.twins}")
     image = read_user_map(args.map, args.dataset)
     settings = _settings(args.config, image.shape)
-    known = transform_names(settings)
+    known = [instance.table_name for instance in transform_instances(settings.transforms)]
     chosen = args.transforms or known
     unknown = [name for name in chosen if name not in known]
     if unknown:
@@ -236,11 +237,12 @@ def _write_table(out: Path, table, products) -> None:
 
 
 def simulate_command(args: argparse.Namespace) -> int:
-    from nongauss.sims import SIMULATED_COMPONENTS, simulate
+    from nongauss.registry import COMPONENTS
+    from nongauss.sims import simulate
 
-    if args.component not in SIMULATED_COMPONENTS:
+    if args.component not in COMPONENTS:
         raise InputError(
-            f"unknown component {args.component!r}: expected one of {list(SIMULATED_COMPONENTS)}"
+            f"unknown component {args.component!r}: expected one of {list(COMPONENTS)}"
         )
     if args.seed < 0:
         raise InputError(f"--seed must be >= 0, got {args.seed}")
@@ -332,7 +334,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--transforms",
         nargs="+",
         metavar="NAME",
-        help="transforms to run (default: all: owt atrous ridgelet16 ridgelet32 curvelet)",
+        help="table names of the transforms to run (default: all those of the config: "
+        "owt atrous ridgelet16 ridgelet32 curvelet)",
     )
     analyse.add_argument("--config", help="a YAML config whose transforms/boundary sections to use")
     analyse.add_argument(

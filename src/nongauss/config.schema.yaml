@@ -112,9 +112,10 @@ properties:
         type: boolean
         default: false
   transforms:
-    description: One section per multi-scale transform (shared/specs/transforms.md); keys are the transforms' own arguments.
+    description: One section per multi-scale transform (docs/transforms.md); keys are the transforms' own arguments. A transform added by a plugin (see plugins) has a section of its own, checked by the schema it registers.
     type: object
-    additionalProperties: false
+    additionalProperties:
+      type: object
     default: {}
     properties:
       owt:
@@ -333,6 +334,12 @@ properties:
       type: string
       minLength: 1
       pattern: "^[A-Za-z0-9_./-]+$"
+  plugins:
+    description: Python modules to import before anything runs, each registering transforms or components (nongauss.registry; docs/extending.md). Every job of the workflow imports them too. Absent by default.
+    type: array
+    items:
+      type: string
+      pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z_][A-Za-z0-9_]*)*$"
   results_dir:
     description: Folder of every output (presets use their own, so that runs sit side by side).
     type: string

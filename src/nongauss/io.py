@@ -162,7 +162,8 @@ def read_map(
 def stats_rows(
     dataset: str, alpha: float | None, realisation: int, statistics: Mapping[str, list]
 ) -> dict[str, list]:
-    """Per-map statistics columns of one map: :func:`band_statistics` plus its identity."""
+    """Per-map statistics columns of one map (:func:`nongauss.stats.moments.band_moments`)
+    with its identity: dataset, α, realisation."""
     n = len(statistics["band"])
     alpha_value = float("nan") if alpha is None else float(alpha)
     return {

@@ -258,16 +258,9 @@ def plot_single_map_rates(
     plt.close(figure)
 
 
-#: Estimators drawn in :func:`plot_study_comparison`: the five transforms and the
-#: paper's string discriminant 𝒦_AT·𝒦_CUR.
-COMPARED_ESTIMATORS: tuple[str, ...] = (
-    "owt",
-    "atrous",
-    "ridgelet16",
-    "ridgelet32",
-    "curvelet",
-    "atrous_x_curvelet",
-)
+#: Beside every transform, the paper's string discriminant 𝒦_AT·𝒦_CUR is drawn in
+#: :func:`plot_study_comparison`.
+COMPARED_PRODUCTS: tuple[str, ...] = ("atrous_x_curvelet",)
 
 
 def plot_study_comparison(
@@ -276,12 +269,23 @@ def plot_study_comparison(
     """Significance of each estimator against 1 − α, one line per study (e.g. instrument).
 
     ``studies[label]`` are the frames of a study's detection table; rows of panels are
-    D2 and D3, columns the estimators of :data:`COMPARED_ESTIMATORS` present in them.
+    D2 and D3, columns the transforms of the first study (in its order) and the
+    products of :data:`COMPARED_PRODUCTS` present in it.
     """
+    from nongauss.registry import TRANSFORMS, transform_of
+
     plt = _pyplot()
     first = next(iter(studies.values()))
-    present = set(first["curves/d2"]["estimator"])
-    estimators = [e for e in COMPARED_ESTIMATORS if e in present]
+    present = list(dict.fromkeys(first["curves/d2"]["estimator"]))
+
+    def is_transform(name: str) -> bool:
+        try:
+            return transform_of(name).name in TRANSFORMS
+        except ValueError:
+            return False
+
+    estimators = [e for e in present if is_transform(e)]
+    estimators += [e for e in COMPARED_PRODUCTS if e in present]
     figure, axes = plt.subplots(
         2, len(estimators), figsize=(3.2 * len(estimators), 6.4), squeeze=False, sharex=True
     )

@@ -10,14 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["STREAM_CODES", "bootstrap_generator", "generator", "spawn_key"]
+__all__ = ["STREAM_CODES", "bootstrap_generator", "generator", "spawn_key", "stream_codes"]
 
-#: Integer code of each random stream; a twin's key also carries the code of
-#: the dataset it is the twin of. Never renumber: it would change every map.
+#: Integer code of each random stream but the components' (their codes are in
+#: :data:`nongauss.registry.COMPONENTS`); a twin's key also carries the code of the
+#: dataset it is the twin of. Never renumber: it would change every map.
 STREAM_CODES: dict[str, int] = {
-    "cmb": 1,
-    "ksz": 2,
-    "cs": 3,
     "d1": 11,
     "d2": 12,
     "d3": 13,
@@ -35,14 +33,20 @@ def spawn_key(stream: str, *indices: int) -> tuple[int, ...]:
     >>> spawn_key("twin", STREAM_CODES["d2"], 7)
     (100, 12, 7)
     """
-    if stream not in STREAM_CODES:
-        raise ValueError(
-            f"unknown random stream {stream!r}: expected one of {sorted(STREAM_CODES)}"
-        )
+    codes = stream_codes()
+    if stream not in codes:
+        raise ValueError(f"unknown random stream {stream!r}: expected one of {sorted(codes)}")
     for index in indices:
         if int(index) != index or index < 0:
             raise ValueError(f"spawn-key indices must be integers >= 0, got {index!r}")
-    return (STREAM_CODES[stream], *(int(i) for i in indices))
+    return (codes[stream], *(int(i) for i in indices))
+
+
+def stream_codes() -> dict[str, int]:
+    """Every stream's code: the registered components' and :data:`STREAM_CODES`."""
+    from nongauss.registry import COMPONENTS
+
+    return {name: c.stream_code for name, c in COMPONENTS.items()} | STREAM_CODES
 
 
 def generator(root_seed: int, stream: str, *indices: int) -> np.random.Generator:
@@ -63,4 +67,4 @@ def bootstrap_generator(
     ("0.82"), read as one integer: exact for every label, no rounding.
     """
     alpha_key = 0 if alpha_label is None else int.from_bytes(alpha_label.encode(), "big")
-    return generator(root_seed, "bootstrap", STREAM_CODES[dataset], alpha_key)
+    return generator(root_seed, "bootstrap", stream_codes()[dataset], alpha_key)

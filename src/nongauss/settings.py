@@ -193,7 +193,9 @@ def complete_config(
     if not isinstance(filled, dict):
         raise ConfigError(f"the config must be a mapping of keys, got {type(config)}")
     schema = load_schema()
+    _load_plugins(filled)
     _fill_defaults(filled, schema)
+    _fill_plugin_defaults(filled)
     if not validate:
         return filled
     import jsonschema
@@ -206,6 +208,50 @@ def complete_config(
     filled = _integral_floats_as_int(filled, schema)
     _check_consistency(filled, check_map_size)
     return filled
+
+
+def _load_plugins(config: dict[str, Any]) -> None:
+    """Import the config's ``plugins`` (each registers transforms or components)."""
+    from nongauss.registry import import_plugins
+
+    modules = config.get("plugins", [])
+    if not isinstance(modules, list) or not all(isinstance(m, str) for m in modules):
+        raise ConfigError(f"config key 'plugins' = {modules!r}: expected a list of module names")
+    try:
+        import_plugins(modules)
+    except ValueError as error:
+        raise ConfigError(f"config key 'plugins': {error}") from None
+
+
+def _fill_plugin_defaults(config: dict[str, Any]) -> None:
+    from nongauss.registry import TRANSFORMS
+
+    sections = config.get("transforms", {})
+    for name, section in sections.items():
+        schema = TRANSFORMS[name].schema if name in TRANSFORMS else None
+        if schema is not None and isinstance(section, dict):
+            _fill_defaults(section, schema)
+
+
+def _check_transform_sections(config: dict[str, Any]) -> None:
+    """Every ``transforms`` section names a registered transform and fits its schema."""
+    import jsonschema
+
+    from nongauss.registry import TRANSFORMS
+
+    for name, section in config["transforms"].items():
+        if name not in TRANSFORMS:
+            raise ConfigError(
+                f"config key 'transforms.{name}': no transform of that name is registered; "
+                f"expected one of {list(TRANSFORMS)} (a module under 'plugins' can add one)"
+            )
+        schema = TRANSFORMS[name].schema
+        if schema is None:
+            continue
+        errors = list(jsonschema.Draft202012Validator(schema).iter_errors(section))
+        if errors:
+            where = "".join(f".{part}" for part in errors[0].absolute_path)
+            raise ConfigError(f"config key 'transforms.{name}{where}': {errors[0].message}")
 
 
 def default_config() -> dict[str, Any]:
@@ -230,39 +276,24 @@ def load_config_file(path: str, check_map_size: bool = True) -> dict[str, Any]:
 
 
 def min_map_pixels(config: dict[str, Any]) -> tuple[int, str]:
-    """Smallest map side every configured transform accepts, and the setting that sets it."""
-    from nongauss import geometry
+    """Smallest map side every configured transform accepts, and the setting that sets it.
 
-    transforms = config["transforms"]
-    needs = [
-        (
-            geometry.min_pixels_atrous(transforms["atrous"]["n_scales"]),
-            "transforms.atrous.n_scales",
-        ),
-        (geometry.min_pixels_owt(transforms["owt"]["n_scales"]), "transforms.owt.n_scales"),
-    ]
-    ridgelet = transforms["ridgelet"]
-    needs += [
-        (geometry.min_pixels_blocks(size, ridgelet["overlap"]), "transforms.ridgelet.block_sizes")
-        for size in ridgelet["block_sizes"]
-    ]
-    curvelet = transforms["curvelet"]
-    sizes = geometry.curvelet_block_sizes(curvelet["n_scales"], curvelet["min_block_size"])
-    needs.append(
-        (
-            max(
-                max(geometry.min_pixels_blocks(size, curvelet["overlap"]) for size in sizes),
-                geometry.min_pixels_atrous(curvelet["n_scales"]),
-            ),
-            "transforms.curvelet",
-        )
+    Each transform's own size rule (:mod:`nongauss.registry`).
+    """
+    from nongauss.registry import TRANSFORMS
+
+    sections = config["transforms"]
+    return max(
+        transform.min_pixels(sections[name])
+        for name, transform in TRANSFORMS.items()
+        if name in sections
     )
-    return max(needs)
 
 
 def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
     from nongauss.datasets import alpha_label
 
+    _check_transform_sections(config)
     for index, alpha in enumerate(config["alphas"]):
         # Paths, groups and the jobs' α all come from the label: it must be α itself
         # (0.8200001 would run as 0.82, beside a 0.82 of the same name).

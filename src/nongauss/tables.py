@@ -15,7 +15,6 @@ import pandas as pd
 from nongauss.datasets import split_group
 
 __all__ = [
-    "TRANSFORM_TITLES",
     "full_table",
     "maxima_table",
     "paper_tables",
@@ -23,36 +22,48 @@ __all__ = [
     "to_markdown",
 ]
 
-TRANSFORM_TITLES: dict[str, str] = {
-    "owt": "Bi-orthogonal Wavelet",
-    "atrous": "à trous WT",
-    "curvelet": "Curvelets",
-}
-
-#: Table 7 of the paper: the illustrative subset of the products of Annex A4.
-TABLE7_ROWS: tuple[tuple[str, str, str], ...] = (
-    ("atrous_x_curvelet", "1", "1,1"),
-    ("atrous_x_curvelet", "1", "1,2"),
-    ("atrous_x_curvelet", "2", "2,2"),
-    ("atrous_x_curvelet", "2", "2,3"),
-    ("atrous_x_ridgelet16", "1", "1"),
-    ("atrous_x_ridgelet16", "2", "2"),
-    ("atrous_x_ridgelet32", "1", "1"),
-    ("atrous_x_ridgelet32", "2", "2"),
-    ("atrous_x_ridgelet32", "3", "3"),
+#: Table 7 of the paper: the illustrative subset of Annex A4. The à trous × curvelet
+#: rows it prints; with every ridgelet block size, all its bands.
+TABLE7_CURVELET_ROWS: tuple[tuple[str, str], ...] = (
+    ("1", "1,1"),
+    ("1", "1,2"),
+    ("2", "2,2"),
+    ("2", "2,3"),
 )
 
 
+def table7_rows(products: pd.DataFrame) -> pd.DataFrame:
+    """The (product, band_a, band_b) keys of Table 7 among ``products``' à trous rows."""
+    from nongauss.registry import transform_of
+
+    keys = []
+    for product in dict.fromkeys(products["product"]):
+        first, _, second = product.partition("_x_")
+        if first != "atrous":
+            continue
+        rows = products[products["product"] == product]
+        if second == "curvelet":
+            keys += [(product, a, b) for a, b in TABLE7_CURVELET_ROWS]
+        elif transform_of(second).name == "ridgelet":
+            keys += [(product, a, b) for a, b in zip(rows["band_a"], rows["band_b"], strict=True)]
+    return pd.DataFrame(keys, columns=["product", "band_a", "band_b"]).drop_duplicates()
+
+
 def transform_title(name: str) -> str:
-    """The paper's row name of a transform ("Local ridgelets (B = 16)")."""
-    if name.startswith("ridgelet"):
-        return f"Local ridgelets (B = {name.removeprefix('ridgelet')})"
-    return TRANSFORM_TITLES.get(name, name)
+    """The paper's row name of a table ("Local ridgelets (B = 16)"), from the registry."""
+    from nongauss.registry import transform_of
+
+    try:
+        return transform_of(name).title(name)
+    except ValueError:
+        return name
 
 
 def _significance_column(rows: pd.DataFrame) -> str:
+    from nongauss.registry import COMPONENTS
+
     dataset, _ = split_group(rows["group"].iloc[0])
-    if dataset in {"cmb", "ksz", "cs"} and rows["normalised_kurtosis"].isna().all():
+    if dataset in COMPONENTS and rows["normalised_kurtosis"].isna().all():
         return "kurtosis_over_sigma_gaussian"
     return "normalised_kurtosis"
 
@@ -125,7 +136,7 @@ def products_table(
     if wide is None:
         return pd.DataFrame()
     if subset:
-        keys = pd.DataFrame(TABLE7_ROWS, columns=["product", "band_a", "band_b"])
+        keys = table7_rows(wide)
         wide = keys.merge(wide, on=["product", "band_a", "band_b"], how="inner")
     wide.insert(
         0,
@@ -139,9 +150,12 @@ def products_table(
 
 
 def _short(transform: str) -> str:
-    return {"atrous": "AT", "owt": "OWT", "curvelet": "CUR"}.get(
-        transform, transform.replace("ridgelet", "R")
-    )
+    from nongauss.registry import transform_of
+
+    try:
+        return transform_of(transform).short(transform)
+    except ValueError:
+        return transform
 
 
 #: Column headers of the Markdown tables, in the paper's notation.

@@ -115,3 +115,29 @@ def test_empty_ksz_maps_leave_finding_a_unjudged_and_say_why():
     assert findings["a"].holds is False
     assert findings["a"].evidence == "no defined K̄: every ksz map is empty"
     assert all(findings[key].holds for key in "bcdefg")
+
+
+def test_other_ridgelet_block_sizes_flow_through_findings_and_tables():
+    # transforms.ridgelet.block_sizes: [20] is valid; the findings, the paper's tables and
+    # the products once named ridgelet16/32 literally and crashed after every job ran.
+    from nongauss.stats.reduce import kurtosis_products
+    from nongauss.tables import paper_tables
+
+    summary, products = paper_like()
+    summary = summary[summary["transform"] != "ridgelet32"].replace("ridgelet16", "ridgelet20")
+    held = {f.key: f for f in judge_findings(summary, products, ALPHA)}
+    assert held["e"].holds
+    assert "ridgelet20" in held["e"].evidence and "ridgelet16" not in held["e"].evidence
+    d1 = summary[summary["group"] == "d1"]
+    value = d1["normalised_kurtosis"].to_numpy()
+    made = kurtosis_products(d1[["transform", "band"]].reset_index(drop=True), value)
+    assert "atrous_x_ridgelet20" in set(made["product"])
+    made = pd.concat([made.assign(group=g) for g in MIX.values()], ignore_index=True)
+    cmb = summary[summary["group"] == "ksz"].assign(group="cmb")
+    full = pd.concat([summary, cmb], ignore_index=True).assign(
+        kurtosis_std=0.1, kurtosis_over_sigma_gaussian=1.0
+    )
+    tables = paper_tables(full, made, [ALPHA])
+    assert "Local ridgelets (B = 20)" in set(tables["table4_d1"][1]["method"])
+    table7 = tables[f"table7_products_alpha_{ALPHA}"][1]
+    assert "𝒦_AT × 𝒦_R20" in set(table7["product"])

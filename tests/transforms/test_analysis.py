@@ -75,32 +75,31 @@ def test_bad_maps_are_refused(image, message):
         nongauss.analyse_map(image)
 
 
-def test_analyse_with_twin_is_the_map_and_a_gaussian_twin():
+def test_a_map_against_its_twins_is_the_map_and_gaussian_twins():
     from nongauss.sims import simulate
 
-    image = simulate("cs", 0, {"map": {"n_pixels": 256}})
-    own, twin = nongauss.analysis.analyse_with_twin(
-        image, np.random.default_rng(0), {"map": {"n_pixels": 256}}
-    )
-    pd.testing.assert_frame_equal(own, nongauss.analyse_map(image, {"map": {"n_pixels": 256}}))
-    curvelet = (own["transform"] == "curvelet") & (own["band"] == "1,1")
-    assert own.loc[curvelet, "kurtosis"].item() > 0.5  # strings: edges
-    assert abs(twin.loc[curvelet, "kurtosis"].item()) < 0.3  # twin: the MAD offset only
+    config = {"map": {"n_pixels": 256}}
+    image = simulate("cs", 0, config)
+    table, _ = nongauss.analysis.analyse_against_twins(image, 3, np.random.default_rng(0), config)
+    own = nongauss.analyse_map(image, config)
+    pd.testing.assert_frame_equal(table[own.columns], own)
+    curvelet = (table["transform"] == "curvelet") & (table["band"] == "1,1")
+    assert table.loc[curvelet, "kurtosis"].item() > 0.5  # strings: edges
+    assert abs(table.loc[curvelet, "twin_kurtosis_mean"].item()) < 0.3  # the MAD offset only
 
 
 @pytest.mark.parametrize("curvelet_scales", [5, 4])
 def test_shared_starlet_planes_give_the_bands_of_each_transform_alone(curvelet_scales):
-    # transform_bands makes the starlet planes once for the a trous wavelet and the
+    # run_transforms makes the starlet planes once for the a trous wavelet and the
     # curvelets when their n_scales agree (and not otherwise): the same bands as alone.
-    from nongauss.analysis import transform_bands
     from nongauss.settings import settings_from_config
-    from nongauss.transforms import atrous, curvelet
+    from nongauss.transforms import atrous, curvelet, run_transforms
 
     settings = settings_from_config(
         {"map": {"n_pixels": 256}, "transforms": {"curvelet": {"n_scales": curvelet_scales}}}
     )
     image = np.random.default_rng(4).standard_normal((256, 256))
-    bands = transform_bands(image, settings, ["atrous", "curvelet"])
+    bands = run_transforms(image, settings.transforms, settings.boundary, ["atrous", "curvelet"])
     alone = {
         "atrous": atrous(image, **settings.transforms["atrous"], boundary=settings.boundary),
         "curvelet": curvelet(image, **settings.transforms["curvelet"], boundary=settings.boundary),

@@ -21,9 +21,13 @@ def copy_workflow(repo: Path, target: Path) -> Path:
     return target
 
 
-def run_snakemake(folder: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+def run_snakemake(
+    folder: Path, *args: str, check: bool = True, env: dict | None = None
+) -> subprocess.CompletedProcess:
     command = [sys.executable, "-m", "snakemake", *args]
-    result = subprocess.run(command, cwd=folder, capture_output=True, text=True, timeout=600)
+    result = subprocess.run(
+        command, cwd=folder, capture_output=True, text=True, timeout=600, env=env
+    )
     if check and result.returncode != 0:
         raise AssertionError(f"{' '.join(command)} failed:\n{result.stdout}\n{result.stderr}")
     return result

@@ -8,9 +8,9 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
 
-from nongauss.analysis import mixture_statistics
 from nongauss.io import read_map, read_scalars, write_stats
 from nongauss.settings import settings_from_config
+from nongauss.study import mixture_statistics
 
 params = snakemake.params
 settings = settings_from_config(params.analysis, validate=False)

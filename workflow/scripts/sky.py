@@ -11,19 +11,11 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 import numpy as np
 
-from nongauss.analysis import band_statistics, statistics_with_twin
-from nongauss.datasets import TWIN_OF
-from nongauss.io import (
-    concat_columns,
-    read_cluster_model,
-    read_spectrum,
-    stats_rows,
-    write_map,
-    write_stats,
-)
-from nongauss.seeds import STREAM_CODES, generator, spawn_key
+from nongauss.io import read_cluster_model, read_spectrum, write_map, write_stats
+from nongauss.seeds import spawn_key
 from nongauss.settings import settings_from_config
 from nongauss.sims import simulate
+from nongauss.study import component_statistics
 
 params = snakemake.params
 outputs = snakemake.output
@@ -69,18 +61,9 @@ for index, label in enumerate(params.realisations):
                 "pixel_arcmin": sky.map.pixel_arcmin,
             },
         )
-        if params.component_twins:
-            rng = generator(analysis.root_seed, "twin", STREAM_CODES[component], realisation)
-            statistics = statistics_with_twin(image, rng, analysis)
-            datasets = (component, TWIN_OF[component])
-        else:
-            statistics, datasets = (band_statistics(image, analysis),), (component,)
-        rows = [
-            stats_rows(dataset, None, realisation, columns)
-            for dataset, columns in zip(datasets, statistics, strict=True)
-        ]
+        columns = component_statistics(
+            component, image, realisation, analysis, params.component_twins
+        )
         write_stats(
-            output_file(f"{component}_stats", index),
-            concat_columns(*rows),
-            {"config_digest": params.digest},
+            output_file(f"{component}_stats", index), columns, {"config_digest": params.digest}
         )

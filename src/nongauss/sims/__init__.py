@@ -25,7 +25,6 @@ from nongauss.sims.spectrum import CMBSpectrum, compute_cmb_spectrum
 from nongauss.sims.strings import synthesise_strings
 
 __all__ = [
-    "SIMULATED_COMPONENTS",
     "CMBSpectrum",
     "compute_cmb_spectrum",
     "expected_pixel_variance",
@@ -40,8 +39,6 @@ __all__ = [
     "synthesise_strings",
 ]
 
-SIMULATED_COMPONENTS: tuple[str, ...] = ("cmb", "ksz", "cs")
-
 
 def simulate(
     component: str,
@@ -50,7 +47,8 @@ def simulate(
     spectrum: CMBSpectrum | None = None,
     cluster_model: ClusterModel | None = None,
 ) -> np.ndarray:
-    """One map of ``component`` ("cmb", "ksz" or "cs") in μK (float64), realisation ``seed``.
+    """One map of ``component`` (a name of :data:`nongauss.registry.COMPONENTS`: "cmb",
+    "ksz", "cs") in μK (float64), realisation ``seed``.
 
     The generator is ``SeedSequence(root_seed, spawn_key=(component, seed))``
     (see :mod:`nongauss.seeds`), so a map is fixed by the config and its number.
@@ -62,17 +60,13 @@ def simulate(
     ``cluster_model`` reuses the cluster population model of these settings
     (:func:`nongauss.sims.ksz.cluster_model`, ~0.6 s to build).
     """
+    from nongauss.registry import COMPONENTS
+
     if not isinstance(config, Settings):
         config = settings_from_config(config, check_map_size=False)
     settings = config
-    if component not in SIMULATED_COMPONENTS:
-        raise ValueError(f"component must be one of {SIMULATED_COMPONENTS}, got {component!r}")
+    if component not in COMPONENTS:
+        raise ValueError(f"component must be one of {tuple(COMPONENTS)}, got {component!r}")
     rng = generator(settings.root_seed, component, seed)
-    geometry = (settings.map.n_pixels, settings.map.pixel_arcmin)
-    if component == "ksz":
-        return synthesise_ksz(settings.cosmology, settings.ksz, *geometry, rng, cluster_model)
-    if component == "cs":
-        return synthesise_strings(settings.cosmology, settings.strings, *geometry, rng)
-    if spectrum is None:
-        spectrum = compute_cmb_spectrum(settings.cosmology)
-    return synthesise_cmb(spectrum, *geometry, rng)
+    context = {"spectrum": spectrum, "cluster_model": cluster_model}
+    return COMPONENTS[component].simulate(settings, rng, context)

@@ -69,6 +69,20 @@ def _best_normalised(summary: pd.DataFrame, group: str, transform: str) -> pd.Se
     return _best_band(_rows(summary, group, transform))
 
 
+def _tables_of(summary: pd.DataFrame, transform: str) -> list[str]:
+    """The table names of a registered transform in ``summary`` ("ridgelet16", ...)."""
+    from nongauss.registry import transform_of
+
+    names = []
+    for name in dict.fromkeys(summary["transform"]):
+        try:
+            if transform_of(name).name == transform:
+                names.append(name)
+        except ValueError:
+            continue
+    return names
+
+
 def judge_findings(
     summary: pd.DataFrame, products: pd.DataFrame, alpha_label: str
 ) -> list[Finding]:
@@ -126,8 +140,9 @@ def judge_findings(
     )
 
     ridgelet = {}
+    blocks = _tables_of(summary, "ridgelet")
     for name, group in mixtures.items():
-        for block in ("ridgelet16", "ridgelet32"):
+        for block in blocks:
             row = _rows(summary, group, block)
             row = row[row["band"] == "1"].iloc[0]
             ridgelet[name, block] = (row["normalised_kurtosis"], row["normalised_kurtosis_error"])
@@ -147,7 +162,7 @@ def judge_findings(
             SAME_SIGMA * np.hypot(ridgelet["D2", b][1], ridgelet["D3", b][1]),
             SAME_FRACTION * abs(ridgelet["D2", b][0]),
         )
-        for b in ("ridgelet16", "ridgelet32")
+        for b in blocks
     )
     evidence = "; ".join(
         f"{n} {b} band 1: 𝒦 = {v:.3g} ± {e:.2g}" for (n, b), (v, e) in ridgelet.items()

@@ -1,4 +1,4 @@
-"""Population moments of transform coefficients (transforms.md, conventions).
+"""Population moments of transform coefficients (docs/transforms.md).
 
 Excess kurtosis m4/m2² − 3 and skewness m3/m2^1.5 with central moments of
 divisor n, accumulated in float64. For n Gaussian samples their standard
@@ -7,9 +7,28 @@ errors are about sqrt(24/n) and sqrt(6/n).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+from typing import Any
+
 import numpy as np
 
-__all__ = ["ConstantSampleError", "excess_kurtosis", "moments", "skewness"]
+__all__ = [
+    "STATISTICS_COLUMNS",
+    "ConstantSampleError",
+    "band_moments",
+    "excess_kurtosis",
+    "moments",
+    "skewness",
+]
+
+#: Columns of :func:`band_moments` (and of :func:`nongauss.analyse_map`'s table).
+STATISTICS_COLUMNS: tuple[str, ...] = (
+    "transform",
+    "band",
+    "kurtosis",
+    "skewness",
+    "n_coefficients",
+)
 
 
 class ConstantSampleError(ValueError):
@@ -53,3 +72,22 @@ def excess_kurtosis(values: np.ndarray) -> float:
 def skewness(values: np.ndarray) -> float:
     """Skewness m3/m2^1.5 (population moments, float64)."""
     return moments(values)[0]
+
+
+def band_moments(bands: Mapping[str, Sequence[Any]]) -> dict[str, list]:
+    """:data:`STATISTICS_COLUMNS` of every band of ``{table name: bands}`` (plain lists).
+
+    A band whose coefficients are all equal (an empty KSZ map) has no defined
+    skewness or kurtosis: NaN, not an error.
+    """
+    columns: dict[str, list] = {name: [] for name in STATISTICS_COLUMNS}
+    for name, table_bands in bands.items():
+        for band in table_bands:
+            try:
+                skew, kurt = moments(band.coefficients)
+            except ConstantSampleError:
+                skew = kurt = float("nan")
+            row = (name, band.label, kurt, skew, band.coefficients.size)
+            for column, value in zip(STATISTICS_COLUMNS, row, strict=True):
+                columns[column].append(value)
+    return columns

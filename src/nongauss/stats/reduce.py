@@ -11,7 +11,6 @@ from nongauss.datasets import TWIN_OF, group_path, split_group, twin_group
 from nongauss.seeds import bootstrap_generator
 
 __all__ = [
-    "PRODUCT_PAIRS",
     "add_group_column",
     "kurtosis_products",
     "normalised_kurtosis",
@@ -158,18 +157,6 @@ def replicate_scatter(replicates: np.ndarray) -> np.ndarray:
         return np.where(count > 1, np.sqrt(squares / (count - 1)), np.nan)
 
 
-#: The paper's products (Table 7 and A4) and their OWT counterparts: a wavelet band of
-#: scale j times every band of the other transform at the same scale j.
-PRODUCT_PAIRS: tuple[tuple[str, str], ...] = (
-    ("atrous", "curvelet"),
-    ("atrous", "ridgelet16"),
-    ("atrous", "ridgelet32"),
-    ("owt", "curvelet"),
-    ("owt", "ridgelet16"),
-    ("owt", "ridgelet32"),
-)
-
-
 def band_scale(label: str) -> int:
     """The scale j of a band label: "3" → 3, "1,3" → 1."""
     return int(label.split(",")[0])
@@ -178,14 +165,20 @@ def band_scale(label: str) -> int:
 def kurtosis_products(
     bands: pd.DataFrame, value: np.ndarray, replicates: np.ndarray | None = None
 ) -> pd.DataFrame:
-    """Products 𝒦_A(j)·𝒦_B(j, ·) of every pair of :data:`PRODUCT_PAIRS` present.
+    """Products 𝒦_A(j)·𝒦_B(j, ·) of every pair of transforms present (paper §4.3).
+
+    The pairs are :func:`nongauss.registry.product_pairs` of the table names in
+    ``bands``: each wavelet (à trous, OWT) band of scale j times every band of scale j
+    of each directional transform (curvelets, ridgelets).
 
     Signed values; ``error`` is the bootstrap scatter of the product (NaN without
     replicates). Columns: product, band_a, band_b, value, error.
     """
+    from nongauss.registry import product_pairs
+
     rows = []
     index = {(t, b): i for i, (t, b) in enumerate(bands.itertuples(index=False))}
-    for first, second in PRODUCT_PAIRS:
+    for first, second in product_pairs(list(dict.fromkeys(bands["transform"]))):
         for (ta, ba), ia in index.items():
             if ta != first:
                 continue
@@ -264,7 +257,9 @@ def study_tables(
     summary["kurtosis_over_sigma_gaussian"] = np.nan
     if "cmb" in groups:
         gaussian = summary[summary["group"] == "cmb"].set_index(["transform", "band"])
-        for component in ("cmb", "ksz", "cs"):
+        from nongauss.registry import COMPONENTS
+
+        for component in COMPONENTS:
             rows = summary["group"] == component
             sigma = gaussian["kurtosis_std"].reindex(
                 pd.MultiIndex.from_frame(summary.loc[rows, ["transform", "band"]])

@@ -3,7 +3,7 @@
 A :class:`Band` is one named band of a multi-scale transform: its ``label``
 as the paper prints it ("3" for an à trous scale, "1,3" for an OWT band) and
 the 1-D float64 array of exactly the coefficients that enter the statistics,
-after the border rule (paper §2.6, shared/specs/transforms.md).
+after the border rule (paper §2.6, docs/transforms.md).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import numpy as np
 
 __all__ = ["BOUNDARY_MODES", "Band", "border_frame", "pad"]
 
-#: Boundary modes (transforms.md, conventions) and the numpy ``pad`` mode of each.
+#: Boundary modes (docs/transforms.md) and the numpy ``pad`` mode of each.
 BOUNDARY_MODES: dict[str, str] = {
     "mirror": "reflect",
     "edge": "edge",

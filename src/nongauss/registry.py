@@ -1,0 +1,357 @@
+"""The one list of the study's transforms and sky components, and how to add to it.
+
+A **transform** entry says what the rest of the code needs to know of a multi-scale
+transform (paper section 2): the function, the config section under ``transforms``
+that holds its arguments, the table names it appears under (one per ridgelet block
+size), its band labels, the smallest map it accepts and the setting that sets that
+size, its names in the paper's tables, and whether it enters the kurtosis products
+(paper section 4.3: a wavelet band times the directional bands of the same scale).
+The analysis, the reduction, the tables, the plots, the findings, the CLI and the
+config checks read this registry; nothing else lists transforms.
+
+A **component** entry names a simulated sky (paper section 3): its seed stream, its
+simulator, whether its maps come one per realisation (CMB, KSZ) or from a small
+ensemble shared by the realisations (the strings) and its title.
+
+Extending (docs/extending.md): write the function in a module of its own, then
+``register_transform(Transform(...))``. A config can name modules to import before
+anything runs (``plugins: [my_module]``), so every workflow job sees the same
+registry.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from nongauss import geometry
+
+__all__ = [
+    "COMPONENTS",
+    "PLUGINS_VARIABLE",
+    "TRANSFORMS",
+    "Component",
+    "Transform",
+    "TransformInstance",
+    "import_plugins",
+    "product_pairs",
+    "register_component",
+    "register_transform",
+    "transform_instances",
+    "transform_of",
+]
+
+Options = Mapping[str, Any]
+
+
+@dataclass(frozen=True)
+class Transform:
+    """One multi-scale transform of the study.
+
+    ``function(image, boundary=..., **options)`` returns a list of
+    :class:`~nongauss.transforms.Band`; ``options`` are the config section
+    ``transforms.<name>`` (after :attr:`expand` has picked an instance's own).
+    """
+
+    name: str
+    function: Callable[..., list]
+    #: Band labels of one instance, in the paper's order, from its options.
+    band_labels: Callable[[Options], list[str]]
+    #: (smallest map side, the config key that sets it) for the whole section.
+    min_pixels: Callable[[Options], tuple[int, str]]
+    #: The paper's row name of an instance (``{table name: title}`` by a function).
+    title: Callable[[str], str]
+    #: Short name in products: 𝒦_AT × 𝒦_CUR.
+    short: Callable[[str], str]
+    #: Split a section into (table name, options) instances; default one, ``name``.
+    expand: Callable[[str, Options], list[tuple[str, dict]]] | None = None
+    #: "wavelet" (first factor of the products), "directional" (second) or None.
+    product_role: str | None = None
+    #: Takes the à trous planes as ``planes=`` (shared, made once per map).
+    shares_planes: bool = False
+    #: JSON schema of the config section, for transforms added by a plugin (the
+    #: built-in ones are described in config.schema.yaml).
+    schema: Mapping[str, Any] | None = None
+
+    def instances(self, options: Options) -> list[tuple[str, dict]]:
+        if self.expand is None:
+            return [(self.name, dict(options))]
+        return self.expand(self.name, options)
+
+
+@dataclass(frozen=True)
+class TransformInstance:
+    """One table name of the study (``ridgelet16``) with its transform and arguments."""
+
+    table_name: str
+    transform: Transform
+    options: dict = field(default_factory=dict)
+
+    @property
+    def title(self) -> str:
+        return self.transform.title(self.table_name)
+
+    @property
+    def band_labels(self) -> list[str]:
+        return self.transform.band_labels(self.options)
+
+
+@dataclass(frozen=True)
+class Component:
+    """One simulated sky component (paper section 3)."""
+
+    name: str
+    title: str
+    #: Seed stream code (``nongauss.seeds``); never renumber, it changes every map.
+    stream_code: int
+    #: ``simulate(settings, rng, context)`` → map in μK; ``context`` holds what the
+    #: caller has at hand (``spectrum``, ``cluster_model``).
+    simulate: Callable[..., Any]
+    #: One map per realisation (CMB, KSZ), or ``strings.n_maps`` maps shared by them.
+    per_realisation: bool = True
+
+
+TRANSFORMS: dict[str, Transform] = {}
+COMPONENTS: dict[str, Component] = {}
+
+
+def register_transform(transform: Transform, replace: bool = False) -> Transform:
+    """Add ``transform`` to the study (after the built-in ones, in the tables' order)."""
+    if transform.name in TRANSFORMS and not replace:
+        raise ValueError(f"a transform named {transform.name!r} is already registered")
+    if transform.product_role not in (None, "wavelet", "directional"):
+        raise ValueError(
+            f"product_role must be 'wavelet', 'directional' or None, got {transform.product_role!r}"
+        )
+    TRANSFORMS[transform.name] = transform
+    return transform
+
+
+def register_component(component: Component, replace: bool = False) -> Component:
+    """Add a sky component (its seed stream code must be new)."""
+    if component.name in COMPONENTS and not replace:
+        raise ValueError(f"a component named {component.name!r} is already registered")
+    used = {c.stream_code: c.name for c in COMPONENTS.values() if c.name != component.name}
+    if component.stream_code in used:
+        raise ValueError(
+            f"stream code {component.stream_code} of {component.name!r} is taken by "
+            f"{used[component.stream_code]!r}"
+        )
+    COMPONENTS[component.name] = component
+    return component
+
+
+#: Environment variable with the plugin modules of the running study (comma-separated):
+#: the Snakefile sets it, so that every job's interpreter imports the same plugins.
+PLUGINS_VARIABLE = "NONGAUSS_PLUGINS"
+
+
+def import_plugins(modules: Iterable[str]) -> None:
+    """Import the modules a config names under ``plugins`` (each registers its entries)."""
+    for module in modules:
+        try:
+            importlib.import_module(module)
+        except ImportError as error:
+            raise ValueError(f"plugin module {module!r} cannot be imported: {error}") from None
+
+
+def transform_instances(
+    sections: Mapping[str, Options], names: Sequence[str] | None = None
+) -> list[TransformInstance]:
+    """The study's table names in order, each with its transform and arguments.
+
+    ``sections`` is the config's ``transforms`` mapping; a registered transform without
+    a section there is not run. ``names`` picks some table names (default: all).
+    """
+    instances = [
+        TransformInstance(table_name, transform, options)
+        for transform in TRANSFORMS.values()
+        if transform.name in sections
+        for table_name, options in transform.instances(sections[transform.name])
+    ]
+    if names is None:
+        return instances
+    known = [instance.table_name for instance in instances]
+    unknown = [name for name in names if name not in known]
+    if unknown:
+        raise ValueError(f"unknown transforms {unknown}: expected some of {known}")
+    return [instance for instance in instances if instance.table_name in names]
+
+
+def transform_of(table_name: str) -> Transform:
+    """The registered transform a table name belongs to ("ridgelet32" → ridgelet)."""
+    for transform in TRANSFORMS.values():
+        if table_name == transform.name or (
+            transform.expand is not None and table_name.startswith(transform.name)
+        ):
+            return transform
+    raise ValueError(f"no registered transform makes the table {table_name!r}")
+
+
+def product_pairs(table_names: Sequence[str]) -> list[tuple[str, str]]:
+    """The kurtosis products among ``table_names``: every wavelet × every directional.
+
+    In the paper's order (section 4.3): the à trous first, then the OWT; curvelets,
+    then ridgelets by block size.
+    """
+    roles = {}
+    for name in table_names:
+        try:
+            roles[name] = transform_of(name)
+        except ValueError:  # a table of no registered transform takes no part
+            continue
+
+    def factors(role: str) -> list[str]:
+        names = [n for n, t in roles.items() if t.product_role == role]
+        # A stable sort: the table order within a transform (block sizes) is kept.
+        return sorted(names, key=lambda n: _PRODUCT_ORDER.get(roles[n].name, len(_PRODUCT_ORDER)))
+
+    return [(a, b) for a in factors("wavelet") for b in factors("directional")]
+
+
+#: The paper lists the à trous products before the OWT's, curvelets before ridgelets.
+_PRODUCT_ORDER = {"atrous": 0, "owt": 1, "curvelet": 0, "ridgelet": 1}
+
+
+# The built-in transforms, in the order of the paper's tables.
+
+
+def _owt(image, boundary="mirror", **options):
+    from nongauss.transforms import owt
+
+    return owt(image, boundary=boundary, **options)
+
+
+def _atrous(image, boundary="mirror", planes=None, **options):
+    from nongauss.transforms import atrous
+
+    return atrous(image, boundary=boundary, planes=planes, **options)
+
+
+def _ridgelet(image, boundary="mirror", **options):
+    from nongauss.transforms import ridgelet
+
+    return ridgelet(image, boundary=boundary, **options)
+
+
+def _curvelet(image, boundary="mirror", planes=None, **options):
+    from nongauss.transforms import curvelet
+
+    return curvelet(image, boundary=boundary, planes=planes, **options)
+
+
+def _ridgelet_instances(name: str, options: Options) -> list[tuple[str, dict]]:
+    shared = {k: v for k, v in options.items() if k != "block_sizes"}
+    return [(f"{name}{size}", shared | {"block_size": size}) for size in options["block_sizes"]]
+
+
+def _ridgelet_scales(block_size: int) -> int:
+    from nongauss.transforms.radon import n_ridgelet_scales
+
+    return n_ridgelet_scales(block_size)
+
+
+def _curvelet_labels(options: Options) -> list[str]:
+    sizes = geometry.curvelet_block_sizes(options["n_scales"], options["min_block_size"])
+    return [
+        f"{j},{r}" for j, size in enumerate(sizes, 1) for r in range(1, _ridgelet_scales(size) + 1)
+    ]
+
+
+def _curvelet_pixels(options: Options) -> tuple[int, str]:
+    sizes = geometry.curvelet_block_sizes(options["n_scales"], options["min_block_size"])
+    blocks = max(geometry.min_pixels_blocks(size, options["overlap"]) for size in sizes)
+    return max(blocks, geometry.min_pixels_atrous(options["n_scales"])), "transforms.curvelet"
+
+
+register_transform(
+    Transform(
+        name="owt",
+        function=_owt,
+        band_labels=lambda o: [f"{j},{d}" for j in range(1, o["n_scales"] + 1) for d in (1, 2, 3)],
+        min_pixels=lambda o: (geometry.min_pixels_owt(o["n_scales"]), "transforms.owt.n_scales"),
+        title=lambda name: "Bi-orthogonal Wavelet",
+        short=lambda name: "OWT",
+        product_role="wavelet",
+    )
+)
+register_transform(
+    Transform(
+        name="atrous",
+        function=_atrous,
+        band_labels=lambda o: [str(j) for j in range(1, o["n_scales"] + 1)],
+        min_pixels=lambda o: (
+            geometry.min_pixels_atrous(o["n_scales"]),
+            "transforms.atrous.n_scales",
+        ),
+        title=lambda name: "à trous WT",
+        short=lambda name: "AT",
+        product_role="wavelet",
+        shares_planes=True,
+    )
+)
+register_transform(
+    Transform(
+        name="ridgelet",
+        function=_ridgelet,
+        band_labels=lambda o: [str(r) for r in range(1, _ridgelet_scales(o["block_size"]))],
+        min_pixels=lambda o: (
+            max(geometry.min_pixels_blocks(size, o["overlap"]) for size in o["block_sizes"]),
+            "transforms.ridgelet.block_sizes",
+        ),
+        title=lambda name: f"Local ridgelets (B = {name.removeprefix('ridgelet')})",
+        short=lambda name: name.replace("ridgelet", "R"),
+        expand=_ridgelet_instances,
+        product_role="directional",
+    )
+)
+register_transform(
+    Transform(
+        name="curvelet",
+        function=_curvelet,
+        band_labels=_curvelet_labels,
+        min_pixels=_curvelet_pixels,
+        title=lambda name: "Curvelets",
+        short=lambda name: "CUR",
+        product_role="directional",
+        shares_planes=True,
+    )
+)
+
+
+# The built-in sky components (paper section 3; docs/simulations.md).
+
+
+def _simulate_cmb(settings, rng, context):
+    from nongauss.sims.cmb import synthesise_cmb
+    from nongauss.sims.spectrum import compute_cmb_spectrum
+
+    spectrum = context.get("spectrum") or compute_cmb_spectrum(settings.cosmology)
+    return synthesise_cmb(spectrum, settings.map.n_pixels, settings.map.pixel_arcmin, rng)
+
+
+def _simulate_ksz(settings, rng, context):
+    from nongauss.sims.ksz import synthesise_ksz
+
+    geometry_ = (settings.map.n_pixels, settings.map.pixel_arcmin)
+    return synthesise_ksz(
+        settings.cosmology, settings.ksz, *geometry_, rng, context.get("cluster_model")
+    )
+
+
+def _simulate_strings(settings, rng, context):
+    from nongauss.sims.strings import synthesise_strings
+
+    geometry_ = (settings.map.n_pixels, settings.map.pixel_arcmin)
+    return synthesise_strings(settings.cosmology, settings.strings, *geometry_, rng)
+
+
+register_component(Component("cmb", "CMB", 1, _simulate_cmb))
+register_component(Component("ksz", "KSZ", 2, _simulate_ksz))
+register_component(Component("cs", "CS", 3, _simulate_strings, per_realisation=False))
+
+
+import_plugins(m for m in os.environ.get(PLUGINS_VARIABLE, "").split(",") if m)

@@ -1,0 +1,84 @@
+"""The study's per-map jobs: a component map or a mixture, with its twin, to statistics.
+
+What the workflow's simulation and analysis jobs compute for one realisation
+(paper §4.1 for the components, §4.2 for the mixtures), as columns ready for
+:func:`nongauss.io.write_stats`. Every random draw is keyed on what it is
+(:mod:`nongauss.seeds`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from nongauss.analysis import band_columns
+from nongauss.datasets import TWIN_OF
+from nongauss.io import concat_columns, stats_rows
+from nongauss.seeds import generator, stream_codes
+from nongauss.settings import Settings
+
+__all__ = ["component_statistics", "mixture_statistics"]
+
+
+def _with_twin(
+    datasets: tuple[str, str],
+    image: np.ndarray,
+    alpha: float | None,
+    realisation: int,
+    rng: np.random.Generator,
+    settings: Settings,
+) -> dict[str, list]:
+    from nongauss.sims.mixtures import gaussian_twin
+
+    twin = gaussian_twin(image, rng)
+    return concat_columns(
+        *(
+            stats_rows(dataset, alpha, realisation, band_columns(map_, settings))
+            for dataset, map_ in zip(datasets, (image, twin), strict=True)
+        )
+    )
+
+
+def component_statistics(
+    component: str, image: np.ndarray, realisation: int, settings: Settings, twin: bool
+) -> dict[str, list]:
+    """Statistics of a component map as stored, and of its twin when ``twin`` (the
+    ``statistics.component_twins`` option, "twin" stream of the component)."""
+    if not twin:
+        return stats_rows(component, None, realisation, band_columns(image, settings))
+    code = stream_codes()[component]
+    rng = generator(settings.root_seed, "twin", code, realisation)
+    return _with_twin((component, TWIN_OF[component]), image, None, realisation, rng, settings)
+
+
+def mixture_statistics(
+    mixture: str,
+    maps: Mapping[str, np.ndarray],
+    alpha: float | None,
+    realisation: int,
+    settings: Settings,
+) -> dict[str, list]:
+    """Per-map statistics of mixture ``mixture`` (d1, d2, d3) of one realisation and its twin.
+
+    ``maps`` holds the component maps as stored ("cmb", and "ksz" and/or the
+    normalised string map "cs" as the mixture needs). D is mixed (paper §4.2), seen
+    through the configured instrument (beam; white noise from the "noise" stream),
+    given its Gaussian twin (the "twin" stream) and both go through every transform.
+    Returns the columns of :func:`nongauss.io.write_stats`, D's rows then the twin's.
+    """
+    from nongauss.sims.instrument import observe
+    from nongauss.sims.mixtures import mix
+
+    instrument = settings.config["instrument"]
+    code = stream_codes()[mixture]
+    image = mix(mixture, maps["cmb"], maps.get("ksz"), maps.get("cs"), alpha)
+    image = observe(
+        image,
+        settings.map.pixel_arcmin,
+        instrument["beam_fwhm_arcmin"],
+        instrument["noise_uk_arcmin"],
+        generator(settings.root_seed, "noise", code, realisation),
+    )
+    rng = generator(settings.root_seed, "twin", code, realisation)
+    return _with_twin((mixture, TWIN_OF[mixture]), image, alpha, realisation, rng, settings)
