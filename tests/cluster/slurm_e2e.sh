@@ -96,14 +96,14 @@ log="$work/slurm/snakemake.log"
 submissions=$(grep -cE "submitted with SLURM jobid|SLURM jobid [0-9]+" "$log" || true)
 local_jobs=$(grep -cE "^localrule " "$log" || true)
 slurm_logs=$(find "$work/slurm/.snakemake/slurm_logs" -name "*.log" | wc -l)
-jobs=$(find "$work/slurm/results/benchmarks" -name "*.tsv" | wc -l)
+jobs=$(find "$work/slurm/results/tiny/benchmarks" -name "*.tsv" | wc -l)
 echo "Slurm submissions: $submissions; Slurm log files: $slurm_logs; jobs run: $jobs; local rules: $local_jobs"
 [ "$submissions" -gt 0 ] || { echo "no job was submitted to Slurm" >&2; exit 1; }
 [ "$slurm_logs" -eq "$submissions" ] || { echo "a submitted job left no Slurm log" >&2; exit 1; }
 # Every job but the target rule `all` ran inside Slurm.
 [ "$local_jobs" -le 1 ] || { echo "jobs ran outside Slurm: $(grep -E '^localrule ' "$log" | sort | uniq -c)" >&2; exit 1; }
 for table in kurtosis.h5 products.h5; do
-    cmp "$work/slurm/results/tables/$table" "$work/local/results/tables/$table"
+    cmp "$work/slurm/results/tiny/tables/$table" "$work/local/results/tiny/tables/$table"
 done
 echo "tables byte-identical to the local run"
 echo "slurm e2e passed in $(( $(date +%s) - started )) s"

@@ -15,7 +15,7 @@ from smk_helpers import copy_workflow, run_snakemake, scheduled_jobs
 
 pytestmark = pytest.mark.slow
 
-TABLES = (Path("results/tables/kurtosis.h5"), Path("results/tables/products.h5"))
+TABLES = (Path("results/tiny/tables/kurtosis.h5"), Path("results/tiny/tables/products.h5"))
 
 
 def test_killed_run_resumes_to_the_same_bytes(repo, tiny_run, tmp_path):
@@ -27,7 +27,7 @@ def test_killed_run_resumes_to_the_same_bytes(repo, tiny_run, tmp_path):
         stderr=subprocess.DEVNULL,
         start_new_session=True,
     )
-    stats = folder / "results" / "stats"
+    stats = folder / "results" / "tiny" / "stats"
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and len(list(stats.rglob("*.h5"))) < 4:
         time.sleep(0.2)
@@ -92,13 +92,13 @@ def test_a_truncated_intermediate_names_itself_and_its_remedy(repo, tiny_run, tm
     folder = copy_workflow(repo, tmp_path / "corrupt")
     for name in ("results", ".snakemake"):
         subprocess.run(["cp", "-a", str(tiny_run / name), str(folder / name)], check=True)
-    victim = folder / "results" / "stats" / "cmb" / "0001.h5"
+    victim = folder / "results" / "tiny" / "stats" / "cmb" / "0001.h5"
     victim.write_bytes(victim.read_bytes()[:500])
     result = run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", check=False)
     assert result.returncode != 0
-    log = (folder / "results" / "logs" / "kurtosis_table" / "job.log").read_text()
-    assert "results/stats/cmb/0001.h5" in log
-    assert "regenerate it with: snakemake --cores 2 --force results/stats/cmb/0001.h5" in log
+    log = (folder / "results" / "tiny" / "logs" / "kurtosis_table" / "job.log").read_text()
+    assert "results/tiny/stats/cmb/0001.h5" in log
+    assert "regenerate it with: snakemake --cores 2 --force results/tiny/stats/cmb/0001.h5" in log
     assert "Traceback" not in log  # the message, not a traceback from inside h5py
 
 
@@ -114,14 +114,14 @@ def test_a_study_whose_ksz_maps_are_all_empty_runs_to_the_end(repo, tmp_path):
     )
     from nongauss.io import read_kurtosis_table, read_stats
 
-    stats = read_stats(folder / "results" / "stats" / "ksz" / "0001.h5")
+    stats = read_stats(folder / "results" / "tiny" / "stats" / "ksz" / "0001.h5")
     assert stats["kurtosis"].isna().all()
-    summary = read_kurtosis_table(folder / "results" / "tables" / "kurtosis.h5")
+    summary = read_kurtosis_table(folder / "results" / "tiny" / "tables" / "kurtosis.h5")
     ksz = summary[summary["group"] == "ksz"]
     assert len(ksz) == 44 and ksz["kurtosis_mean"].isna().all()
     assert (ksz["n_realisations"] == 0).all()
     d1 = summary[summary["group"] == "d1"]
     assert np.isfinite(d1["normalised_kurtosis"]).all()
-    assert "| Curvelets |  |  |  |" in (folder / "results/tables/table2_ksz.md").read_text()
-    assert "every ksz map is empty" in (folder / "results" / "summary.md").read_text()
-    assert "KSZ map without any cluster" in (folder / "results/logs/sky/000.log").read_text()
+    assert "| Curvelets |  |  |  |" in (folder / "results/tiny/tables/table2_ksz.md").read_text()
+    assert "every ksz map is empty" in (folder / "results" / "tiny" / "summary.md").read_text()
+    assert "KSZ map without any cluster" in (folder / "results/tiny/logs/sky/000.log").read_text()

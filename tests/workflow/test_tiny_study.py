@@ -29,7 +29,7 @@ def test_kurtosis_table_structure(tiny_run):
         "d3/alpha_0.82": n_realisations,
         "g3/alpha_0.82": n_realisations,
     }
-    with h5py.File(tiny_run / "results" / "tables" / "kurtosis.h5") as table:
+    with h5py.File(tiny_run / "results" / "tiny" / "tables" / "kurtosis.h5") as table:
         for group, count in groups.items():
             bands = table[f"{group}/atrous"]
             assert list(bands) == ["1", "2", "3", "4", "5"]
@@ -45,12 +45,14 @@ def test_kurtosis_table_structure(tiny_run):
         assert table["ksz/atrous/1"].attrs["kurtosis_mean"] > 3
         assert abs(table["g1/atrous/1"].attrs["kurtosis_mean"]) < 0.5
         # Every alpha carries the string tension of its normalised strings.
-        with h5py.File(tiny_run / "results" / "maps" / "cs" / "normalisation.h5") as scalars:
+        with h5py.File(
+            tiny_run / "results" / "tiny" / "maps" / "cs" / "normalisation.h5"
+        ) as scalars:
             factor = float(scalars.attrs["factor"])
         g_mu = table["d2/alpha_0.82/owt/1,3"].attrs["g_mu"]
         assert g_mu == pytest.approx(np.sqrt(1 - 0.82) * factor * 1e-6, rel=1e-12)
         assert "g_mu" not in table["d1/owt/1,3"].attrs
-    summary = (tiny_run / "results" / "summary.md").read_text()
+    summary = (tiny_run / "results" / "tiny" / "summary.md").read_text()
     assert f"| 0.82 | 0.18 | {g_mu:.3g} |" in summary
 
 
@@ -72,12 +74,12 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
         "detection",
     }
     for kind, suffix in (("logs", "*.log"), ("benchmarks", "*.tsv")):
-        top = tiny_run / "results" / kind
+        top = tiny_run / "results" / "tiny" / kind
         assert {p.relative_to(top).parts[0] for p in top.rglob(suffix)} == rules
     # Realisations go ten to a job (the 3 of the tiny study: one sky job for their CMB
     # and KSZ maps, one for D1, one per (mixture, alpha) for D2 and D3), one job per
     # string map.
-    benchmarks = tiny_run / "results" / "benchmarks"
+    benchmarks = tiny_run / "results" / "tiny" / "benchmarks"
     counts = {"sky": 1, "strings": 3, "analyse_d1": 1, "analyse_mixtures": 2}
     for rule, count in counts.items():
         assert len(list((benchmarks / rule).rglob("*.tsv"))) == count
@@ -94,7 +96,7 @@ def test_batches_write_each_realisation_to_its_own_files(tiny_run, tmp_path):
     folder = tmp_path / "eleven"
     shutil.copytree(tiny_run, folder, symlinks=True)
     targets = [
-        f"results/stats/{kind}/{label}.h5"
+        f"results/tiny/stats/{kind}/{label}.h5"
         for kind in ("cmb", "ksz", "d1", "d2/alpha_0.82", "d3/alpha_0.82")
         for label in ("0000", "0002", "0009", "0010")
     ]
@@ -106,7 +108,7 @@ def test_batches_write_each_realisation_to_its_own_files(tiny_run, tmp_path):
         f"{rule}{last}": per_batch[rule] for rule in batch_rules for last in ("", "_last")
     }
     run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", *eleven)
-    results, original = folder / "results", tiny_run / "results"
+    results, original = folder / "results" / "tiny", tiny_run / "results" / "tiny"
     for target in targets:
         label = Path(target).stem
         assert set(read_stats(folder / target)["realisation"]) == {int(label)}, target
@@ -125,7 +127,7 @@ def test_figures_are_pngs(tiny_run):
         f"{name}_alpha_0.82" for name in ("kurtosis_bands", "normalised_kurtosis", "products")
     ]
     for name in names:
-        path = tiny_run / "results" / "figures" / f"{name}.png"
+        path = tiny_run / "results" / "tiny" / "figures" / f"{name}.png"
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -133,7 +135,7 @@ def test_tables_products_and_summary(tiny_run):
     from nongauss.datasets import paper_table_names
     from nongauss.io import read_kurtosis_table, read_products_table
 
-    tables = tiny_run / "results" / "tables"
+    tables = tiny_run / "results" / "tiny" / "tables"
     for name in paper_table_names(["0.82"]):
         assert (tables / f"{name}.csv").stat().st_size > 0
         assert (tables / f"{name}.md").read_text().startswith("### ")
@@ -146,7 +148,7 @@ def test_tables_products_and_summary(tiny_run):
     assert set(products["product"]) == {
         f"{a}_x_{b}" for a in ("atrous", "owt") for b in ("curvelet", "ridgelet16", "ridgelet32")
     }
-    text = (tiny_run / "results" / "summary.md").read_text()
+    text = (tiny_run / "results" / "tiny" / "summary.md").read_text()
     assert text.count("## (") == 7
     assert "Smallest string power fraction" in text and "Single-map detection rates" in text
     from nongauss.io import read_frames
@@ -157,8 +159,10 @@ def test_tables_products_and_summary(tiny_run):
 
 
 def test_report_builds(tiny_run):
-    run_snakemake(tiny_run, "--configfile", "config/tiny.yaml", "--report", "results/report.html")
-    report = (tiny_run / "results" / "report.html").read_text(errors="replace")
+    run_snakemake(
+        tiny_run, "--configfile", "config/tiny.yaml", "--report", "results/tiny/report.html"
+    )
+    report = (tiny_run / "results" / "tiny" / "report.html").read_text(errors="replace")
     assert "fig1_maps.png" in report
 
 
@@ -179,7 +183,7 @@ def test_second_run_does_nothing(tiny_run):
 def test_one_core_gives_the_same_bytes(repo, tiny_run, tmp_path):
     folder = copy_workflow(repo, tmp_path / "one_core")
     run_snakemake(folder, "--cores", "1", "--configfile", "config/tiny.yaml")
-    table = Path("results/tables/kurtosis.h5")
+    table = Path("results/tiny/tables/kurtosis.h5")
     assert (folder / table).read_bytes() == (tiny_run / table).read_bytes()
 
 
@@ -209,7 +213,7 @@ def test_studies_are_compared_side_by_side(repo, tiny_run, tmp_path):
     for name in ("results", ".snakemake"):
         subprocess.run(["cp", "-a", str(tiny_run / name), str(folder / name)], check=True)
     edit = folder / "config" / "compare.yaml"
-    edit.write_text("comparison:\n  this study: results\n  Planck-like: results/planck\n")
+    edit.write_text("comparison:\n  this study: results/tiny\n  Planck-like: results/planck\n")
     # A study that was not run stops the workflow, naming the key and the remedy.
     result = run_snakemake(folder, "-n", "--configfile", "config/tiny.yaml", str(edit), check=False)
     assert result.returncode != 0
@@ -220,11 +224,11 @@ def test_studies_are_compared_side_by_side(repo, tiny_run, tmp_path):
     # Once it exists (here: this study's table again), only the comparison runs.
     other = folder / "results" / "planck" / "tables"
     other.mkdir(parents=True)
-    shutil.copy(folder / "results" / "tables" / "detection.h5", other / "detection.h5")
+    shutil.copy(folder / "results" / "tiny" / "tables" / "detection.h5", other / "detection.h5")
     jobs = scheduled_jobs(folder, "config/tiny.yaml", str(edit))
     assert jobs == {"compare_studies": 1, "all": 1}
     run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", str(edit))
-    text = (folder / "results" / "tables" / "comparison.md").read_text()
+    text = (folder / "results" / "tiny" / "tables" / "comparison.md").read_text()
     assert "| this study | Planck-like |" in text and "| curvelet |" in text
-    figure = folder / "results" / "figures" / "detection_by_study.png"
+    figure = folder / "results" / "tiny" / "figures" / "detection_by_study.png"
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
