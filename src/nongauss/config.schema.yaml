@@ -119,7 +119,7 @@ properties:
     default: {}
     properties:
       owt:
-        description: Decimated bi-orthogonal wavelet, spec section 2 (table name "owt").
+        description: Decimated bi-orthogonal 7/9 wavelet, paper section 2.1 (table name "owt").
         type: object
         additionalProperties: false
         default: {}
@@ -135,7 +135,7 @@ properties:
             type: string
             default: rbio4.4
       atrous:
-        description: Isotropic a trous wavelet (starlet), spec section 1 (table name "atrous").
+        description: Isotropic a trous wavelet (starlet), paper section 2.2 (table name "atrous").
         type: object
         additionalProperties: false
         default: {}
@@ -147,7 +147,7 @@ properties:
             maximum: 10
             default: 5
       ridgelet:
-        description: Local ridgelet transform, spec section 3 (table names "ridgelet<B>").
+        description: Local ridgelet transform, paper section 2.3 (table names "ridgelet<B>").
         type: object
         additionalProperties: false
         default: {}
@@ -175,7 +175,7 @@ properties:
             type: boolean
             default: true
       curvelet:
-        description: First-generation curvelets, spec section 4 (table name "curvelet").
+        description: First-generation curvelets, paper section 2.4 (table name "curvelet").
         type: object
         additionalProperties: false
         default: {}

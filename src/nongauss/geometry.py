@@ -1,7 +1,7 @@
 """How large a map each transform needs: the one home of these size rules.
 
 Pure arithmetic (no numpy), so that the config check at workflow start-up and
-the transforms themselves apply the same rules (transforms.md, border rules).
+the transforms themselves apply the same rules (docs/transforms.md).
 """
 
 from __future__ import annotations

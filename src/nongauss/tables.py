@@ -185,13 +185,12 @@ def to_markdown(table: pd.DataFrame, title: str, digits: int = 3) -> str:
             )
         return str(value)
 
+    from nongauss.markdown import markdown_table
+
     columns = [c for c in table.columns if c != "transform"]
     headers = [HEADERS.get(c, c) for c in columns]
-    lines = [f"### {title}", "", "| " + " | ".join(headers) + " |"]
-    lines.append("|" + "---|" * len(columns))
-    for row in table[columns].itertuples(index=False):
-        lines.append("| " + " | ".join(cell(v) for v in row) + " |")
-    return "\n".join(lines) + "\n"
+    rows = ([cell(v) for v in row] for row in table[columns].itertuples(index=False))
+    return "\n".join([f"### {title}", "", *markdown_table(headers, rows)]) + "\n"
 
 
 def paper_tables(

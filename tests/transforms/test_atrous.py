@@ -1,4 +1,4 @@
-"""À trous wavelet: the checks of transforms.md §1."""
+"""À trous wavelet: the checks of docs/transforms.md."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Curvelets (transforms.md §4) and how the transforms tell lines from blobs."""
+"""Curvelets (docs/transforms.md) and how the transforms tell lines from blobs."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""OWT: the checks of transforms.md §2."""
+"""OWT: the checks of docs/transforms.md."""
 
 import numpy as np
 import pytest

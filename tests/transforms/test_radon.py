@@ -1,4 +1,4 @@
-"""RectoPolar Radon tables and the 1-D pyramidal wavelet (transforms.md §3)."""
+"""RectoPolar Radon tables and the 1-D pyramidal wavelet (docs/transforms.md)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Local ridgelets: blocks, MAD renormalisation, border rule, bad input (transforms.md §3)."""
+"""Local ridgelets: blocks, MAD renormalisation, border rule, bad input (docs/transforms.md)."""
 
 import numpy as np
 import pytest

@@ -28,7 +28,7 @@ REALISATIONS = smk_realisations(STUDY["realisations"])
 # Sky and mixture jobs take their realisations ten at a time, by the labels' last digit:
 # batch "000" is 0000-0009, so a job's outputs are {batch}0 ... {batch}9, a pattern
 # Snakemake can match. Ten maps a job make the interpreter's start-up (~0.5 s) and the
-# benchmark's last, unsampled half second small beside the job's work (workflow.md).
+# benchmark's last, unsampled half second small beside the job's work (docs/outputs.md).
 # A last, shorter batch has rules of its own (sky_last, analyse_d1_last,
 # analyse_mixtures_last).
 BATCH_SIZE = 10
@@ -133,7 +133,7 @@ def smk_section(*keys):
 
 
 # Config sections each kind of job depends on, passed as params so that editing
-# a section reruns exactly the jobs that use it (workflow.md, rerun behaviour).
+# a section reruns exactly the jobs that use it (docs/outputs.md, what reruns).
 SKY_SECTIONS = {
     "cmb": ("map", "root_seed", "cosmology"),
     "ksz": ("map", "root_seed", "cosmology", "ksz"),

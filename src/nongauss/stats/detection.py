@@ -235,12 +235,13 @@ def render_comparison(limits: pd.DataFrame, folders: Mapping[str, str]) -> str:
         "A dash: no fraction of that study's sweep is detected.",
         "",
     ]
+    from nongauss.markdown import markdown_table
+
     for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
         rows = limits[limits["mixture"] == mixture]
-        lines += [f"## {title}", "", "| estimator | " + " | ".join(labels) + " |"]
-        lines.append("|---|" + "---|" * len(labels))
-        for _, row in rows.iterrows():
-            shown = ["—" if row[label] != row[label] else f"{row[label]:.3g}" for label in labels]
-            lines.append(f"| {row['estimator']} | " + " | ".join(shown) + " |")
-        lines.append("")
+        cells = [
+            [row["estimator"], *("—" if row[x] != row[x] else f"{row[x]:.3g}" for x in labels)]
+            for _, row in rows.iterrows()
+        ]
+        lines += [f"## {title}", "", *markdown_table(["estimator", *labels], cells), ""]
     return "\n".join(lines)

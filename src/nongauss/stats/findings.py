@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from nongauss.markdown import markdown_table
 from nongauss.stats.reduce import band_scale
 
 __all__ = ["Finding", "judge_findings", "render_summary"]
@@ -258,69 +259,80 @@ def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
             "The normalised string maps of a mixture of ratio α are those of "
             "Gμ = √(1 − α)·factor·strings.g_mu, to set beside published limits on Gμ.",
             "",
-            "| α | 1 − α | Gμ |",
-            "|---|---|---|",
+            *markdown_table(
+                ["α", "1 − α", "Gμ"],
+                [
+                    [f"{row.alpha:g}", f"{row.string_fraction:.3g}", f"{row.g_mu:.3g}"]
+                    for row in tension.itertuples(index=False)
+                ],
+            ),
+            "",
         ]
-        lines += [
-            f"| {row.alpha:g} | {row.string_fraction:.3g} | {row.g_mu:.3g} |"
-            for row in tension.itertuples(index=False)
-        ]
-        lines.append("")
     for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
         limits = frames.get(f"limits/{mixture}")
         if limits is None:
             continue
         with_tension = "smallest_detected_g_mu" in limits
-        lines += [
-            f"## Smallest string power fraction 1 − α detected at 3σ, {title}",
-            "",
-            "| estimator | band | smallest detected 1 − α | its Gμ "
-            "| significance at α = 1 (null) |",
-            "|---|---|---|---|---|",
-        ]
+        cells = []
         for row in limits.itertuples(index=False):
             fraction = row.smallest_detected_fraction
             shown = "none in the sweep" if fraction != fraction else f"{fraction:.3g}"
             g_mu = row.smallest_detected_g_mu if with_tension else float("nan")
             shown_g_mu = "–" if g_mu != g_mu else f"{g_mu:.3g}"
-            lines.append(
-                f"| {row.estimator} | {row.band} | {shown} | {shown_g_mu} | "
-                f"{row.null_significance:.2f} |"
+            cells.append(
+                [row.estimator, row.band, shown, shown_g_mu, f"{row.null_significance:.2f}"]
             )
-        lines.append("")
+        headers = ["estimator", "band", "smallest detected 1 − α", "its Gμ"]
+        lines += [
+            f"## Smallest string power fraction 1 − α detected at 3σ, {title}",
+            "",
+            *markdown_table([*headers, "significance at α = 1 (null)"], cells),
+            "",
+        ]
     lines += [
         f"## Single-map detection rates, α = {alpha_label}",
         "",
         "One observed sky: a map is detected when its statistic exceeds the twins' "
         "(1 − rate) quantile.",
         "",
-        "| mixture | estimator | band | detected at 5 % | detected at 1 % | ROC area |",
-        "|---|---|---|---|---|---|",
     ]
+    cells = []
     for mixture in ("d1", "d2", "d3"):
         group = mixture if mixture == "d1" else f"{mixture}/alpha_{alpha_label}"
         table = frames.get(f"single_map/{group}")
         if table is None:
             continue
-        for row in table.itertuples(index=False):
-            lines.append(
-                f"| {mixture.upper()} | {row.estimator} | {row.band} | "
-                f"{row.detected_at_5pc:.2f} | {row.detected_at_1pc:.2f} | {row.roc_auc:.3f} |"
-            )
+        cells += [
+            [
+                mixture.upper(),
+                row.estimator,
+                row.band,
+                f"{row.detected_at_5pc:.2f}",
+                f"{row.detected_at_1pc:.2f}",
+                f"{row.roc_auc:.3f}",
+            ]
+            for row in table.itertuples(index=False)
+        ]
+    headers = ["mixture", "estimator", "band", "detected at 5 %", "detected at 1 %", "ROC area"]
+    lines += markdown_table(headers, cells)
     for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
         rates = frames.get(f"single_map_by_fraction/{mixture}")
         if rates is None or rates["alpha"].nunique() < 2:
             continue
         fractions = sorted(rates["string_fraction"].unique())
+        cells = []
+        for estimator, rows in rates.groupby("estimator", sort=False):
+            by_fraction = dict(zip(rows["string_fraction"], rows["detected_at_1pc"], strict=True))
+            cells.append(
+                [
+                    estimator,
+                    *(f"{by_fraction[f]:.2f}" if f in by_fraction else "—" for f in fractions),
+                ]
+            )
         lines += [
             "",
             f"## Single maps of {title} detected at 1 % false alarm, against 1 − α",
             "",
-            "| estimator | " + " | ".join(f"1 − α = {f:.3g}" for f in fractions) + " |",
-            "|---|" + "---|" * len(fractions),
+            *markdown_table(["estimator", *(f"1 − α = {f:.3g}" for f in fractions)], cells),
         ]
-        for estimator, rows in rates.groupby("estimator", sort=False):
-            by_fraction = dict(zip(rows["string_fraction"], rows["detected_at_1pc"], strict=True))
-            cells = [f"{by_fraction[f]:.2f}" if f in by_fraction else "—" for f in fractions]
-            lines.append(f"| {estimator} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

@@ -1,4 +1,4 @@
-"""Isotropic undecimated "à trous" wavelet (starlet), transforms.md §1.
+"""Isotropic undecimated "à trous" wavelet (starlet), docs/transforms.md.
 
 Kernel h = [1, 4, 6, 4, 1]/16, separable (axis 1 then axis 0), with holes:
 at step j the taps sit at offsets 0, ±2^j, ±2·2^j. c_0 = image,

@@ -1,4 +1,4 @@
-"""First-generation curvelet transform (paper §2.4, transforms.md §4).
+"""First-generation curvelet transform (paper §2.4, docs/transforms.md).
 
 The starlet splits the image into J detail planes (the coarse plane is not
 processed); plane j goes through the local ridgelet transform with blocks of

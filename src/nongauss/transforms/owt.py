@@ -1,4 +1,4 @@
-"""Decimated bi-orthogonal 7/9 wavelet transform (OWT), transforms.md §2.
+"""Decimated bi-orthogonal 7/9 wavelet transform (OWT), docs/transforms.md.
 
 Default wavelet ``rbio4.4`` (analysis low-pass of 7 taps, the reference "7/9"
 bank). Each level filters along axis 1 then axis 0 and recurses on the low-low

@@ -1,6 +1,6 @@
 """RectoPolar Radon transform and the 1-D pyramidal wavelet in Fourier space.
 
-What the authors' C++ code computes (transforms.md §3): the 2-D FFT of a B×B
+What the authors' C++ code computes (docs/transforms.md): the 2-D FFT of a B×B
 block sampled along 2B lines through the origin of a pseudo-polar ("linogram")
 grid, B samples each by nearest-neighbour look-up; then, along each line, a
 pyramidal 1-D wavelet transform computed in Fourier space with the cubic
@@ -118,7 +118,7 @@ def rectopolar(blocks: np.ndarray) -> np.ndarray:
 
 
 def rectopolar_reference(blocks: np.ndarray) -> np.ndarray:
-    """:func:`rectopolar` spelt out with the shifts, as transforms.md §3 states it."""
+    """:func:`rectopolar` spelt out with the shifts, as docs/transforms.md states it."""
     tables = radon_tables(blocks.shape[-1])
     axes = (-2, -1)
     spectrum = np.fft.fftshift(np.fft.fft2(np.fft.ifftshift(blocks, axes=axes)), axes=axes)
@@ -126,7 +126,7 @@ def rectopolar_reference(blocks: np.ndarray) -> np.ndarray:
 
 
 def n_ridgelet_scales(block_size: int) -> int:
-    """1-D scales including the coarse one: round(ln(0.75·B / ln 2)) (transforms.md §3)."""
+    """1-D scales including the coarse one: round(ln(0.75·B / ln 2)) (docs/transforms.md)."""
     return int(round(math.log(0.75 * block_size / math.log(2))))
 
 
@@ -166,7 +166,7 @@ def _to_real_space(fourier: np.ndarray, length: int, size: int) -> np.ndarray:
 def ridgelet_1d_reference(slices: np.ndarray) -> list[np.ndarray]:
     """The pyramidal 1-D wavelet of Fourier slices (..., B), step by step (complex).
 
-    transforms.md §3: at scale s, band_s = D·G(u), D ← D·H(u), coefficients
+    docs/transforms.md: at scale s, band_s = D·G(u), D ← D·H(u), coefficients
     fftshift(ifft(ifftshift(band_s)))·N_s/N, then D keeps its centre ceil(N_s/2)
     samples; the last D is the coarse band. The real part is the ridgelet coefficient.
     """

@@ -1,4 +1,4 @@
-"""Local ridgelet transform (paper §2.3, transforms.md §3).
+"""Local ridgelet transform (paper §2.3, docs/transforms.md).
 
 The image is cut into B×B blocks (overlapping by default: step ceil(B/2), block
 (a, b) starting at pixel (s·a − floor(B/4), s·b − floor(B/4)), ceil(N/s) blocks
@@ -121,7 +121,7 @@ def _deviation_order_statistics(
 
 
 def mad(values: np.ndarray) -> np.ndarray:
-    """median(|x − median(x)|)/0.6745 along the last axis (transforms.md §3).
+    """median(|x − median(x)|)/0.6745 along the last axis (docs/transforms.md).
 
     One sort per row gives the median and, through :func:`_deviation_order_statistics`,
     the median deviation (1.2-2.3x faster than two partitions; the same numbers).
@@ -191,7 +191,7 @@ def ridgelet(
 ) -> list[Band]:
     """Local ridgelet bands "1".."J−1" (detail scales only; r = 1 finest).
 
-    The paper's blocks of 16 give 2 bands, of 32 give 3 (transforms.md §3). Each
+    The paper's blocks of 16 give 2 bands, of 32 give 3 (docs/transforms.md). Each
     band holds every coefficient of every non-border block and direction.
 
     Parameters
