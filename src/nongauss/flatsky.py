@@ -8,14 +8,16 @@ map whose spectrum is C_ℓ, ⟨|FFT(T)_k|²⟩ = N_0·N_1·C(|ℓ_k|)/dx².
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 import numpy as np
 
 __all__ = [
+    "band_average",
     "binned_power_spectrum",
     "check_map",
     "ell_modulus",
+    "mean_band_power",
     "pixel_averaged_power",
     "pixel_radians",
     "pixel_window",
@@ -98,6 +100,21 @@ def pixel_averaged_power(
     return total
 
 
+def band_average(
+    power: np.ndarray, pixel_arcmin: float, bin_edges: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(ell_mean, mean power, n_modes)`` per bin of a full-plane (``fft2``) power array."""
+    ell = ell_modulus(power.shape, pixel_arcmin, real=False)
+    index = np.digitize(ell.ravel(), bin_edges) - 1
+    valid = (index >= 0) & (index < len(bin_edges) - 1)
+    n_bins = len(bin_edges) - 1
+    counts = np.bincount(index[valid], minlength=n_bins).astype(float)
+    sums = np.bincount(index[valid], weights=power.ravel()[valid], minlength=n_bins)
+    ell_sums = np.bincount(index[valid], weights=ell.ravel()[valid], minlength=n_bins)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return ell_sums / counts, sums / counts, counts
+
+
 def binned_power_spectrum(
     image: np.ndarray, pixel_arcmin: float, bin_edges: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -111,12 +128,21 @@ def binned_power_spectrum(
     image = check_map(image)
     dx = pixel_radians(pixel_arcmin)
     power = np.abs(np.fft.fft2(image)) ** 2 * dx**2 / image.size
-    ell = ell_modulus(image.shape, pixel_arcmin, real=False)
-    index = np.digitize(ell.ravel(), bin_edges) - 1
-    valid = (index >= 0) & (index < len(bin_edges) - 1)
-    n_bins = len(bin_edges) - 1
-    counts = np.bincount(index[valid], minlength=n_bins).astype(float)
-    sums = np.bincount(index[valid], weights=power.ravel()[valid], minlength=n_bins)
-    ell_sums = np.bincount(index[valid], weights=ell.ravel()[valid], minlength=n_bins)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return ell_sums / counts, sums / counts, counts
+    return band_average(power, pixel_arcmin, bin_edges)
+
+
+def mean_band_power(
+    images: Iterable[np.ndarray], pixel_arcmin: float, bin_edges: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """``(ell_mean, D_ℓ = ℓ(ℓ+1)C_ℓ/2π, n_maps)``: the band power of maps, averaged.
+
+    One map at a time (a hundred 500² maps never sit in memory together).
+    """
+    total, ell, count = None, None, 0
+    for image in images:
+        ell, cl, _ = binned_power_spectrum(image, pixel_arcmin, bin_edges)
+        total = cl if total is None else total + cl
+        count += 1
+    if count == 0:
+        raise ValueError("mean_band_power needs at least one map")
+    return ell, ell * (ell + 1) * total / count / (2 * np.pi), count

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import contextlib
 import os
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -217,6 +217,23 @@ def read_stats(path: str | os.PathLike[str], remedy: str | None = None) -> pd.Da
     for name in _TEXT_COLUMNS:
         columns[name] = columns[name].astype(str)
     return pd.DataFrame(columns)
+
+
+def read_all_stats(
+    paths: Iterable[str | os.PathLike[str]], remedy: str | None = None
+) -> pd.DataFrame:
+    """Every per-map statistics file of ``paths``, one table (in the order given).
+
+    ``remedy`` may hold ``{path}``: the command that regenerates a corrupt file, named
+    in the :class:`CorruptFileError`.
+    """
+    import pandas as pd
+
+    tables = [
+        read_stats(path, remedy=remedy.format(path=os.fspath(path)) if remedy else None)
+        for path in paths
+    ]
+    return pd.concat(tables, ignore_index=True)
 
 
 def write_kurtosis_table(

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING
+from collections.abc import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -314,3 +314,87 @@ def plot_study_comparison(
     figure.tight_layout()
     figure.savefig(path, dpi=100)
     plt.close(figure)
+
+
+def component_spectra_figure(
+    cmb_maps: Iterable[np.ndarray],
+    ksz_maps: Iterable[np.ndarray],
+    string_maps: Iterable[np.ndarray],
+    spectrum: Any,
+    cluster_model: Any,
+    settings: Any,
+    string_factor: float,
+    alpha: float,
+    path: str | os.PathLike[str],
+) -> None:
+    """The paper's Fig. 2: D_ℓ of the CMB, the KSZ and the α-weighted strings.
+
+    Measured from the maps (means over realisations) and, for the CMB and the KSZ,
+    the models they were drawn from, binned in the same bins on the same grid with the
+    pixel window (CAMB's C_ℓ; the KSZ's one-halo Limber sum,
+    :func:`nongauss.sims.ksz.one_halo_spectrum`): a model and its maps must agree.
+    """
+    from nongauss.flatsky import band_average, mean_band_power, pixel_averaged_power
+    from nongauss.sims.cmb import pixel_averaged_cmb_power
+    from nongauss.sims.ksz import map_solid_angle, one_halo_spectrum
+
+    n, pixel = settings.map.n_pixels, settings.map.pixel_arcmin
+    nyquist = np.pi / np.radians(pixel / 60)
+    edges = np.geomspace(60, nyquist, 31)
+    curves = []
+    model_cmb = pixel_averaged_cmb_power(spectrum, (n, n), pixel, real=False)
+    ell, cl, _ = band_average(model_cmb, pixel, edges)
+    curves.append(
+        (
+            "CAMB input, pixel-averaged",
+            ell,
+            ell * (ell + 1) * cl / (2 * np.pi),
+            {"color": "k", "lw": 1},
+        )
+    )
+    ell, d_ell, count = mean_band_power(cmb_maps, pixel, edges)
+    curves.append(
+        (
+            f"CMB maps (mean of {count})",
+            ell,
+            d_ell,
+            {"color": "k", "ls": "none", "marker": "o", "ms": 3},
+        )
+    )
+    ell_grid = np.geomspace(10, 3e5, 300)
+    sky = one_halo_spectrum(cluster_model, settings.ksz, ell_grid, map_solid_angle(n, pixel))
+
+    def ksz_power(values: np.ndarray) -> np.ndarray:
+        at = np.log(np.maximum(values, 1.0))
+        return np.exp(np.interp(at, np.log(ell_grid), np.log(sky)))
+
+    ell, cl, _ = band_average(
+        pixel_averaged_power(ksz_power, (n, n), pixel, 4, real=False), pixel, edges
+    )
+    curves.append(
+        (
+            "KSZ one-halo model, pixel-averaged",
+            ell,
+            ell * (ell + 1) * cl / (2 * np.pi),
+            {"color": "tab:red", "lw": 1},
+        )
+    )
+    ell, d_ell, count = mean_band_power(ksz_maps, pixel, edges)
+    curves.append(
+        (
+            f"KSZ maps (mean of {count})",
+            ell,
+            d_ell,
+            {"color": "tab:red", "ls": "none", "marker": "s", "ms": 3},
+        )
+    )
+    ell, d_ell, count = mean_band_power(string_maps, pixel, edges)
+    curves.append(
+        (
+            f"(1−α)·CS, α = {alpha:g} (mean of {count})",
+            ell,
+            (1 - alpha) * string_factor**2 * d_ell,
+            {"color": "tab:blue", "ls": "--", "marker": "^", "ms": 3},
+        )
+    )
+    plot_spectra(curves, path, title="Power spectra of the simulated components")

@@ -18,7 +18,7 @@ from nongauss.io import concat_columns, stats_rows
 from nongauss.seeds import generator, stream_codes
 from nongauss.settings import Settings
 
-__all__ = ["component_statistics", "mixture_statistics"]
+__all__ = ["component_statistics", "mixture_statistics", "stored_component"]
 
 
 def _with_twin(
@@ -82,3 +82,32 @@ def mixture_statistics(
     )
     rng = generator(settings.root_seed, "twin", code, realisation)
     return _with_twin((mixture, TWIN_OF[mixture]), image, alpha, realisation, rng, settings)
+
+
+def stored_component(
+    component: str,
+    realisation: int,
+    settings: Settings,
+    config_digest: str,
+    spectrum: object | None = None,
+    cluster_model: object | None = None,
+) -> tuple[np.ndarray, dict]:
+    """One component map as the study stores it (float32 values) and its provenance.
+
+    The map is returned in float64 holding the float32 values that are written, so
+    that it is analysed exactly as the mixture jobs will read it.
+    """
+    from nongauss.seeds import spawn_key
+    from nongauss.sims import simulate
+
+    image = simulate(component, realisation, settings, spectrum, cluster_model)
+    image = image.astype(np.float32).astype(np.float64)
+    attributes = {
+        "component": component,
+        "realisation": realisation,
+        "root_seed": str(settings.root_seed),
+        "spawn_key": spawn_key(component, realisation),
+        "config_digest": config_digest,
+        "pixel_arcmin": settings.map.pixel_arcmin,
+    }
+    return image, attributes

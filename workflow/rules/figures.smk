@@ -26,6 +26,7 @@ rule fig2_spectra:
     """The paper's Fig. 2: l(l+1)C_l/2pi of CMB, KSZ and alpha-weighted strings."""
     input:
         spectrum=SPECTRUM,
+        cluster_model=CLUSTER_MODEL,
         normalisation=STRING_NORMALISATION,
         cmb=expand(COMPONENT_MAP, component="cmb", realisation=REALISATIONS),
         ksz=expand(COMPONENT_MAP, component="ksz", realisation=REALISATIONS),
@@ -45,7 +46,7 @@ rule fig2_spectra:
         ENV
     params:
         alpha=float(ALPHAS[0]),
-        pixel_arcmin=STUDY["map"]["pixel_arcmin"],
+        sky=CLUSTER_MODEL_CONFIG,
     script:
         "../scripts/fig2_spectra.py"
 

@@ -6,17 +6,15 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 from pathlib import Path
 
-import h5py
-
 from nongauss.io import read_frames, read_kurtosis_table, read_products_table
-from nongauss.stats.findings import judge_findings, render_detection, render_summary
+from nongauss.stats.findings import summary_document
 
 summary = read_kurtosis_table(snakemake.input.kurtosis)
-products = read_products_table(snakemake.input.products)
-with h5py.File(snakemake.input.kurtosis) as handle:
-    n_realisations = int(handle["d1/atrous/1"].attrs["n_realisations"])
-provenance = f"{n_realisations} realisations; config digest {snakemake.params.digest}."
-findings = judge_findings(summary, products, snakemake.params.alpha)
-text = render_summary(findings, snakemake.params.alpha, provenance)
-text += "\n" + render_detection(read_frames(snakemake.input.detection), snakemake.params.alpha)
+text = summary_document(
+    summary,
+    read_products_table(snakemake.input.products),
+    read_frames(snakemake.input.detection),
+    snakemake.params.alpha,
+    snakemake.params.digest,
+)
 Path(snakemake.output[0]).write_text(text)

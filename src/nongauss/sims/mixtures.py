@@ -32,6 +32,26 @@ def string_normalisation(string_variances: np.ndarray, cmb_variance: float) -> f
     return math.sqrt(cmb_variance / variances.mean())
 
 
+def study_string_factor(
+    string_variances: np.ndarray, cmb_variance: float, mode: str, per_hubble_volume: float
+) -> float:
+    """The study's factor for its string maps, by ``strings.normalisation`` (``mode``).
+
+    "cmb_variance": :func:`string_normalisation` against the CMB's expected pixel
+    variance; "g_mu": 1, the maps as simulated. Raises ValueError saying which key to
+    change when every string map is empty.
+    """
+    if mode != "cmb_variance":
+        return 1.0
+    try:
+        return string_normalisation(string_variances, cmb_variance)
+    except ValueError as error:
+        raise ValueError(
+            f"{error}; strings.per_hubble_volume = {per_hubble_volume:g} draws no "
+            "string on these maps: raise it, or set strings.normalisation: g_mu"
+        ) from None
+
+
 def string_tension(alpha: float | np.ndarray, factor: float, g_mu: float) -> float | np.ndarray:
     """The string tension Gμ of the strings in a mixture of mixing ratio ``alpha``.
 

@@ -10,7 +10,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -19,6 +20,9 @@ from nongauss.datasets import split_group
 
 __all__ = [
     "DETECTION_SIGMA",
+    "DetectionStudy",
+    "detection_groups",
+    "detection_study",
     "compare_limits",
     "render_comparison",
     "single_map_by_fraction",
@@ -245,3 +249,66 @@ def render_comparison(limits: pd.DataFrame, folders: Mapping[str, str]) -> str:
         ]
         lines += [f"## {title}", "", *markdown_table(["estimator", *labels], cells), ""]
     return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class DetectionStudy:
+    """Everything the detection rule writes: the tables and the three figures' data."""
+
+    frames: dict[str, pd.DataFrame]  # the detection table, one frame per name
+    curves: dict[str, pd.DataFrame]  # 𝒦 against 1 − α per mixture title
+    rocs: dict[str, tuple[np.ndarray, np.ndarray]]  # single-map ROC curves (first α)
+    rates: dict[str, pd.DataFrame]  # single maps detected against 1 − α
+
+
+def detection_study(
+    summary: pd.DataFrame,
+    products: pd.DataFrame,
+    per_map: pd.DataFrame,
+    alpha_labels: Sequence[str],
+    string_factor: float,
+    g_mu: float,
+) -> DetectionStudy:
+    """String-fraction curves and limits (with Gμ), single-map rates and ROC curves.
+
+    ``per_map`` holds the per-realisation kurtosis of D1, of D2 and D3 at every α and
+    of their twins (:func:`nongauss.io.read_per_map_kurtosis`).
+    """
+    from nongauss.datasets import TITLES, group_path, twin_group
+    from nongauss.stats.reduce import add_string_tension
+
+    frames, curves, rocs, rates = {}, {}, {}, {}
+    for mixture in ("d2", "d3"):
+        curve = add_string_tension(
+            detection_curves(summary, products, mixture), string_factor, g_mu
+        )
+        curves[TITLES[mixture]] = frames[f"curves/{mixture}"] = curve
+        frames[f"limits/{mixture}"] = detection_limits(curve)
+    groups = ["d1"] + [group_path(m, float(a)) for m in ("d2", "d3") for a in alpha_labels]
+    first = {
+        "d1",
+        group_path("d2", float(alpha_labels[0])),
+        group_path("d3", float(alpha_labels[0])),
+    }
+    tables = {}
+    for group in groups:
+        tables[group], roc = single_map_table(per_map, summary, group, twin_group(group))
+        frames[f"single_map/{group}"] = tables[group]
+        mixture = group.split("/")[0]
+        if group in first:
+            title = (
+                TITLES[mixture] if mixture == "d1" else f"{TITLES[mixture]}, α = {alpha_labels[0]}"
+            )
+            rocs[title] = roc
+    for mixture in ("d2", "d3"):
+        rate = single_map_by_fraction(tables, mixture)
+        rates[TITLES[mixture]] = frames[f"single_map_by_fraction/{mixture}"] = rate
+    return DetectionStudy(frames, curves, rocs, rates)
+
+
+def detection_groups(alpha_labels: Sequence[str]) -> list[str]:
+    """The groups whose per-map kurtosis :func:`detection_study` needs, twins included."""
+    from nongauss.datasets import group_path, twin_group
+
+    groups = ["d1"] + [group_path(m, float(a)) for m in ("d2", "d3") for a in alpha_labels]
+    return [*groups, *map(twin_group, groups)]

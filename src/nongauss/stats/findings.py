@@ -336,3 +336,20 @@ def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
             *markdown_table(["estimator", *(f"1 − α = {f:.3g}" for f in fractions)], cells),
         ]
     return "\n".join(lines) + "\n"
+
+
+def summary_document(
+    summary: pd.DataFrame,
+    products: pd.DataFrame,
+    detection: dict[str, pd.DataFrame],
+    alpha_label: str,
+    config_digest: str,
+) -> str:
+    """The whole ``summary.md``: the findings (:func:`render_summary`) and the detection
+    power (:func:`render_detection`), with the run's provenance."""
+    d1 = summary[(summary["group"] == "d1") & (summary["transform"] == "atrous")]
+    n_realisations = int(d1["n_realisations"].iloc[0])
+    provenance = f"{n_realisations} realisations; config digest {config_digest}."
+    findings = judge_findings(summary, products, alpha_label)
+    text = render_summary(findings, alpha_label, provenance)
+    return text + "\n" + render_detection(detection, alpha_label)

@@ -217,7 +217,10 @@ def add_string_tension(table: pd.DataFrame, factor: float, g_mu: float) -> pd.Da
 
 
 def study_tables(
-    per_map: pd.DataFrame, root_seed: int, n_bootstrap: int = 1000
+    per_map: pd.DataFrame,
+    root_seed: int,
+    n_bootstrap: int = 1000,
+    string_tension: tuple[float, float] | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The paper's numbers from the per-map statistics of a study.
 
@@ -227,7 +230,9 @@ def study_tables(
     ``root_seed``) for every group that has twins in the table, and, for the
     components, ``kurtosis_over_sigma_gaussian`` = K̄/σ_K of the same band in the
     Gaussian CMB set (the paper's Tables 1-3). ``products`` has a ``group`` column
-    and the rows of :func:`kurtosis_products` for every mixture.
+    and the rows of :func:`kurtosis_products` for every mixture. With
+    ``string_tension`` = (string normalisation factor, ``strings.g_mu``) the summary
+    also has the ``g_mu`` column of :func:`add_string_tension`.
     """
     frame = per_map if "group" in per_map else add_group_column(per_map)
     summary = summarise(frame)
@@ -267,6 +272,8 @@ def study_tables(
             summary.loc[rows, "kurtosis_over_sigma_gaussian"] = (
                 summary.loc[rows, "kurtosis_mean"].to_numpy() / sigma.to_numpy()
             )
+    if string_tension is not None:
+        summary = add_string_tension(summary, *string_tension)
     columns = ["group", "product", "band_a", "band_b", "value", "error"]
     products_frame = (
         pd.concat(products, ignore_index=True)[columns]
