@@ -18,7 +18,12 @@ from nongauss.io import concat_columns, stats_rows
 from nongauss.seeds import generator, stream_codes
 from nongauss.settings import Settings
 
-__all__ = ["component_statistics", "mixture_statistics", "stored_component"]
+__all__ = [
+    "component_statistics",
+    "mixture_statistics",
+    "read_sky_context",
+    "stored_component",
+]
 
 
 def _with_twin(
@@ -111,3 +116,21 @@ def stored_component(
         "pixel_arcmin": settings.map.pixel_arcmin,
     }
     return image, attributes
+
+
+def read_sky_context(paths: Mapping[str, str]) -> dict[str, object]:
+    """The CMB spectrum and the cluster model a sky job was given (``paths`` by name).
+
+    A missing one is None (the job simulates no component that needs it); a corrupt one
+    is refused naming the rule that regenerates it.
+    """
+    from nongauss.io import read_cluster_model, read_spectrum
+
+    readers = {
+        "spectrum": (read_spectrum, "cmb_spectrum"),
+        "cluster_model": (read_cluster_model, "cluster_model"),
+    }
+    return {
+        name: reader(paths[name], remedy=f"snakemake --forcerun {rule}") if name in paths else None
+        for name, (reader, rule) in readers.items()
+    }

@@ -7,6 +7,7 @@ from snakemake.exceptions import WorkflowError
 
 from nongauss.datasets import alpha_label, paper_table_names
 from nongauss.settings import ConfigError, complete_config, config_digest
+from nongauss.sims.mixtures import string_map_index
 
 try:
     STUDY = complete_config(config)
@@ -186,7 +187,7 @@ def smk_sky_outputs(size):
 
 def smk_string_map(realisation):
     """The string map used by mixture realisation `realisation` (i mod n_maps)."""
-    index = int(realisation) % STUDY["strings"]["n_maps"]
+    index = string_map_index(int(realisation), STUDY["strings"]["n_maps"])
     return COMPONENT_MAP.format(component="cs", realisation=f"{index:04d}")
 
 

@@ -1,7 +1,6 @@
 """Rules analyse_d1, analyse_mixtures (and *_last): one mixture of a batch of realisations.
 
-Each map with its twin; the inputs (cmb, and ksz and/or cs) and the output ``stats``
-are lists parallel to ``params.realisations``; ``params.alpha`` is None for D1.
+Inputs (cmb, ksz and/or cs) and outputs are lists parallel to ``params.realisations``.
 """
 
 import sys
@@ -21,12 +20,9 @@ components = [name for name in COMPONENTS if name in set(inputs.keys())]
 factor = read_scalars(inputs.normalisation)["factor"] if "cs" in components else None
 read_strings = cache(lambda path: read_map(path)[0] * factor)  # one map serves many
 
-
-def stored(name, path):
-    return read_strings(path) if name == "cs" else read_map(path)[0]
-
+stored = {name: read_strings if name == "cs" else (lambda p: read_map(p)[0]) for name in components}
 
 for index, label in enumerate(params.realisations):
-    maps = {name: stored(name, inputs[name][index]) for name in components}
+    maps = {name: stored[name](inputs[name][index]) for name in components}
     columns = mixture_statistics(params.mixture, maps, params.alpha, int(label), settings)
     write_stats(snakemake.output.stats[index], columns, {"config_digest": params.digest})

@@ -7,7 +7,14 @@ import math
 import numpy as np
 import scipy.fft
 
-__all__ = ["gaussian_twin", "mix", "string_map_index", "string_normalisation"]
+__all__ = [
+    "gaussian_twin",
+    "mix",
+    "string_map_index",
+    "string_normalisation",
+    "string_tension",
+    "study_string_factor",
+]
 
 
 def string_map_index(realisation: int, n_string_maps: int) -> int:
