@@ -7,7 +7,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from nongauss.cli import HEALPIX_UNSEEN, main
+from nongauss.cli import main
+from nongauss.io.user_maps import HEALPIX_UNSEEN
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,5 @@ def test_docstring_examples(name):
 
 
 def test_some_modules_have_examples():
-    attempted = sum(
-        doctest.testmod(importlib.import_module(name)).attempted for name in MODULES
-    )
+    attempted = sum(doctest.testmod(importlib.import_module(name)).attempted for name in MODULES)
     assert attempted >= 5

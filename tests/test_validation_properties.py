@@ -7,7 +7,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from nongauss.cli import InputError, check_user_map
+from nongauss.io import InputError, check_user_map
 from nongauss.settings import ConfigError, complete_config
 
 KEYS = {

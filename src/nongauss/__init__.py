@@ -22,6 +22,10 @@ def __getattr__(name: str) -> Any:
     if name in {
         "analysis",
         "cli",
+        "config",
+        "markdown",
+        "registry",
+        "study",
         "geometry",
         "plots",
         "tables",

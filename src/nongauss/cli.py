@@ -14,123 +14,20 @@ import sys
 import time
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TypeVar
 
-import numpy as np
+from nongauss.io.user_maps import (
+    OUTPUT_SUFFIXES,
+    InputError,
+    file_suffix,
+    read_user_map,
+    write_user_map,
+    write_user_table,
+)
 
 __all__ = ["main"]
 
-#: HEALPix's placeholder of unobserved pixels.
-HEALPIX_UNSEEN = -1.6375e30
-#: No temperature map holds values this large (μK, or K, or anything physical).
-ABSURD_MAGNITUDE = 1e10
-MAP_SUFFIXES = {
-    ".npy": "npy",
-    ".fits": "fits",
-    ".fit": "fits",
-    ".fits.gz": "fits",
-    ".h5": "hdf5",
-    ".hdf5": "hdf5",
-}
-OUTPUT_SUFFIXES = {".csv", ".h5", ".hdf5"}
-
 T = TypeVar("T")
-
-
-class InputError(ValueError):
-    """A user input that cannot be used; the message says which and why."""
-
-
-def _suffix(path: Path) -> str:
-    name = path.name.lower()
-    return ".fits.gz" if name.endswith(".fits.gz") else path.suffix.lower()
-
-
-def read_user_map(path: str | Path, dataset: str | None = None) -> np.ndarray:
-    """Read a 2-D map from ``.npy``, FITS (first image HDU) or HDF5, as float64.
-
-    Refuses a missing or unreadable file, a non-2-D array, NaN or infinite pixels,
-    HEALPix UNSEEN placeholders and absurd magnitudes, with a message naming them.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"map file {str(path)!r} does not exist")
-    kind = MAP_SUFFIXES.get(_suffix(path))
-    if kind is None:
-        raise InputError(
-            f"map file {str(path)!r}: unknown format {_suffix(path)!r}; expected one of "
-            f"{', '.join(sorted(MAP_SUFFIXES))}"
-        )
-    try:
-        if kind == "npy":
-            data = np.load(path, allow_pickle=False)
-        elif kind == "fits":
-            data = _read_fits(path)
-        else:
-            data = _read_hdf5(path, dataset)
-    except InputError:
-        raise
-    except Exception as error:  # any reader's failure is the file's, say so plainly
-        raise InputError(f"cannot read map file {str(path)!r}: {error}") from None
-    return check_user_map(data, str(path))
-
-
-def _read_fits(path: Path) -> np.ndarray:
-    from astropy.io import fits
-
-    with fits.open(path, memmap=False) as hdus:
-        for hdu in hdus:
-            if hdu.data is not None and getattr(hdu.data, "ndim", 0) >= 1:
-                return np.asarray(hdu.data)
-    raise InputError(f"FITS file {str(path)!r} holds no image")
-
-
-def _read_hdf5(path: Path, dataset: str | None) -> np.ndarray:
-    import h5py
-
-    with h5py.File(path, "r") as handle:
-        if dataset is not None:
-            if dataset not in handle:
-                raise InputError(f"HDF5 file {str(path)!r} has no dataset {dataset!r}")
-            return handle[dataset][...]
-        if "map" in handle:
-            return handle["map"][...]
-        found = []
-        handle.visititems(
-            lambda name, node: found.append(name) if getattr(node, "ndim", 0) == 2 else None
-        )
-        if len(found) != 1:
-            raise InputError(
-                f"HDF5 file {str(path)!r}: give the dataset with --dataset "
-                f"(2-D datasets found: {found or 'none'})"
-            )
-        return handle[found[0]][...]
-
-
-def check_user_map(data: Any, name: str = "map") -> np.ndarray:
-    """Validate a user's map (see :func:`read_user_map`) and return it as float64."""
-    array = np.asarray(data)
-    if array.ndim != 2:
-        raise InputError(f"{name} must be a 2-D image, got an array of shape {array.shape}")
-    if not np.issubdtype(array.dtype, np.number) or np.iscomplexobj(array):
-        raise InputError(f"{name} must hold real numbers, got dtype {array.dtype}")
-    array = array.astype(np.float64)
-    bad = ~np.isfinite(array)
-    if bad.any():
-        raise InputError(f"{name} has {int(bad.sum())} NaN or infinite pixels; fill or cut them")
-    unseen = np.isclose(array, HEALPIX_UNSEEN, rtol=1e-6)
-    if unseen.any():
-        raise InputError(
-            f"{name} has {int(unseen.sum())} HEALPix UNSEEN pixels (-1.6375e30); "
-            "fill or cut the unobserved region first"
-        )
-    peak = float(np.abs(array).max()) if array.size else 0.0
-    if peak > ABSURD_MAGNITUDE:
-        raise InputError(
-            f"{name} has pixel values up to {peak:.3g}, beyond any temperature map "
-            f"(limit {ABSURD_MAGNITUDE:g}); is it a mask or a placeholder?"
-        )
-    return array
 
 
 def progress(items: Iterable[T], total: int, label: str, stream=sys.stderr) -> Iterator[T]:
@@ -177,7 +74,7 @@ def analyse_command(args: argparse.Namespace) -> int:
     from nongauss.seeds import generator
 
     out = Path(args.out) if args.out else None
-    if out is not None and _suffix(out) not in OUTPUT_SUFFIXES:
+    if out is not None and file_suffix(out) not in OUTPUT_SUFFIXES:
         raise InputError(f"--out {args.out!r}: expected a .csv, .h5 or .hdf5 file")
     if out is not None:
         check_output_path(out)
@@ -207,33 +104,8 @@ def analyse_command(args: argparse.Namespace) -> int:
             print()
             print(products.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     if out is not None:
-        _write_table(out, table, products)
+        write_user_table(out, table, products)
     return 0
-
-
-def _write_table(out: Path, table, products) -> None:
-    import os
-
-    temporary = out.with_name(f".{out.name}.{os.getpid()}.tmp")
-    try:
-        if _suffix(out) == ".csv":
-            table.to_csv(temporary, index=False)
-            if not products.empty:
-                products.to_csv(out.with_name(out.stem + "_products.csv"), index=False)
-        else:
-            from nongauss.io import atomic_h5
-
-            with atomic_h5(temporary) as handle:
-                for name, frame in (("bands", table), ("products", products)):
-                    group = handle.create_group(name)
-                    for column in frame.columns:
-                        values = frame[column].to_numpy()
-                        if values.dtype == object:
-                            values = values.astype("S")
-                        group.create_dataset(column, data=values)
-        os.replace(temporary, out)
-    finally:
-        temporary.unlink(missing_ok=True)
 
 
 def simulate_command(args: argparse.Namespace) -> int:
@@ -247,7 +119,7 @@ def simulate_command(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise InputError(f"--seed must be >= 0, got {args.seed}")
     out = Path(args.out)
-    if _suffix(out) not in {".npy", ".h5", ".hdf5", ".fits"}:
+    if file_suffix(out) not in {".npy", ".h5", ".hdf5", ".fits"}:
         raise InputError(f"--out {args.out!r}: expected a .npy, .h5, .hdf5 or .fits file")
     check_output_path(out)
     from nongauss.settings import load_config_file, settings_from_config
@@ -258,7 +130,7 @@ def simulate_command(args: argparse.Namespace) -> int:
     )
     started = time.perf_counter()
     image = simulate(args.component, args.seed, settings)
-    _write_map(out, image, args.component, args.seed, settings)
+    write_user_map(out, image, _map_attributes(args.component, args.seed, settings))
     print(
         f"{args.component} map {image.shape[0]}x{image.shape[1]}, rms {image.std():.4g} uK, "
         f"written to {out} in {time.perf_counter() - started:.1f} s"
@@ -266,13 +138,11 @@ def simulate_command(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write_map(out: Path, image: np.ndarray, component: str, seed: int, settings) -> None:
-    import os
-
+def _map_attributes(component: str, seed: int, settings) -> dict:
     from nongauss.seeds import spawn_key
     from nongauss.settings import config_digest
 
-    attrs = {
+    return {
         "component": component,
         "realisation": seed,
         "root_seed": str(settings.root_seed),
@@ -280,29 +150,6 @@ def _write_map(out: Path, image: np.ndarray, component: str, seed: int, settings
         "config_digest": config_digest(settings.config),
         "pixel_arcmin": settings.map.pixel_arcmin,
     }
-    suffix = _suffix(out)
-    if suffix in {".h5", ".hdf5"}:
-        from nongauss.io import write_map
-
-        write_map(out, image, attrs)
-        return
-    temporary = out.with_name(f".{out.name}.{os.getpid()}.tmp{suffix}")
-    try:
-        if suffix == ".npy":
-            np.save(temporary, image)
-        else:
-            from astropy.io import fits
-
-            header = fits.Header()
-            header["BUNIT"] = "uK"
-            header["COMPNT"] = component
-            header["SEED"] = seed
-            header["ROOTSEED"] = str(settings.root_seed)
-            header["PIXARCM"] = settings.map.pixel_arcmin
-            fits.PrimaryHDU(image, header=header).writeto(temporary)
-        os.replace(temporary, out)
-    finally:
-        temporary.unlink(missing_ok=True)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,15 +1,18 @@
 """How large a map each transform needs: the one home of these size rules.
 
 Pure arithmetic (no numpy), so that the config check at workflow start-up and
-the transforms themselves apply the same rules (docs/transforms.md).
+the transforms themselves apply the same rules (docs/transforms.md); and the
+geometry of the study's maps.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 __all__ = [
     "MIN_BLOCK_SIZE",
+    "MapGeometry",
     "OWT_BORDER",
     "block_step",
     "curvelet_block_sizes",
@@ -17,6 +20,19 @@ __all__ = [
     "min_pixels_blocks",
     "min_pixels_owt",
 ]
+
+
+@dataclass(frozen=True)
+class MapGeometry:
+    """A square periodic flat-sky map: side in pixels and pixel size."""
+
+    n_pixels: int
+    pixel_arcmin: float
+
+    @property
+    def pixel_radians(self) -> float:
+        return math.radians(self.pixel_arcmin / 60.0)
+
 
 #: Smallest ridgelet block side accepted.
 MIN_BLOCK_SIZE = 8

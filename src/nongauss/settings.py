@@ -1,29 +1,31 @@
-"""The study's settings: one typed object, read from a config dict.
+"""The study's settings: one typed object, frozen from a checked config.
 
-The single home of every default and every allowed range is the JSON schema
-``nongauss/config.schema.yaml`` (the workflow validates against the same file
-through ``workflow/schemas/config.schema.yaml``). This module fills the schema's
-defaults, validates, adds the checks that involve several keys, and freezes the
-result into small dataclasses. Config errors are :class:`ConfigError`, whose
-message names the key, its value and what is allowed.
+:func:`settings_from_config` completes and checks a config dict
+(:mod:`nongauss.config`) and freezes it into small dataclasses, one per section.
 """
 
 from __future__ import annotations
 
 import copy
-import hashlib
-import json
 import math
 from dataclasses import dataclass
-from functools import cache
-from importlib import resources
 from typing import Any
+
+from nongauss.config import (
+    ConfigError,
+    complete_config,
+    config_digest,
+    default_config,
+    load_config_file,
+    load_schema,
+)
+from nongauss.geometry import MapGeometry
 
 MASS_FUNCTIONS: tuple[str, ...] = ("press_schechter", "sheth_tormen")
 STRING_NORMALISATIONS: tuple[str, ...] = ("cmb_variance", "g_mu")
 
 __all__ = [
-    "ConfigError",
+    "ConfigError",  # re-exported from nongauss.config, where they live
     "Settings",
     "complete_config",
     "config_digest",
@@ -32,328 +34,6 @@ __all__ = [
     "load_schema",
     "settings_from_config",
 ]
-
-
-class ConfigError(ValueError):
-    """A configuration value is missing, of the wrong type or out of range."""
-
-
-@cache
-def _schema_text() -> str:
-    return resources.files("nongauss").joinpath("config.schema.yaml").read_text()
-
-
-@cache
-def _parsed_schema() -> dict[str, Any]:
-    import yaml
-
-    # libyaml's loader where present: 10x faster than the pure-Python one.
-    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-    return yaml.load(_schema_text(), Loader=loader)  # noqa: S506 - a safe loader
-
-
-def load_schema() -> dict[str, Any]:
-    """The config schema as a dict (a fresh copy each call)."""
-    return copy.deepcopy(_parsed_schema())
-
-
-def _fill_defaults(instance: dict[str, Any], schema: dict[str, Any]) -> None:
-    """Fill missing keys of ``instance`` (in place) from the schema's defaults."""
-    for key, sub in schema.get("properties", {}).items():
-        if key not in instance and "default" in sub:
-            instance[key] = copy.deepcopy(sub["default"])
-        if isinstance(instance.get(key), dict) and sub.get("type") == "object":
-            _fill_defaults(instance[key], sub)
-
-
-def _integral_floats_as_int(value: Any, schema: dict[str, Any]) -> Any:
-    """``value`` with every integer-typed number as an int (validated: 10.0 is an integer
-    to JSON Schema, but range(10.0) or np.zeros((256.0, 256.0)) fail deep in a job)."""
-    kind = schema.get("type")
-    if kind == "integer" and isinstance(value, float) and value.is_integer():
-        return int(value)
-    if kind == "object" and isinstance(value, dict):
-        properties = schema.get("properties", {})
-        extra = schema.get("additionalProperties")
-        for key, item in value.items():
-            sub = properties.get(key, extra if isinstance(extra, dict) else {})
-            value[key] = _integral_floats_as_int(item, sub)
-    if kind == "array" and isinstance(value, list) and isinstance(schema.get("items"), dict):
-        return [_integral_floats_as_int(item, schema["items"]) for item in value]
-    return value
-
-
-def _key_path(path: Any) -> str:
-    text = ""
-    for part in path:
-        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else part)
-    return text or "<top level>"
-
-
-def _reads_as_number(value: Any) -> bool:
-    """A text that Python reads as a finite number ("1e13", "5e-3")."""
-    if not isinstance(value, str):
-        return False
-    try:
-        return math.isfinite(float(value))
-    except ValueError:
-        return False
-
-
-def _yaml_number(text: str) -> str:
-    """``text`` as YAML 1.1 reads a float: "1e13" → "1.0e+13", "5.5e-3" stays."""
-    mantissa, _, exponent = text.strip().lower().partition("e")
-    if "." not in mantissa:
-        mantissa += ".0"
-    if exponent and exponent[0] not in "+-":
-        exponent = "+" + exponent
-    return f"{mantissa}e{exponent}" if exponent else mantissa
-
-
-def _path_pattern() -> str:
-    """The schema's pattern for folder names (results_dir, comparison)."""
-    return _parsed_schema()["properties"]["results_dir"]["pattern"]
-
-
-def _describe(error: Any) -> str:
-    """One sentence naming the key, the value and what the schema allows."""
-    key = _key_path(error.absolute_path)
-    sub = error.schema if isinstance(error.schema, dict) else {}
-    value = error.instance
-    if error.validator == "additionalProperties":
-        allowed = ", ".join(sorted(sub.get("properties", {})))
-        return f"config key {key!r}: {error.message}; allowed keys are: {allowed}"
-    bounds = []
-    if "minimum" in sub:
-        bounds.append(f">= {sub['minimum']}")
-    if "exclusiveMinimum" in sub:
-        bounds.append(f"> {sub['exclusiveMinimum']}")
-    if "maximum" in sub:
-        bounds.append(f"<= {sub['maximum']}")
-    if "exclusiveMaximum" in sub:
-        bounds.append(f"< {sub['exclusiveMaximum']}")
-    if error.validator in {
-        "minimum",
-        "maximum",
-        "exclusiveMinimum",
-        "exclusiveMaximum",
-    }:
-        expected = "a value " + " and ".join(bounds)
-    elif error.validator == "enum":
-        expected = "one of " + ", ".join(map(repr, sub["enum"]))
-    elif error.validator == "type":
-        expected = f"of type {sub['type']}" + (f" ({' and '.join(bounds)})" if bounds else "")
-        if sub.get("type") == "array" and not isinstance(value, (list, dict)):
-            expected += f"; write a list, [{value}]"
-        if sub.get("type") in {"number", "integer"} and _reads_as_number(value):
-            if sub["type"] == "integer" and float(value).is_integer():
-                expected += f"; {value!r} is text: write it as an integer, {int(float(value))}"
-            elif "e" in value.lower():
-                # PyYAML (YAML 1.1) takes 1e13 or 5e-3 for text: only 1.0e+13 is a number.
-                expected += (
-                    f"; YAML reads {value} as text: write it with a dot and a signed "
-                    f"exponent, {_yaml_number(value)}"
-                )
-            else:
-                expected += f"; {value!r} is text: write it without quotes"
-    elif error.validator == "pattern" and sub.get("pattern") == _path_pattern():
-        # Paths go into Snakemake rules and shell commands: no spaces, no quotes.
-        expected = "a path of letters, digits and _ . / - only (no spaces)"
-    else:
-        expected = error.message
-    return f"config key {key!r} = {value!r} is invalid: expected {expected}"
-
-
-def _check_finite(node: Any, path: tuple = ()) -> None:
-    """Refuse NaN and infinities, which JSON-schema ranges let through (NaN < 0 is False)."""
-    if isinstance(node, dict):
-        for key, value in node.items():
-            _check_finite(value, (*path, key))
-    elif isinstance(node, list):
-        for index, value in enumerate(node):
-            _check_finite(value, (*path, index))
-    elif isinstance(node, float) and not math.isfinite(node):
-        raise ConfigError(
-            f"config key {_key_path(path)!r} = {node!r} is invalid: expected a finite number"
-        )
-
-
-def complete_config(
-    config: dict[str, Any] | None = None, check_map_size: bool = True, validate: bool = True
-) -> dict[str, Any]:
-    """Return a copy of ``config`` with the schema's defaults filled in, validated.
-
-    With ``check_map_size`` the map must also fit every configured transform (the
-    workflow's start-up check); simulations alone can do without it. Raises
-    :class:`ConfigError` naming the first offending key. ``validate=False`` only
-    fills the defaults: for workflow jobs, whose config the Snakefile validated
-    before any job started (saves ~0.1 s of jsonschema per job).
-    """
-    filled = copy.deepcopy(config) if config else {}
-    if not isinstance(filled, dict):
-        raise ConfigError(f"the config must be a mapping of keys, got {type(config)}")
-    schema = load_schema()
-    _load_plugins(filled)
-    _fill_defaults(filled, schema)
-    _fill_plugin_defaults(filled)
-    if not validate:
-        return filled
-    import jsonschema
-
-    _check_finite(filled)
-    validator = jsonschema.Draft202012Validator(schema)
-    errors = sorted(validator.iter_errors(filled), key=lambda e: list(e.absolute_path))
-    if errors:
-        raise ConfigError(_describe(errors[0]))
-    filled = _integral_floats_as_int(filled, schema)
-    _check_consistency(filled, check_map_size)
-    return filled
-
-
-def _load_plugins(config: dict[str, Any]) -> None:
-    """Import the config's ``plugins`` (each registers transforms or components)."""
-    from nongauss.registry import import_plugins
-
-    modules = config.get("plugins", [])
-    if not isinstance(modules, list) or not all(isinstance(m, str) for m in modules):
-        raise ConfigError(f"config key 'plugins' = {modules!r}: expected a list of module names")
-    try:
-        import_plugins(modules)
-    except ValueError as error:
-        raise ConfigError(f"config key 'plugins': {error}") from None
-
-
-def _fill_plugin_defaults(config: dict[str, Any]) -> None:
-    from nongauss.registry import TRANSFORMS
-
-    sections = config.get("transforms", {})
-    for name, section in sections.items():
-        schema = TRANSFORMS[name].schema if name in TRANSFORMS else None
-        if schema is not None and isinstance(section, dict):
-            _fill_defaults(section, schema)
-
-
-def _check_transform_sections(config: dict[str, Any]) -> None:
-    """Every ``transforms`` section names a registered transform and fits its schema."""
-    import jsonschema
-
-    from nongauss.registry import TRANSFORMS
-
-    for name, section in config["transforms"].items():
-        if name not in TRANSFORMS:
-            raise ConfigError(
-                f"config key 'transforms.{name}': no transform of that name is registered; "
-                f"expected one of {list(TRANSFORMS)} (a module under 'plugins' can add one)"
-            )
-        schema = TRANSFORMS[name].schema
-        if schema is None:
-            continue
-        errors = list(jsonschema.Draft202012Validator(schema).iter_errors(section))
-        if errors:
-            where = "".join(f".{part}" for part in errors[0].absolute_path)
-            raise ConfigError(f"config key 'transforms.{name}{where}': {errors[0].message}")
-
-
-def default_config() -> dict[str, Any]:
-    """The study's config with every default of the schema (the paper's study)."""
-    return complete_config({})
-
-
-def load_config_file(path: str, check_map_size: bool = True) -> dict[str, Any]:
-    """Read a YAML config file and complete it (see :func:`complete_config`)."""
-    import yaml
-
-    try:
-        with open(path) as handle:
-            raw = yaml.safe_load(handle) or {}
-    except OSError as error:
-        raise ConfigError(f"cannot read config file {path!r}: {error}") from None
-    if not isinstance(raw, dict):
-        raise ConfigError(
-            f"config file {path!r} must hold a mapping of keys, got {type(raw).__name__}"
-        )
-    return complete_config(raw, check_map_size)
-
-
-def min_map_pixels(config: dict[str, Any]) -> tuple[int, str]:
-    """Smallest map side every configured transform accepts, and the setting that sets it.
-
-    Each transform's own size rule (:mod:`nongauss.registry`).
-    """
-    from nongauss.registry import TRANSFORMS
-
-    sections = config["transforms"]
-    return max(
-        transform.min_pixels(sections[name])
-        for name, transform in TRANSFORMS.items()
-        if name in sections
-    )
-
-
-def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
-    from nongauss.datasets import alpha_label
-
-    _check_transform_sections(config)
-    for index, alpha in enumerate(config["alphas"]):
-        # Paths, groups and the jobs' α all come from the label: it must be α itself
-        # (0.8200001 would run as 0.82, beside a 0.82 of the same name).
-        if float(alpha_label(alpha)) != alpha:
-            raise ConfigError(
-                f"config key 'alphas[{index}]' = {alpha!r} has more digits than the 6 "
-                f"significant ones its file names keep: expected {alpha_label(alpha)}"
-            )
-    try:
-        KSZParameters(**config["ksz"])
-    except ValueError as error:
-        raise ConfigError(f"config key {error}") from None
-    n_pixels = config["map"]["n_pixels"]
-    needed, setting = min_map_pixels(config)
-    if check_map_size and n_pixels < needed:
-        raise ConfigError(
-            f"config key 'map.n_pixels' = {n_pixels} is too small for the largest "
-            f"transform scale (set by {setting}): expected >= {needed}"
-        )
-    from nongauss.transforms.owt import check_wavelet
-
-    try:
-        check_wavelet(config["transforms"]["owt"]["wavelet"])
-    except ValueError as error:
-        raise ConfigError(f"config key 'transforms.owt.wavelet': {error}") from None
-    nyquist = math.pi / math.radians(config["map"]["pixel_arcmin"] / 60.0)
-    lmax = config["cosmology"]["lmax"]
-    largest = _parsed_schema()["properties"]["cosmology"]["properties"]["lmax"]["maximum"]
-    if nyquist > largest:
-        # No lmax would do: the pixels are finer than the CAMB spectrum can reach.
-        finest = 60.0 * math.degrees(math.pi / largest)
-        raise ConfigError(
-            f"config key 'map.pixel_arcmin' = {config['map']['pixel_arcmin']} asks for the "
-            f"CMB spectrum up to multipole {nyquist:.0f}, beyond cosmology.lmax's largest "
-            f"value {largest}: expected pixels of at least {finest:.3g} arcmin"
-        )
-    if lmax < nyquist:
-        raise ConfigError(
-            f"config key 'cosmology.lmax' = {lmax} is below the map's Nyquist "
-            f"multipole {nyquist:.0f} (map.pixel_arcmin = "
-            f"{config['map']['pixel_arcmin']}): expected >= {math.ceil(nyquist)}"
-        )
-
-
-def config_digest(section: Any) -> str:
-    """SHA-256 (hex, 16 characters) of a config section in canonical JSON."""
-    text = json.dumps(section, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-
-@dataclass(frozen=True)
-class MapGeometry:
-    """A square periodic flat-sky map: side in pixels and pixel size."""
-
-    n_pixels: int
-    pixel_arcmin: float
-
-    @property
-    def pixel_radians(self) -> float:
-        return math.radians(self.pixel_arcmin / 60.0)
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ import os
 from snakemake.exceptions import WorkflowError
 
 from nongauss.datasets import alpha_label, paper_table_names
-from nongauss.settings import ConfigError, complete_config, config_digest
+from nongauss.config import ConfigError, complete_config, config_digest
 from nongauss.sims.mixtures import string_map_index
 
 try:

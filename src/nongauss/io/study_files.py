@@ -1,6 +1,6 @@
 """HDF5 files of the study: maps, per-map statistics and the kurtosis table.
 
-Layouts (documented in the README, "What lands in results/"):
+Layouts (documented in docs/outputs.md):
 
 - map file: dataset ``map`` (float32, chunked, gzip 4 + shuffle, μK) with
   provenance attributes (``root_seed`` as text, ``spawn_key``,
@@ -24,28 +24,30 @@ are written: the same data give the same bytes.
 
 from __future__ import annotations
 
-import contextlib
 import os
 from collections.abc import Iterable, Iterator, Mapping
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from nongauss import __version__
+from nongauss.io.atomic import CorruptFileError, atomic_h5
 
 if TYPE_CHECKING:
     import pandas as pd
 
 __all__ = [
     "STATS_COLUMNS",
-    "CorruptFileError",
-    "atomic_h5",
     "read_kurtosis_table",
     "read_map",
     "read_cluster_model",
     "write_cluster_model",
     "read_stats",
+    "read_all_stats",
+    "read_spectrum",
+    "write_spectrum",
+    "read_scalars",
+    "write_scalars",
     "write_kurtosis_table",
     "write_products_table",
     "read_products_table",
@@ -80,26 +82,6 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
     "normalised_kurtosis_error",
     "kurtosis_over_sigma_gaussian",
 )
-
-
-class CorruptFileError(OSError):
-    """An input HDF5 file cannot be read; the message names it and the remedy."""
-
-
-@contextlib.contextmanager
-def atomic_h5(path: str | os.PathLike[str]) -> Iterator[Any]:
-    """Open an HDF5 file for writing that appears at ``path`` only once complete."""
-    import h5py
-
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    temporary = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-    try:
-        with h5py.File(temporary, "w", track_order=True) as handle:
-            yield handle
-        os.replace(temporary, target)
-    finally:
-        temporary.unlink(missing_ok=True)
 
 
 def _walk(group: Any, prefix: str = "") -> Iterator[tuple[str, Any]]:

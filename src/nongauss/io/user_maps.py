@@ -1,0 +1,180 @@
+"""Maps that users bring and tables they take away: readers, checks, atomic writers.
+
+``read_user_map`` reads ``.npy``, FITS (the first image HDU) and HDF5 maps and refuses,
+with a message naming the problem, what no analysis should see (NaN, HEALPix UNSEEN
+placeholders, absurd magnitudes). The writers put a table or a map in place only once
+it is complete (:func:`nongauss.io.atomic.atomic_path`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from nongauss.io.atomic import atomic_h5, atomic_path
+
+__all__ = [
+    "MAP_SUFFIXES",
+    "OUTPUT_SUFFIXES",
+    "InputError",
+    "check_user_map",
+    "file_suffix",
+    "read_user_map",
+    "write_user_map",
+    "write_user_table",
+]
+
+#: HEALPix's placeholder of unobserved pixels.
+HEALPIX_UNSEEN = -1.6375e30
+#: No temperature map holds values this large (μK, or K, or anything physical).
+ABSURD_MAGNITUDE = 1e10
+MAP_SUFFIXES = {
+    ".npy": "npy",
+    ".fits": "fits",
+    ".fit": "fits",
+    ".fits.gz": "fits",
+    ".h5": "hdf5",
+    ".hdf5": "hdf5",
+}
+OUTPUT_SUFFIXES = {".csv", ".h5", ".hdf5"}
+
+
+class InputError(ValueError):
+    """A user input that cannot be used; the message says which and why."""
+
+
+def file_suffix(path: Path) -> str:
+    """The format suffix of a file name, lower case (``.fits.gz`` counts as one)."""
+    name = path.name.lower()
+    return ".fits.gz" if name.endswith(".fits.gz") else path.suffix.lower()
+
+
+def read_user_map(path: str | Path, dataset: str | None = None) -> np.ndarray:
+    """Read a 2-D map from ``.npy``, FITS (first image HDU) or HDF5, as float64.
+
+    Refuses a missing or unreadable file, a non-2-D array, NaN or infinite pixels,
+    HEALPix UNSEEN placeholders and absurd magnitudes, with a message naming them.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"map file {str(path)!r} does not exist")
+    kind = MAP_SUFFIXES.get(file_suffix(path))
+    if kind is None:
+        raise InputError(
+            f"map file {str(path)!r}: unknown format {file_suffix(path)!r}; expected one of "
+            f"{', '.join(sorted(MAP_SUFFIXES))}"
+        )
+    try:
+        if kind == "npy":
+            data = np.load(path, allow_pickle=False)
+        elif kind == "fits":
+            data = _read_fits(path)
+        else:
+            data = _read_hdf5(path, dataset)
+    except InputError:
+        raise
+    except Exception as error:  # any reader's failure is the file's, say so plainly
+        raise InputError(f"cannot read map file {str(path)!r}: {error}") from None
+    return check_user_map(data, str(path))
+
+
+def _read_fits(path: Path) -> np.ndarray:
+    from astropy.io import fits
+
+    with fits.open(path, memmap=False) as hdus:
+        for hdu in hdus:
+            if hdu.data is not None and getattr(hdu.data, "ndim", 0) >= 1:
+                return np.asarray(hdu.data)
+    raise InputError(f"FITS file {str(path)!r} holds no image")
+
+
+def _read_hdf5(path: Path, dataset: str | None) -> np.ndarray:
+    import h5py
+
+    with h5py.File(path, "r") as handle:
+        if dataset is not None:
+            if dataset not in handle:
+                raise InputError(f"HDF5 file {str(path)!r} has no dataset {dataset!r}")
+            return handle[dataset][...]
+        if "map" in handle:
+            return handle["map"][...]
+        found = []
+        handle.visititems(
+            lambda name, node: found.append(name) if getattr(node, "ndim", 0) == 2 else None
+        )
+        if len(found) != 1:
+            raise InputError(
+                f"HDF5 file {str(path)!r}: give the dataset with --dataset "
+                f"(2-D datasets found: {found or 'none'})"
+            )
+        return handle[found[0]][...]
+
+
+def check_user_map(data: Any, name: str = "map") -> np.ndarray:
+    """Validate a user's map (see :func:`read_user_map`) and return it as float64."""
+    array = np.asarray(data)
+    if array.ndim != 2:
+        raise InputError(f"{name} must be a 2-D image, got an array of shape {array.shape}")
+    if not np.issubdtype(array.dtype, np.number) or np.iscomplexobj(array):
+        raise InputError(f"{name} must hold real numbers, got dtype {array.dtype}")
+    array = array.astype(np.float64)
+    bad = ~np.isfinite(array)
+    if bad.any():
+        raise InputError(f"{name} has {int(bad.sum())} NaN or infinite pixels; fill or cut them")
+    unseen = np.isclose(array, HEALPIX_UNSEEN, rtol=1e-6)
+    if unseen.any():
+        raise InputError(
+            f"{name} has {int(unseen.sum())} HEALPix UNSEEN pixels (-1.6375e30); "
+            "fill or cut the unobserved region first"
+        )
+    peak = float(np.abs(array).max()) if array.size else 0.0
+    if peak > ABSURD_MAGNITUDE:
+        raise InputError(
+            f"{name} has pixel values up to {peak:.3g}, beyond any temperature map "
+            f"(limit {ABSURD_MAGNITUDE:g}); is it a mask or a placeholder?"
+        )
+    return array
+
+
+def write_user_table(out: Path, table: Any, products: Any) -> None:
+    """The CLI's table (and products): CSV (products beside it) or HDF5, atomically."""
+    if file_suffix(out) == ".csv":
+        with atomic_path(out) as temporary:
+            table.to_csv(temporary, index=False)
+        if not products.empty:
+            with atomic_path(out.with_name(out.stem + "_products.csv")) as temporary:
+                products.to_csv(temporary, index=False)
+        return
+    with atomic_h5(out) as handle:
+        for name, frame in (("bands", table), ("products", products)):
+            group = handle.create_group(name)
+            for column in frame.columns:
+                values = frame[column].to_numpy()
+                if values.dtype == object:
+                    values = values.astype("S")
+                group.create_dataset(column, data=values)
+
+
+def write_user_map(out: Path, image: np.ndarray, attrs: dict[str, Any]) -> None:
+    """A simulated map as ``.npy``, FITS (header from ``attrs``) or the study's HDF5."""
+    suffix = file_suffix(out)
+    if suffix in {".h5", ".hdf5"}:
+        from nongauss.io.study_files import write_map
+
+        write_map(out, image, attrs)
+        return
+    with atomic_path(out, suffix) as temporary:
+        if suffix == ".npy":
+            np.save(temporary, image)
+            return
+        from astropy.io import fits
+
+        header = fits.Header()
+        header["BUNIT"] = "uK"
+        header["COMPNT"] = attrs["component"]
+        header["SEED"] = attrs["realisation"]
+        header["ROOTSEED"] = attrs["root_seed"]
+        header["PIXARCM"] = attrs["pixel_arcmin"]
+        fits.PrimaryHDU(image, header=header).writeto(temporary)
