@@ -29,6 +29,43 @@ def _tex(text: str) -> str:
     return text.replace("𝒦", r"$\mathcal{K}$")
 
 
+#: Distinct colours (Okabe-Ito and tab10, colour-blind safe first) and markers: every
+#: series of a panel gets its own pair, so no two series look alike.
+_COLOURS = (
+    "#000000",
+    "#E69F00",
+    "#56B4E9",
+    "#009E73",
+    "#D55E00",
+    "#0072B2",
+    "#CC79A7",
+    "#F0E442",
+    "#7f7f7f",
+    "#8c564b",
+    "#bcbd22",
+    "#17becf",
+    "#9467bd",
+)
+_MARKERS = ("o", "s", "^", "v", "D", "P", "X", "*", "h", "<", ">", "p", "d")
+
+
+def _style(index: int) -> dict[str, Any]:
+    """Colour and marker of the ``index``-th series (unique for the first 169)."""
+    colour = _COLOURS[index % len(_COLOURS)]
+    marker = _MARKERS[(index + index // len(_COLOURS)) % len(_MARKERS)]
+    return {"color": colour, "marker": marker}
+
+
+def _fraction_axis(axis: Any, fractions: Iterable[float]) -> None:
+    """The string-fraction axis: symlog (1 − α = 0 is the null) ticked at every value."""
+    values = sorted({float(f) for f in fractions})
+    axis.set_xscale("symlog", linthresh=0.01)
+    axis.set_xticks(values, [f"{v:g}" for v in values])
+    axis.set_xlim(-0.002, max(values) * 1.15 if values and max(values) > 0 else 1.0)
+    axis.minorticks_off()
+    axis.set_xlabel("string power fraction 1 − α")
+
+
 def _pyplot():
     import matplotlib
 
@@ -108,22 +145,48 @@ def _band_panels(
         len(transforms), 1, figsize=(11, 2.6 * len(transforms)), squeeze=False
     )
     for axis, transform in zip(axes[:, 0], transforms, strict=True):
+        top, bottom = 0.0, 0.0
         for offset, (label, group) in enumerate(groups.items()):
             rows = summary[(summary["group"] == group) & (summary["transform"] == transform)]
             if rows.empty or rows[value].isna().all():
                 continue
-            x = np.arange(len(rows)) + 0.08 * (offset - len(groups) / 2)
-            axis.errorbar(x, rows[value], yerr=rows[error], fmt="o", ms=3, capsize=2, label=label)
-            axis.set_xticks(np.arange(len(rows)), rows["band"], fontsize=8)
+            # Side by side within a band: the groups span 80 % of the band spacing.
+            x = np.arange(len(rows)) + 0.8 / len(groups) * (offset - (len(groups) - 1) / 2)
+            style = _style(offset)
+            axis.errorbar(
+                x,
+                rows[value],
+                yerr=rows[error],
+                ls="none",
+                ms=4,
+                capsize=2,
+                label=label,
+                color=style["color"],
+                marker=style["marker"],
+            )
+            axis.set_xticks(np.arange(len(rows)), rows["band"], fontsize=9)
+            reach = (rows[value] + rows[error].fillna(0)).to_numpy(dtype=float)
+            top = max(top, np.nanmax(reach))
+            bottom = min(bottom, np.nanmin((rows[value] - rows[error].fillna(0)).to_numpy(float)))
         axis.axhline(0, color="k", lw=0.6)
         axis.set_yscale("symlog", linthresh=0.1)
-        axis.set_ylabel(_tex(ylabel))
-        axis.set_title(transform, fontsize=10, loc="left")
+        # Head room above the largest point and its error bar: nothing is clipped.
+        axis.set_ylim(bottom * 3 if bottom < -0.1 else -0.3, max(top * 3, 1.0))
+        axis.set_ylabel(_tex(ylabel), fontsize=10)
+        axis.set_title(transform, fontsize=11, loc="left")
         axis.grid(True, alpha=0.3)
-    axes[0, 0].legend(ncol=min(len(groups), 5), fontsize=8, loc="upper right")
-    axes[-1, 0].set_xlabel("band (scale j, or j,d / j,r)")
-    figure.suptitle(_tex(title))
-    figure.tight_layout()
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    figure.legend(
+        handles,
+        labels,
+        ncol=min(len(labels), 5),
+        fontsize=9,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.985),
+    )
+    axes[-1, 0].set_xlabel("band (scale j, or j,d / j,r)", fontsize=10)
+    figure.suptitle(_tex(title), y=0.999, fontsize=12)
+    figure.tight_layout(rect=(0, 0, 1, 0.95))
     figure.savefig(path, dpi=100)
     plt.close(figure)
 
@@ -165,13 +228,13 @@ def plot_products(
     plt = _pyplot()
     values = table[list(columns)].to_numpy(dtype=float)
     shown = np.log10(np.clip(np.abs(values), 1e-3, None))
-    figure, axis = plt.subplots(figsize=(6.5, 0.32 * len(table) + 1.5))
+    figure, axis = plt.subplots(figsize=(9, 0.42 * len(table) + 2.0))
     image = axis.imshow(shown, aspect="auto", cmap="viridis", vmin=-3)
-    axis.set_xticks(range(len(columns)), columns)
+    axis.set_xticks(range(len(columns)), columns, fontsize=10)
     axis.set_yticks(
         range(len(table)),
         [_tex(p) + "  " + b for p, b in zip(table["product"], table["bands"], strict=True)],
-        fontsize=7,
+        fontsize=10,
     )
     for (i, j), value in np.ndenumerate(values):
         axis.text(
@@ -180,11 +243,13 @@ def plot_products(
             f"{value:.3g}",
             ha="center",
             va="center",
-            fontsize=6,
+            fontsize=9,
             color="w" if shown[i, j] < shown.max() - 1.5 else "k",
         )
-    figure.colorbar(image, ax=axis, label=_tex("log10 |𝒦_A · 𝒦_B|"))
-    axis.set_title("Products of normalised kurtosis", fontsize=10)
+    colour_bar = figure.colorbar(image, ax=axis)
+    colour_bar.set_label(_tex("log10 |𝒦_A · 𝒦_B| (dimensionless)"), fontsize=10)
+    axis.set_xlabel("mixture", fontsize=10)
+    axis.set_title("Products of normalised kurtosis (signed values printed)", fontsize=11)
     figure.tight_layout()
     figure.savefig(path, dpi=100)
     plt.close(figure)
@@ -193,25 +258,26 @@ def plot_products(
 def plot_detection(curves: Mapping[str, pd.DataFrame], path: str | os.PathLike[str]) -> None:
     """Significance 𝒦/error of each estimator against the string power fraction 1 − α."""
     plt = _pyplot()
-    figure, axes = plt.subplots(1, len(curves), figsize=(6 * len(curves), 4.5), squeeze=False)
+    figure, axes = plt.subplots(1, len(curves), figsize=(6.5 * len(curves), 6.0), squeeze=False)
     for axis, (title, table) in zip(axes[0], curves.items(), strict=True):
-        for (estimator, band), rows in table.groupby(["estimator", "band"], sort=False):
+        groups = table.groupby(["estimator", "band"], sort=False)
+        for index, ((estimator, band), rows) in enumerate(groups):
             axis.errorbar(
                 rows["string_fraction"],
                 rows["value"],
                 yerr=rows["error"],
-                marker="o",
-                ms=3,
+                ms=4,
                 capsize=2,
                 label=f"{estimator} ({band})",
+                **_style(index),
             )
-        axis.set_xscale("symlog", linthresh=0.01)
+        _fraction_axis(axis, table["string_fraction"])
         axis.set_yscale("symlog", linthresh=1)
-        axis.set_xlabel("string power fraction 1 − α")
-        axis.set_ylabel(_tex("𝒦 or product (bootstrap errors)"))
+        axis.set_ylabel(_tex("𝒦 or product (dimensionless, bootstrap errors)"))
         axis.set_title(title)
         axis.grid(True, alpha=0.3)
-        axis.legend(fontsize=7)
+        # The legend under the panel: it hides no point.
+        axis.legend(fontsize=8, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.13))
     figure.tight_layout()
     figure.savefig(path, dpi=100)
     plt.close(figure)
@@ -222,8 +288,18 @@ def plot_roc(curves: Mapping[str, Mapping[str, tuple]], path: str | os.PathLike[
     plt = _pyplot()
     figure, axes = plt.subplots(1, len(curves), figsize=(5 * len(curves), 4.5), squeeze=False)
     for axis, (title, estimators) in zip(axes[0], curves.items(), strict=True):
-        for name, (false_alarm, detection) in estimators.items():
-            axis.plot(false_alarm, detection, label=name, drawstyle="steps-post")
+        for index, (name, (false_alarm, detection)) in enumerate(estimators.items()):
+            style = _style(index)
+            axis.plot(
+                false_alarm,
+                detection,
+                label=name,
+                drawstyle="steps-post",
+                color=style["color"],
+                marker=style["marker"],
+                markevery=0.1,
+                ms=4,
+            )
         axis.plot([0, 1], [0, 1], color="k", lw=0.6, ls=":")
         axis.set_xlabel("false-alarm rate (twins above threshold)")
         axis.set_ylabel("detection rate (maps above threshold)")
@@ -239,20 +315,19 @@ def plot_single_map_rates(
 ) -> None:
     """Fraction of single maps detected at a fixed false-alarm rate against 1 − α."""
     plt = _pyplot()
-    figure, axes = plt.subplots(1, len(rates), figsize=(6 * len(rates), 4.5), squeeze=False)
+    figure, axes = plt.subplots(1, len(rates), figsize=(6.5 * len(rates), 5.5), squeeze=False)
     column = f"detected_at_{false_alarm}"
     level = float(false_alarm.removesuffix("pc")) / 100
     for axis, (title, table) in zip(axes[0], rates.items(), strict=True):
-        for estimator, rows in table.groupby("estimator", sort=False):
-            axis.plot(rows["string_fraction"], rows[column], marker="o", ms=3, label=estimator)
+        for index, (estimator, rows) in enumerate(table.groupby("estimator", sort=False)):
+            axis.plot(rows["string_fraction"], rows[column], ms=4, label=estimator, **_style(index))
         axis.axhline(level, color="k", lw=0.6, ls=":", label=f"false-alarm rate {level:g}")
-        axis.set_xscale("symlog", linthresh=0.01)
+        _fraction_axis(axis, table["string_fraction"])
         axis.set_ylim(-0.02, 1.02)
-        axis.set_xlabel("string power fraction 1 − α")
         axis.set_ylabel(f"maps detected at {100 * level:g} % false alarm")
         axis.set_title(f"{title}: one observed sky")
         axis.grid(True, alpha=0.3)
-        axis.legend(fontsize=7)
+        axis.legend(fontsize=8, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.13))
     figure.tight_layout()
     figure.savefig(path, dpi=100)
     plt.close(figure)
@@ -291,25 +366,27 @@ def plot_study_comparison(
     )
     for row, (mixture, title) in enumerate((("d2", "D2"), ("d3", "D3"))):
         for axis, estimator in zip(axes[row], estimators, strict=True):
-            for label, frames in studies.items():
+            fractions = []
+            for index, (label, frames) in enumerate(studies.items()):
                 curves = frames[f"curves/{mixture}"]
                 rows = curves[curves["estimator"] == estimator].sort_values("string_fraction")
                 band = rows["band"].iloc[0] if len(rows) else "?"
+                fractions += list(rows["string_fraction"])
                 axis.plot(
                     rows["string_fraction"],
                     rows["significance"],
-                    marker="o",
-                    ms=3,
+                    ms=4,
                     label=f"{label} ({band})",
+                    **_style(index),
                 )
             axis.axhline(3.0, color="k", lw=0.6, ls=":")
-            axis.set_xscale("symlog", linthresh=0.01)
+            _fraction_axis(axis, fractions)
             axis.set_yscale("symlog", linthresh=1)
             axis.set_title(f"{title}, {estimator}", fontsize=9)
             axis.grid(True, alpha=0.3)
-            axis.legend(fontsize=6)
-            if row == 1:
-                axis.set_xlabel("string fraction 1 − α")
+            axis.legend(fontsize=7)
+            if row == 0:
+                axis.set_xlabel("")
         axes[row][0].set_ylabel(_tex("significance 𝒦 / error"))
     figure.tight_layout()
     figure.savefig(path, dpi=100)
