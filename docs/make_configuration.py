@@ -87,8 +87,7 @@ def _rows(node: dict[str, Any], prefix: str = "") -> list[str]:
             rows += _rows(child, f"{name}.")
             continue
         rows.append(
-            f"| `{name}` | {_type(child)} | {_default(child)} | {_allowed(child)} "
-            f"| {description} |"
+            f"| `{name}` | {_type(child)} | {_default(child)} | {_allowed(child)} | {description} |"
         )
     return rows
 
