@@ -1,0 +1,123 @@
+"""The paper's numbers as data, and ours beside them.
+
+``data/paper_tables.csv`` holds every value of the paper's Tables 1-7 and Annex
+A1-A4 (Starck, Aghanim & Forni 2004), transcribed once: ``table``, ``dataset``
+(cmb, ksz, cs, d1, d2, d3), ``transform`` (our table names; products as
+``atrous_x_curvelet``), ``band`` (as printed), ``quantity`` (kurtosis_mean,
+kurtosis_std, kurtosis_over_sigma_gaussian, normalised_kurtosis, product), ``value``
+and a ``note`` where the printed table needs one (the Annex prints 𝒦 and products
+unsigned; Table A2 prints its fifth OWT level as a second "4,d").
+
+:func:`paper_comparison` sets our value beside each, with its error, the ratio and the
+pull (ours − paper)/error.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+from importlib import resources
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["paper_comparison", "paper_values"]
+
+#: The paper's mixtures at the α of its study.
+PAPER_ALPHA = "0.82"
+
+
+@cache
+def _paper_csv() -> pd.DataFrame:
+    with resources.files("nongauss").joinpath("data/paper_tables.csv").open() as handle:
+        return pd.read_csv(handle, dtype={"table": str, "band": str, "note": str})
+
+
+def paper_values() -> pd.DataFrame:
+    """Every value of the paper's tables, one row each (a copy)."""
+    table = _paper_csv().copy()
+    table["note"] = table["note"].fillna("")
+    return table
+
+
+def _group(dataset: str, alpha_label: str) -> str:
+    return f"{dataset}/alpha_{alpha_label}" if dataset in {"d2", "d3"} else dataset
+
+
+def _ours(
+    row: pd.Series, summary: pd.DataFrame, products: pd.DataFrame, alpha_label: str
+) -> tuple[float, float]:
+    """Our value of a paper row and its error (NaN, NaN where we have none)."""
+    group = _group(row["dataset"], alpha_label)
+    if row["quantity"] == "product":
+        first, _, second = row["transform"].partition("_x_")
+        band_a, _, band_b = row["band"].partition(" - ")
+        hit = products[
+            (products["group"] == group)
+            & (products["product"] == row["transform"])
+            & (products["band_a"] == band_a)
+            & (products["band_b"] == band_b)
+        ]
+        if hit.empty:
+            return math.nan, math.nan
+        return float(hit["value"].iloc[0]), float(hit["error"].iloc[0])
+    hit = summary[
+        (summary["group"] == group)
+        & (summary["transform"] == row["transform"])
+        & (summary["band"] == row["band"])
+    ]
+    if hit.empty:
+        return math.nan, math.nan
+    band = hit.iloc[0]
+    n = float(band["n_realisations"])
+    quantity = row["quantity"]
+    if quantity == "kurtosis_mean":
+        return float(band["kurtosis_mean"]), float(band["kurtosis_std"]) / math.sqrt(n)
+    if quantity == "kurtosis_std":
+        return float(band["kurtosis_std"]), float(band["kurtosis_std"]) / math.sqrt(2 * (n - 1))
+    if quantity == "normalised_kurtosis":
+        return float(band["normalised_kurtosis"]), float(band["normalised_kurtosis_error"])
+    value = float(band["kurtosis_over_sigma_gaussian"])
+    # K̄/σ_KG: the error of K̄ (σ_K/√n) over σ_KG, i.e. the value's own scale.
+    scale = value / float(band["kurtosis_mean"]) if band["kurtosis_mean"] else math.nan
+    return value, float(band["kurtosis_std"]) / math.sqrt(n) * scale
+
+
+def paper_comparison(
+    summary: pd.DataFrame, products: pd.DataFrame, alpha_label: str = PAPER_ALPHA
+) -> pd.DataFrame:
+    """Each value of the paper beside ours: ``ours``, ``error``, ``ratio``, ``pull``.
+
+    ``summary`` and ``products`` are the study's tables
+    (:func:`nongauss.io.read_kurtosis_table`, :func:`nongauss.io.read_products_table`);
+    the paper's D2 and D3 are compared with our ``alpha_label``. Where the paper prints
+    a magnitude (its note says so) we compare |ours|. The maxima tables (1-6) are
+    compared at the band the paper printed, which need not be our own maximum.
+    """
+    table = paper_values()
+    values = [_ours(row, summary, products, alpha_label) for _, row in table.iterrows()]
+    ours = np.array([v for v, _ in values], dtype=float)
+    error = np.array([e for _, e in values], dtype=float)
+    unsigned = table["note"].str.contains("unsigned").to_numpy()
+    ours = np.where(unsigned, np.abs(ours), ours)
+    paper = table["value"].to_numpy(dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        table["ours"] = ours
+        table["error"] = error
+        table["ratio"] = np.where(paper != 0, ours / paper, np.nan)
+        table["pull"] = np.where(error > 0, (ours - paper) / error, np.nan)
+    return table.rename(columns={"value": "paper"})[
+        [
+            "table",
+            "dataset",
+            "transform",
+            "band",
+            "quantity",
+            "paper",
+            "ours",
+            "error",
+            "ratio",
+            "pull",
+            "note",
+        ]
+    ]
