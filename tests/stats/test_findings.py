@@ -52,7 +52,7 @@ def paper_like() -> tuple[pd.DataFrame, pd.DataFrame]:
     for name, group in MIX.items():
         strings = name != "d1"
         for j in ("1", "2"):
-            value = (60000.0 if j == "1" else 60.0) if strings else (600.0 if j == "1" else 0.01)
+            value = (60000.0 if j == "1" else 2000.0) if strings else (600.0 if j == "1" else 12.0)
             products.append((group, "atrous_x_curvelet", j, f"{j},1", value, 1.0))
     return pd.DataFrame(rows), pd.DataFrame(
         products, columns=["group", "product", "band_a", "band_b", "value", "error"]
@@ -141,3 +141,128 @@ def test_other_ridgelet_block_sizes_flow_through_findings_and_tables():
     assert "Local ridgelets (B = 20)" in set(tables["table4_d1"][1]["method"])
     table7 = tables[f"table7_products_alpha_{ALPHA}"][1]
     assert "𝒦_AT × 𝒦_R20" in set(table7["product"])
+
+
+# Each verdict at its boundary: a table that meets the condition by the smallest margin
+# and one that misses it by the smallest; each quantifier on its own.
+
+ERROR = 0.3  # every 𝒦's bootstrap error in paper_like()
+
+
+def _judge(edit):
+    summary, products = paper_like()
+    edit(summary, products)
+    return {f.key: f for f in judge_findings(summary, products, ALPHA)}
+
+
+@pytest.mark.parametrize(("sigmas", "holds"), [(2.99, True), (3.01, False)])
+def test_c_counts_a_best_band_only_where_it_detects(sigmas, holds):
+    # D1's ridgelets: every band below 3σ but band 2 at the largest 𝒦. Below 3σ the best
+    # band is "no detection" (not a failure of the first scale); above, it fails (c).
+    def edit(summary, products):
+        for band, value in (("1", 0.1), ("2", sigmas * ERROR)):
+            _set(summary, "d1", "ridgelet16", band, "normalised_kurtosis", value)
+
+    finding = _judge(edit)["c"]
+    assert finding.holds is holds
+    assert ("D1 ridgelet16: no detection" in finding.evidence) is holds
+
+
+@pytest.mark.parametrize(("moved", "holds"), [(("d1",), True), (("d1", "d2"), False)])
+def test_d_needs_the_diagonal_band_in_two_of_three_mixtures(moved, holds):
+    def edit(summary, products):
+        for mixture in moved:
+            _set(summary, MIX[mixture], "owt", "1,1", "normalised_kurtosis", 1900.0)
+
+    assert _judge(edit)["d"].holds is holds
+
+
+@pytest.mark.parametrize(("beaten", "holds"), [(("d2",), True), (("d2", "d3"), False)])
+def test_d_needs_the_owt_to_lead_the_transforms_in_two_of_three(beaten, holds):
+    # The paper's conclusion compares transforms: a curvelet above the OWT's best band
+    # in two of three mixtures fails (d) even with the OWT's diagonal band on top.
+    def edit(summary, products):
+        for mixture in beaten:
+            _set(summary, MIX[mixture], "curvelet", "1,1", "normalised_kurtosis", 1800.1)
+
+    finding = _judge(edit)["d"]
+    assert finding.holds is holds
+    assert "transform of largest 𝒦" in finding.evidence
+
+
+@pytest.mark.parametrize(("d1_sigmas", "holds"), [(3.01, True), (2.99, False)])
+def test_f_needs_a_measured_d1(d1_sigmas, holds):
+    # A D1 compatible with 0: the ratio is to noise, not the paper's separation.
+    def edit(summary, products):
+        _set(summary, "d1", "curvelet", "1,1", "normalised_kurtosis", d1_sigmas * ERROR)
+        _set(summary, "d1", "curvelet", "2,1", "normalised_kurtosis", 0.1)
+
+    finding = _judge(edit)["f"]
+    assert finding.holds is holds
+    assert ("compatible with 0" in finding.evidence) is (not holds)
+
+
+@pytest.mark.parametrize(("d3_ratio", "holds"), [(5.0, True), (4.99, False)])
+def test_f_takes_the_smaller_of_the_two_ratios(d3_ratio, holds):
+    # D2/D1 stays 20; D3/D1 sets the verdict: the minimum, not the maximum, decides.
+    def edit(summary, products):
+        _set(summary, "d1", "curvelet", "1,1", "normalised_kurtosis", 10.0)
+        _set(summary, MIX["d2"], "curvelet", "1,1", "normalised_kurtosis", 200.0)
+        _set(summary, MIX["d3"], "curvelet", "1,1", "normalised_kurtosis", 10.0 * d3_ratio)
+
+    assert _judge(edit)["f"].holds is holds
+
+
+def _set_product(products, group, j, value):
+    mask = (products["group"] == group) & (products["band_a"] == j)
+    products.loc[mask, "value"] = value
+
+
+@pytest.mark.parametrize(("d1_value", "holds"), [(3.01, True), (2.99, False)])
+def test_g_needs_a_measured_d1_product(d1_value, holds):
+    # Products carry error 1: a D1 product of 2.99 is compatible with 0.
+    def edit(summary, products):
+        _set_product(products, "d1", "2", d1_value)
+        _set_product(products, MIX["d3"], "2", 10.0 * d1_value)
+
+    finding = _judge(edit)["g"]
+    assert finding.holds is holds
+    assert ("compatible with 0" in finding.evidence) is (not holds)
+
+
+@pytest.mark.parametrize(("ratio", "holds"), [(10.0, True), (9.99, False)])
+def test_g_needs_orders_of_magnitude_at_both_scales(ratio, holds):
+    def edit(summary, products):
+        _set_product(products, "d1", "2", 12.0)
+        _set_product(products, MIX["d3"], "2", 12.0 * ratio)
+
+    assert _judge(edit)["g"].holds is holds
+
+
+@pytest.mark.parametrize(
+    ("group", "sigmas", "holds"),
+    [("d1", 3.0, True), ("d1", 3.01, False), ("d2", 3.01, True), ("d2", 3.0, False)],
+)
+def test_e_boundaries_of_compatible_and_non_zero(group, sigmas, holds):
+    def edit(summary, products):
+        _set(summary, MIX[group], "ridgelet16", "1", "normalised_kurtosis", sigmas * ERROR)
+        if group == "d2":  # keep D3 as D2
+            _set(summary, MIX["d3"], "ridgelet16", "1", "normalised_kurtosis", sigmas * ERROR)
+
+    assert _judge(edit)["e"].holds is holds
+
+
+def test_a_d1_compatible_with_zero_table_fails_f_and_g_whatever_the_ratios():
+    # Our run's situation: D1's à trous and curvelet 𝒦 are noise (≈ 0 ± 0.15), so the
+    # ratios are huge; the paper's findings (f), (g) are about a measured D1.
+    def edit(summary, products):
+        for transform in ("atrous", "curvelet"):
+            rows = (summary["group"] == "d1") & (summary["transform"] == transform)
+            summary.loc[rows, "normalised_kurtosis"] = 0.05
+            summary.loc[rows, "normalised_kurtosis_error"] = 0.15
+        products.loc[products["group"] == "d1", "value"] = 0.003
+        products.loc[products["group"] == "d1", "error"] = 0.03
+
+    findings = _judge(edit)
+    assert findings["f"].holds is False and findings["g"].holds is False
+    assert "lower bound" in findings["f"].evidence

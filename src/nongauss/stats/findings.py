@@ -8,7 +8,11 @@ reproduces it. The rules, and their thresholds, are spelt out here once:
 - "about the same": the two 𝒦 agree within ``SAME_SIGMA`` combined errors or
   within ``SAME_FRACTION`` of each other;
 - "much smaller": at least ``MUCH_SMALLER`` times smaller;
-- "orders of magnitude": a ratio of at least ``ORDERS_OF_MAGNITUDE``.
+- "orders of magnitude": a ratio of at least ``ORDERS_OF_MAGNITUDE``;
+- "detects": 𝒦 > ``DETECTION_SIGMA`` errors; a best band that is no detection is
+  reported as such and does not count for (c);
+- a ratio to a D1 value compatible with 0 (f, g) is a lower bound, not a measured
+  separation: those findings need D1's own value to be non-zero, as the paper's were.
 """
 
 from __future__ import annotations
@@ -24,6 +28,10 @@ from nongauss.stats.reduce import band_scale
 __all__ = ["Finding", "judge_findings", "render_summary"]
 
 COMPATIBLE_SIGMA = 3.0
+#: A band "detects" where 𝒦 exceeds this many bootstrap errors.
+DETECTION_SIGMA = 3.0
+_MAXIMA_TABLES = (("4", "d1"), ("5", "d2"), ("6", "d3"))
+_ANNEX_TABLES = (("A1", "d1"), ("A2", "d2"), ("A3", "d3"))
 SAME_SIGMA = 3.0
 SAME_FRACTION = 0.25
 MUCH_SMALLER = 5.0
@@ -38,6 +46,9 @@ class Finding:
     claim: str
     evidence: str
     holds: bool
+    #: The paper's values it rests on, quoted in summary.md beside ours: (table, dataset,
+    #: quantity, transform prefix or "" for all) rows of :func:`nongauss.paper.paper_values`.
+    paper_rows: tuple[tuple[str, str, str, str], ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "holds", bool(self.holds))  # never a numpy bool
@@ -52,14 +63,25 @@ def _rows(summary: pd.DataFrame, group: str, transform: str | None = None) -> pd
     return rows
 
 
+def _kurtosis_error(row: pd.Series) -> float:
+    """Standard error of a band's K̄: its scatter over √(realisations)."""
+    n = float(row.get("n_realisations", np.nan))
+    return float(row["kurtosis_std"]) / np.sqrt(n) if n > 0 else np.nan
+
+
 def _best_transform_by_kurtosis(summary: pd.DataFrame, group: str) -> tuple[str | None, str]:
     rows = _rows(summary, group)
     if rows["kurtosis_mean"].isna().all():
         return None, f"no defined K̄: every {group} map is empty"
     best = rows.loc[rows["kurtosis_mean"].idxmax()]
-    per_transform = rows.groupby("transform", sort=False)["kurtosis_mean"].max()
-    listing = ", ".join(f"{t} {v:.3g}" for t, v in per_transform.items())
-    return best["transform"], f"largest K̄ per transform: {listing}; largest: {best['transform']}"
+    listing = []
+    for transform, bands in rows.groupby("transform", sort=False):
+        top = bands.loc[bands["kurtosis_mean"].idxmax()]
+        error = _kurtosis_error(top) if "kurtosis_std" in top else np.nan
+        listing.append(f"{transform} {top['kurtosis_mean']:.3g} ± {error:.2g} (band {top['band']})")
+    return best[
+        "transform"
+    ], f"largest K̄ per transform: {', '.join(listing)}; largest: {best['transform']}"
 
 
 def _best_band(rows: pd.DataFrame, column: str = "normalised_kurtosis") -> pd.Series:
@@ -68,6 +90,15 @@ def _best_band(rows: pd.DataFrame, column: str = "normalised_kurtosis") -> pd.Se
 
 def _best_normalised(summary: pd.DataFrame, group: str, transform: str) -> pd.Series:
     return _best_band(_rows(summary, group, transform))
+
+
+def _detected(row: pd.Series) -> bool:
+    """𝒦 above ``DETECTION_SIGMA`` bootstrap errors (the study's 3σ)."""
+    return bool(row["normalised_kurtosis"] > DETECTION_SIGMA * row["normalised_kurtosis_error"])
+
+
+def _shown(row: pd.Series) -> str:
+    return f"{row['normalised_kurtosis']:.3g} ± {row['normalised_kurtosis_error']:.2g}"
 
 
 def _tables_of(summary: pd.DataFrame, transform: str) -> list[str]:
@@ -87,7 +118,13 @@ def _tables_of(summary: pd.DataFrame, transform: str) -> list[str]:
 def judge_findings(
     summary: pd.DataFrame, products: pd.DataFrame, alpha_label: str
 ) -> list[Finding]:
-    """Judge findings a-g for the mixtures at α = ``alpha_label`` ("0.82")."""
+    """Judge findings a-g for the mixtures at α = ``alpha_label`` ("0.82").
+
+    The rules (module docstring) are the decisions: a best band counts only where it is
+    a detection (𝒦 > 3σ); (d) asks both the OWT's own bands and the transforms against
+    each other; (f) and (g) count a separation only when D1's own value is measured
+    (not compatible with 0): a ratio to noise is a lower bound, not the paper's finding.
+    """
     d1, d2, d3 = "d1", f"d2/alpha_{alpha_label}", f"d3/alpha_{alpha_label}"
     mixtures = {"D1": d1, "D2": d2, "D3": d3}
     findings = []
@@ -99,6 +136,7 @@ def judge_findings(
             "For KSZ alone the à trous transform gives the largest kurtosis.",
             evidence,
             best == "atrous",
+            (("2", "ksz", "kurtosis_mean", ""),),
         )
     )
     best, evidence = _best_transform_by_kurtosis(summary, "cs")
@@ -108,35 +146,57 @@ def judge_findings(
             "For strings alone the bi-orthogonal wavelet gives the largest kurtosis.",
             evidence,
             best == "owt",
+            (("3", "cs", "kurtosis_mean", ""),),
         )
     )
 
-    first_scale, notes = True, []
+    first_scale, detected_per_mixture, notes = True, dict.fromkeys(mixtures, 0), []
     for name, group in mixtures.items():
         for transform, rows in _rows(summary, group).groupby("transform", sort=False):
-            band = _best_band(rows)["band"]
-            notes.append(f"{name} {transform} {band}")
-            first_scale &= band_scale(band) == 1
+            row = _best_band(rows)
+            if not _detected(row):
+                notes.append(
+                    f"{name} {transform}: no detection (best {row['band']}: {_shown(row)})"
+                )
+                continue
+            detected_per_mixture[name] += 1
+            notes.append(f"{name} {transform} {row['band']} ({_shown(row)})")
+            first_scale &= band_scale(row["band"]) == 1
+    every_mixture = all(count > 0 for count in detected_per_mixture.values())
     findings.append(
         Finding(
             "c",
             "In D1-D3 every transform detects best at its first scale.",
-            "band of largest 𝒦: " + "; ".join(notes),
-            first_scale,
+            "band of largest 𝒦 where it is a detection (> 3σ): "
+            + "; ".join(notes)
+            + f" (detected bands at the first scale: {first_scale}; a detection in every "
+            f"mixture: {every_mixture})",
+            first_scale and every_mixture,
+            tuple((t, d, "normalised_kurtosis", "") for t, d in _MAXIMA_TABLES),
         )
     )
 
-    diagonal, notes = 0, []
+    diagonal, leading, notes, across = 0, 0, [], []
     for name, group in mixtures.items():
-        band = _best_normalised(summary, group, "owt")["band"]
-        notes.append(f"{name} {band}")
-        diagonal += band == "1,3"
+        owt = _best_normalised(summary, group, "owt")
+        notes.append(f"{name} {owt['band']} ({_shown(owt)})")
+        diagonal += owt["band"] == "1,3"
+        tops = {
+            t: _best_band(rows)
+            for t, rows in _rows(summary, group).groupby("transform", sort=False)
+        }
+        winner = max(tops, key=lambda t: tops[t]["normalised_kurtosis"])
+        leading += winner == "owt"
+        across.append(f"{name} {winner} ({_shown(tops[winner])})")
     findings.append(
         Finding(
             "d",
-            "The OWT diagonal band (1,3) is the most sensitive in the mixtures.",
-            f"OWT band of largest 𝒦: {', '.join(notes)} ({diagonal} of 3 are 1,3)",
-            diagonal >= 2,
+            "The OWT diagonal band (1,3) is the most sensitive in the mixtures, and the OWT "
+            "the most powerful detector (the paper's conclusion).",
+            f"OWT band of largest 𝒦: {', '.join(notes)} ({diagonal} of 3 are 1,3); transform "
+            f"of largest 𝒦: {', '.join(across)} ({leading} of 3 are the OWT; both need 2 of 3)",
+            diagonal >= 2 and leading >= 2,
+            tuple((t, d, "normalised_kurtosis", "") for t, d in _MAXIMA_TABLES),
         )
     )
 
@@ -176,6 +236,7 @@ def judge_findings(
             f"{evidence} (compatible with 0 for D1: {compatible}; non-zero for D2: "
             f"{nonzero}; D3 as D2: {same})",
             compatible and nonzero and same,
+            tuple((t, d, "normalised_kurtosis", "ridgelet") for t, d in _ANNEX_TABLES),
         )
     )
 
@@ -183,19 +244,31 @@ def judge_findings(
         name: _best_normalised(summary, group, "curvelet") for name, group in mixtures.items()
     }
     values = {name: row["normalised_kurtosis"] for name, row in curvelet.items()}
+    d1_error = curvelet["D1"]["normalised_kurtosis_error"]
+    d1_measured = _detected(curvelet["D1"])
     ratios = [values[n] / values["D1"] if values["D1"] > 0 else np.inf for n in ("D2", "D3")]
+    bound = min(values["D2"], values["D3"]) / (COMPATIBLE_SIGMA * d1_error)
+    if d1_measured:
+        judged = f"D2/D1 = {ratios[0]:.3g}, D3/D1 = {ratios[1]:.3g}"
+    else:
+        judged = (
+            f"D1's curvelet 𝒦 is compatible with 0: the ratios ({ratios[0]:.3g}, "
+            f"{ratios[1]:.3g}) measure noise; only a lower bound, > {bound:.3g}, is known"
+        )
     findings.append(
         Finding(
             "f",
-            "The curvelet 𝒦 is much smaller for D1 than for D2 and D3 (the paper: about 20 times).",
+            "The curvelet 𝒦 is much smaller for D1 than for D2 and D3 (the paper: about 20 "
+            "times), D1's own being non-zero.",
             "largest curvelet 𝒦: "
-            + ", ".join(f"{n} {values[n]:.3g} (band {curvelet[n]['band']})" for n in mixtures)
-            + f"; D2/D1 = {ratios[0]:.3g}, D3/D1 = {ratios[1]:.3g}",
-            min(ratios) >= MUCH_SMALLER,
+            + ", ".join(f"{n} {_shown(curvelet[n])} (band {curvelet[n]['band']})" for n in mixtures)
+            + f"; {judged}",
+            d1_measured and min(ratios) >= MUCH_SMALLER,
+            tuple((t, d, "normalised_kurtosis", "curvelet") for t, d in _MAXIMA_TABLES),
         )
     )
 
-    separated, notes = True, []
+    separated, measured, notes = True, True, []
     for j in (1, 2):
         best = {}
         for name in ("D1", "D3"):
@@ -204,26 +277,91 @@ def judge_findings(
                 & (products["product"] == "atrous_x_curvelet")
                 & (products["band_a"] == str(j))
             ]
-            best[name] = rows["value"].abs().max()
-        ratio = best["D3"] / best["D1"] if best["D1"] > 0 else np.inf
+            best[name] = rows.loc[rows["value"].abs().idxmax()]
+        d1_value, d1_error = abs(best["D1"]["value"]), best["D1"]["error"]
+        d1_known = d1_value > COMPATIBLE_SIGMA * d1_error
+        ratio = abs(best["D3"]["value"]) / d1_value if d1_value > 0 else np.inf
         notes.append(
-            f"scale {j}: max |𝒦_AT·𝒦_CUR| D3 {best['D3']:.3g}, D1 {best['D1']:.3g}, "
-            f"ratio {ratio:.3g}"
+            f"scale {j}: max |𝒦_AT·𝒦_CUR| D3 {best['D3']['value']:.3g} "
+            f"± {best['D3']['error']:.2g}, D1 {best['D1']['value']:.3g} ± {d1_error:.2g}"
+            + (f", ratio {ratio:.3g}" if d1_known else ", D1 compatible with 0 (ratio to noise)")
         )
         separated &= ratio >= ORDERS_OF_MAGNITUDE
+        measured &= d1_known
     findings.append(
         Finding(
             "g",
-            "𝒦_AT·𝒦_CUR separates D1 from D3 by orders of magnitude at scales 1 and 2.",
+            "𝒦_AT·𝒦_CUR separates D1 from D3 by orders of magnitude at scales 1 and 2, "
+            "D1's own being non-zero.",
             "; ".join(notes),
-            separated,
+            separated and measured,
+            (
+                ("7", "d1", "product", "atrous_x_curvelet"),
+                ("7", "d3", "product", "atrous_x_curvelet"),
+            ),
         )
     )
     return findings
 
 
-def render_summary(findings: list[Finding], alpha_label: str, provenance: str) -> str:
-    """``results/summary.md``: each finding, its numbers and whether this run reproduces it."""
+def _quoted_lines(finding: Finding, comparison: pd.DataFrame) -> list[str]:
+    """The paper's values a finding rests on, ours beside them (a Markdown table)."""
+    picked = []
+    for table, dataset, quantity, transform in finding.paper_rows:
+        rows = comparison[
+            (comparison["table"] == table)
+            & (comparison["dataset"] == dataset)
+            & (comparison["quantity"] == quantity)
+            & comparison["transform"].str.startswith(transform)
+        ]
+        if transform == "ridgelet":
+            rows = rows[rows["band"] == "1"]
+        picked.append(rows)
+    rows = pd.concat(picked) if picked else comparison.iloc[0:0]
+    if rows.empty:
+        return []
+    cells = [
+        [
+            f"Table {r.table}",
+            r.dataset.upper(),
+            r.transform,
+            r.band,
+            r.quantity,
+            f"{r.paper:.4g}",
+            "" if r.ours != r.ours else f"{r.ours:.4g} ± {r.error:.2g}",
+            "" if r.ratio != r.ratio else f"{r.ratio:.3g}",
+        ]
+        for r in rows.itertuples(index=False)
+    ]
+    headers = [
+        "paper's table",
+        "dataset",
+        "transform",
+        "band",
+        "quantity",
+        "paper",
+        "ours",
+        "ours/paper",
+    ]
+    return [
+        "The paper's values it rests on, ours beside them:",
+        "",
+        *markdown_table(headers, cells),
+        "",
+    ]
+
+
+def render_summary(
+    findings: list[Finding],
+    alpha_label: str,
+    provenance: str,
+    comparison: pd.DataFrame | None = None,
+) -> str:
+    """``results/summary.md``: each finding, its numbers and whether this run reproduces it.
+
+    With ``comparison`` (:func:`nongauss.paper.paper_comparison`) each finding also
+    quotes the paper's values it rests on, ours beside them.
+    """
     held = sum(f.holds for f in findings)
     lines = [
         "# Summary of findings",
@@ -232,8 +370,11 @@ def render_summary(findings: list[Finding], alpha_label: str, provenance: str) -
         f"tables for α = {alpha_label}. {held} of {len(findings)} reproduced. {provenance}",
         "",
         "Rules: compatible with 0 = |𝒦| ≤ "
-        f"{COMPATIBLE_SIGMA:g} bootstrap errors; much smaller = ≥ {MUCH_SMALLER:g}×; "
-        f"orders of magnitude = ratio ≥ {ORDERS_OF_MAGNITUDE:g}.",
+        f"{COMPATIBLE_SIGMA:g} bootstrap errors; a detection = 𝒦 > {DETECTION_SIGMA:g} errors "
+        f"(a best band that is none does not count); much smaller = ≥ {MUCH_SMALLER:g}×; "
+        f"orders of magnitude = ratio ≥ {ORDERS_OF_MAGNITUDE:g}; a ratio to a D1 value "
+        "compatible with 0 is a lower bound, not a separation. The paper's values are "
+        "compared at the band it printed; its Annex prints magnitudes (compared with |ours|).",
         "",
     ]
     for finding in findings:
@@ -244,6 +385,8 @@ def render_summary(findings: list[Finding], alpha_label: str, provenance: str) -
             f"**{verdict}** — {finding.evidence}",
             "",
         ]
+        if comparison is not None:
+            lines += _quoted_lines(finding, comparison)
     return "\n".join(lines)
 
 
@@ -350,6 +493,9 @@ def summary_document(
     d1 = summary[(summary["group"] == "d1") & (summary["transform"] == "atrous")]
     n_realisations = int(d1["n_realisations"].iloc[0])
     provenance = f"{n_realisations} realisations; config digest {config_digest}."
+    from nongauss.paper import paper_comparison
+
     findings = judge_findings(summary, products, alpha_label)
-    text = render_summary(findings, alpha_label, provenance)
+    comparison = paper_comparison(summary, products, alpha_label)
+    text = render_summary(findings, alpha_label, provenance, comparison)
     return text + "\n" + render_detection(detection, alpha_label)
