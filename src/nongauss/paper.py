@@ -21,7 +21,7 @@ from importlib import resources
 import numpy as np
 import pandas as pd
 
-__all__ = ["paper_comparison", "paper_values"]
+__all__ = ["PAPER_ALPHA", "paper_comparison", "paper_values", "render_comparison"]
 
 #: The paper's mixtures at the α of its study.
 PAPER_ALPHA = "0.82"
@@ -121,3 +121,42 @@ def paper_comparison(
             "note",
         ]
     ]
+
+
+def render_comparison(comparison: pd.DataFrame, alpha_label: str) -> str:
+    """``paper_comparison.md``: one table per paper table, ours beside each value."""
+    from nongauss.markdown import markdown_table
+
+    def number(value: float, digits: str = ".4g") -> str:
+        return "" if value != value else format(value, digits)
+
+    lines = [
+        "# The paper's numbers beside ours",
+        "",
+        f"Every value of Starck, Aghanim & Forni (2004), Tables 1-7 and A1-A4, beside this "
+        f"run's (D2, D3 at α = {alpha_label}): our value, its error (K̄: σ_K/√n; σ_K: "
+        "σ_K/√(2(n−1)); 𝒦 and products: bootstrap), ours/paper and the pull "
+        "(ours − paper)/error. The maxima tables are compared at the band the paper printed.",
+        "",
+    ]
+    for table, rows in comparison.groupby("table", sort=False):
+        cells = [
+            [
+                r.dataset.upper(),
+                r.transform,
+                r.band,
+                r.quantity,
+                number(r.paper),
+                number(r.ours),
+                number(r.error, ".2g"),
+                number(r.ratio, ".3g"),
+                number(r.pull, ".3g"),
+                r.note,
+            ]
+            for r in rows.itertuples(index=False)
+        ]
+        headers = ["dataset", "transform", "band", "quantity", "paper", "ours", "error"]
+        lines += [f"## Table {table}", ""]
+        lines += markdown_table([*headers, "ours/paper", "pull", "note"], cells)
+        lines.append("")
+    return "\n".join(lines)

@@ -7,6 +7,7 @@ from snakemake.exceptions import WorkflowError
 
 from nongauss.datasets import alpha_label, paper_table_names
 from nongauss.config import ConfigError, complete_config, config_digest
+from nongauss.paper import PAPER_ALPHA
 from nongauss.sims.mixtures import string_map_index
 
 try:
@@ -85,6 +86,7 @@ COMPARISON_TABLE = f"{RESULTS}/tables/comparison.h5"
 COMPARISON_DOCUMENT = f"{RESULTS}/tables/comparison.md"
 PAPER_TABLE = f"{RESULTS}/tables/{{name}}.{{extension}}"
 PAPER_TABLES_DOCUMENT = f"{RESULTS}/tables/paper_tables.md"
+PAPER_COMPARISON = f"{RESULTS}/tables/paper_comparison.{{extension}}"
 SUMMARY = f"{RESULTS}/summary.md"
 FIGURE = f"{RESULTS}/figures/{{name}}.png"
 ALPHA_FIGURE = f"{RESULTS}/figures/{{name}}_alpha_{{alpha}}.png"

@@ -15,6 +15,7 @@ rule kurtosis_table:
     params:
         root_seed=STUDY["root_seed"],
         n_bootstrap=STUDY["statistics"]["n_bootstrap"],
+        n_string_maps=STUDY["strings"]["n_maps"],
         g_mu=STUDY["strings"]["g_mu"],
         digest=STUDY_DIGEST,
     script:
@@ -33,6 +34,8 @@ rule paper_tables:
             category="Tables",
         ),
         tables=smk_paper_tables(),
+        comparison_csv=PAPER_COMPARISON.format(extension="csv"),
+        comparison_md=PAPER_COMPARISON.format(extension="md"),
     log:
         smk_log("paper_tables"),
     benchmark:
@@ -41,6 +44,7 @@ rule paper_tables:
         ENV
     params:
         alphas=ALPHAS,
+        paper_alpha=PAPER_ALPHA if PAPER_ALPHA in ALPHAS else ALPHAS[0],
     script:
         "../scripts/paper_tables.py"
 

@@ -20,7 +20,9 @@ try:
 except CorruptFileError as error:
     sys.exit(f"kurtosis_table: {error}")  # the message, without a traceback
 tension = (read_scalars(snakemake.input.normalisation)["factor"], params.g_mu)
-summary, products = study_tables(per_map, params.root_seed, params.n_bootstrap, tension)
+summary, products = study_tables(
+    per_map, params.root_seed, params.n_bootstrap, tension, params.n_string_maps
+)
 attrs = {"config_digest": params.digest, "n_bootstrap": params.n_bootstrap}
 write_kurtosis_table(snakemake.output.kurtosis, summary, per_map, attrs)
 write_products_table(snakemake.output.products, products, attrs)

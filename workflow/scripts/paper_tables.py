@@ -1,4 +1,4 @@
-"""Rule paper_tables: the paper's tables as CSV and Markdown."""
+"""Rule paper_tables: the paper's tables as CSV and Markdown; its numbers beside ours."""
 
 import sys
 
@@ -7,6 +7,7 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 from pathlib import Path
 
 from nongauss.io import read_kurtosis_table, read_products_table
+from nongauss.paper import paper_comparison, render_comparison
 from nongauss.tables import paper_tables, to_markdown
 
 summary = read_kurtosis_table(snakemake.input.kurtosis)
@@ -19,3 +20,8 @@ for name, (title, table) in paper_tables(summary, products, snakemake.params.alp
     (folder / f"{name}.md").write_text(markdown)
     sections.append(markdown)
 Path(snakemake.output.document).write_text("\n".join(sections))
+comparison = paper_comparison(summary, products, snakemake.params.paper_alpha)
+comparison.to_csv(snakemake.output.comparison_csv, index=False, float_format="%.6g")
+Path(snakemake.output.comparison_md).write_text(
+    render_comparison(comparison, snakemake.params.paper_alpha)
+)

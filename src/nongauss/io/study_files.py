@@ -71,7 +71,7 @@ STATS_COLUMNS: tuple[str, ...] = (
     "n_coefficients",
 )
 _TEXT_COLUMNS = {"dataset", "transform", "band"}
-#: Summary attributes of a band in the kurtosis table; the last three only where they apply.
+#: Summary attributes of a band in the kurtosis table; the last five only where they apply.
 SUMMARY_COLUMNS: tuple[str, ...] = (
     "kurtosis_mean",
     "kurtosis_std",
@@ -81,6 +81,8 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
     "normalised_kurtosis",
     "normalised_kurtosis_error",
     "kurtosis_over_sigma_gaussian",
+    "g_mu",
+    "paired_d2_difference_error",
 )
 
 

@@ -200,13 +200,15 @@ def judge_findings(
         )
     )
 
-    ridgelet = {}
+    ridgelet, paired = {}, {}
     blocks = _tables_of(summary, "ridgelet")
     for name, group in mixtures.items():
         for block in blocks:
             row = _rows(summary, group, block)
             row = row[row["band"] == "1"].iloc[0]
             ridgelet[name, block] = (row["normalised_kurtosis"], row["normalised_kurtosis_error"])
+            if name == "D3":
+                paired[block] = row.get("paired_d2_difference_error", np.nan)
     compatible = all(
         abs(value) <= COMPATIBLE_SIGMA * error
         for (name, _), (value, error) in ridgelet.items()
@@ -217,12 +219,22 @@ def judge_findings(
         for (name, _), (value, error) in ridgelet.items()
         if name == "D2"
     )
+
+    def difference_error(block: str) -> float:
+        # D2 and D3 share their CMB and strings: the paired bootstrap's error of the
+        # difference where the table has it, else the two errors in quadrature.
+        if np.isfinite(paired.get(block, np.nan)):
+            return float(paired[block])
+        return float(np.hypot(ridgelet["D2", block][1], ridgelet["D3", block][1]))
+
     same = all(
         abs(ridgelet["D2", b][0] - ridgelet["D3", b][0])
-        <= max(
-            SAME_SIGMA * np.hypot(ridgelet["D2", b][1], ridgelet["D3", b][1]),
-            SAME_FRACTION * abs(ridgelet["D2", b][0]),
-        )
+        <= max(SAME_SIGMA * difference_error(b), SAME_FRACTION * abs(ridgelet["D2", b][0]))
+        for b in blocks
+    )
+    differences = "; ".join(
+        f"D3 − D2 {b}: {ridgelet['D3', b][0] - ridgelet['D2', b][0]:.3g} ± "
+        f"{difference_error(b):.2g}"
         for b in blocks
     )
     evidence = "; ".join(
@@ -233,8 +245,8 @@ def judge_findings(
             "e",
             "The ridgelet 𝒦 is compatible with 0 for D1, clearly non-zero for D2, "
             "and about the same for D3 as for D2.",
-            f"{evidence} (compatible with 0 for D1: {compatible}; non-zero for D2: "
-            f"{nonzero}; D3 as D2: {same})",
+            f"{evidence}; {differences} (compatible with 0 for D1: {compatible}; non-zero "
+            f"for D2: {nonzero}; D3 as D2: {same})",
             compatible and nonzero and same,
             tuple((t, d, "normalised_kurtosis", "ridgelet") for t, d in _ANNEX_TABLES),
         )

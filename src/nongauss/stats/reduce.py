@@ -85,10 +85,32 @@ def kurtosis_matrix(per_map: pd.DataFrame, group: str) -> tuple[pd.DataFrame, np
 
 
 def bootstrap_indices(
-    n_realisations: int, n_bootstrap: int, rng: np.random.Generator
+    n_realisations: int,
+    n_bootstrap: int,
+    rng: np.random.Generator,
+    clusters: np.ndarray | None = None,
 ) -> np.ndarray:
-    """(n_bootstrap, n) realisation indices drawn with replacement."""
-    return rng.integers(0, n_realisations, size=(n_bootstrap, n_realisations))
+    """(n_bootstrap, n) realisation indices drawn with replacement.
+
+    With ``clusters`` (one label per realisation: the string map it shares with others),
+    a cluster bootstrap: each resample draws as many clusters as there are, with
+    replacement, then its n realisations from within the drawn clusters. Realisations
+    that share a string map are not independent (3 string maps for 100 realisations):
+    resampling them one by one would take the 3 maps' scatter for 100 maps'.
+    """
+    if clusters is None:
+        return rng.integers(0, n_realisations, size=(n_bootstrap, n_realisations))
+    labels, members = np.unique(np.asarray(clusters), return_inverse=True)
+    if members.size != n_realisations:
+        raise ValueError(f"{members.size} cluster labels for {n_realisations} realisations")
+    order = np.argsort(members, kind="stable")  # realisations grouped by cluster
+    sizes = np.bincount(members, minlength=labels.size)
+    offsets = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    drawn = rng.integers(0, labels.size, size=(n_bootstrap, labels.size))  # clusters
+    slot = rng.integers(0, labels.size, size=(n_bootstrap, n_realisations))
+    cluster = np.take_along_axis(drawn, slot, axis=1)
+    within = (rng.random((n_bootstrap, n_realisations)) * sizes[cluster]).astype(np.int64)
+    return order[offsets[cluster] + within]
 
 
 #: Bootstrap resamples evaluated together by :func:`normalised_kurtosis`.
@@ -216,11 +238,34 @@ def add_string_tension(table: pd.DataFrame, factor: float, g_mu: float) -> pd.Da
     return out
 
 
+def _holds_strings(dataset: str, alpha: str | None) -> bool:
+    """Whether a group's maps hold the string ensemble (so share its few maps)."""
+    if dataset in {"cs", "cs_twin"}:
+        return True
+    return dataset in {"d2", "d3"} and alpha is not None and float(alpha) < 1.0
+
+
+def _paired_differences(summary: pd.DataFrame, kept: dict) -> None:
+    """``paired_d2_difference_error`` of each D3 row: 𝒦(D3) − 𝒦(D2), one bootstrap."""
+    summary["paired_d2_difference_error"] = np.nan
+    for group, (bands, kurtosis, twin_kurtosis, _, _, rows) in kept.items():
+        dataset, alpha = split_group(group)
+        partner = group.replace("d3/", "d2/", 1)
+        if dataset != "d3" or partner not in kept:
+            continue
+        d2_bands, _, _, d2_resamples, d2_replicates, _ = kept[partner]
+        if not bands.equals(d2_bands) or len(kurtosis) != d2_resamples.shape[1]:
+            continue
+        _, paired = normalised_kurtosis(kurtosis, twin_kurtosis, d2_resamples)
+        summary.loc[rows, "paired_d2_difference_error"] = replicate_scatter(paired - d2_replicates)
+
+
 def study_tables(
     per_map: pd.DataFrame,
     root_seed: int,
     n_bootstrap: int = 1000,
     string_tension: tuple[float, float] | None = None,
+    n_string_maps: int | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The paper's numbers from the per-map statistics of a study.
 
@@ -232,7 +277,12 @@ def study_tables(
     Gaussian CMB set (the paper's Tables 1-3). ``products`` has a ``group`` column
     and the rows of :func:`kurtosis_products` for every mixture. With
     ``string_tension`` = (string normalisation factor, ``strings.g_mu``) the summary
-    also has the ``g_mu`` column of :func:`add_string_tension`.
+    also has the ``g_mu`` column of :func:`add_string_tension`. With
+    ``n_string_maps``, groups holding strings (D2, D3 at α < 1, component twins of the
+    strings) are resampled by string map (:func:`bootstrap_indices` with clusters:
+    realisation i uses map i mod n), and each D3 row gets
+    ``paired_d2_difference_error``: the bootstrap error of 𝒦(D3) − 𝒦(D2) at the same α
+    with both resampled by the same realisations (they share CMB and strings).
     """
     frame = per_map if "group" in per_map else add_group_column(per_map)
     summary = summarise(frame)
@@ -240,7 +290,7 @@ def study_tables(
     summary["normalised_kurtosis_error"] = np.nan
     groups = list(dict.fromkeys(summary["group"]))
     key = summary.set_index(["group", "transform", "band"]).index
-    products = []
+    products, kept = [], {}
     for group in groups:
         dataset, alpha = split_group(group)
         if dataset not in TWIN_OF or twin_group(group) not in groups:
@@ -250,15 +300,22 @@ def study_tables(
         if not bands.equals(twin_bands):
             raise ValueError(f"{group} and its twins have different bands")
         rng = bootstrap_generator(root_seed, dataset, alpha)
-        resamples = bootstrap_indices(len(kurtosis), n_bootstrap, rng)
+        clusters = None
+        if n_string_maps and _holds_strings(dataset, alpha):
+            realisations = np.unique(frame.loc[frame["group"] == group, "realisation"])
+            clusters = realisations % n_string_maps
+        resamples = bootstrap_indices(len(kurtosis), n_bootstrap, rng, clusters)
         value, replicates = normalised_kurtosis(kurtosis, twin_kurtosis, resamples)
         rows = key.get_indexer(
             pd.MultiIndex.from_arrays([[group] * len(bands), bands["transform"], bands["band"]])
         )
         summary.loc[rows, "normalised_kurtosis"] = value
         summary.loc[rows, "normalised_kurtosis_error"] = replicate_scatter(replicates)
+        kept[group] = (bands, kurtosis, twin_kurtosis, resamples, replicates, rows)
         if dataset.startswith("d"):
             products.append(kurtosis_products(bands, value, replicates).assign(group=group))
+    if n_string_maps:
+        _paired_differences(summary, kept)
     summary["kurtosis_over_sigma_gaussian"] = np.nan
     if "cmb" in groups:
         gaussian = summary[summary["group"] == "cmb"].set_index(["transform", "band"])
