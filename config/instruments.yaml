@@ -5,6 +5,6 @@
 #     snakemake --cores 2 --configfile config/sweep.yaml config/act_spt.yaml
 #     snakemake --cores 2 --configfile config/sweep.yaml config/instruments.yaml
 comparison:
-  no instrument: results
+  no instrument: results/sweep
   Planck-like: results/planck
   ACT/SPT-like: results/act_spt

@@ -36,7 +36,7 @@ def test_workflow_schema_is_the_package_schema(repo):
     [
         ({"alphas": [1.5]}, "alphas[0]", "<= 1"),
         ({"alphas": [-0.1]}, "alphas[0]", ">= 0"),
-        ({"realisations": -3}, "realisations", ">= 2"),
+        ({"realisations": -3}, "realisations", ">= 3"),
         ({"map": {"n_pixels": 100.5}}, "map.n_pixels", "integer"),
         ({"boundary": "zero"}, "boundary", "'mirror'"),
         ({"map": {"pixel_arcmin": 0}}, "map.pixel_arcmin", "> 0"),

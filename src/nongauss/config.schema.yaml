@@ -26,9 +26,9 @@ properties:
         maximum: 60
         default: 1.5
   realisations:
-    description: Number of CMB (and KSZ) realisations, and hence of each mixture.
+    description: Number of CMB (and KSZ) realisations, and hence of each mixture. At least 3, so that the twins' scatter and the bootstrap errors can be estimated (with 2 every resample of two distinct realisations is the sample itself and every error is 0).
     type: integer
-    minimum: 2
+    minimum: 3
     maximum: 100000
     default: 100
   root_seed:

@@ -109,3 +109,121 @@ def test_single_map_rates_are_stacked_by_string_fraction():
     assert list(stacked["detected_at_1pc"]) == [0.01, 0.9, 0.02, 0.4]
     with pytest.raises(ValueError, match="d4"):
         single_map_by_fraction(tables, "d4")
+
+
+# Detection done right (the paired null, held-out bands, intervals, undefined errors).
+
+from nongauss.stats.detection import (  # noqa: E402
+    paired_null_curves,
+    significance,
+    single_map_table,
+    wilson_interval,
+)
+
+
+def _per_map_rows(group, transform, band, values):
+    return [
+        {"group": group, "transform": transform, "band": band, "realisation": i, "kurtosis": v}
+        for i, v in enumerate(values)
+    ]
+
+
+def _clusters_only_sweep(n=60, seed=0):
+    """D3 whose clusters are non-Gaussian at every α and whose strings add nothing."""
+    rng = np.random.default_rng(seed)
+    clusters = 5.0 + rng.normal(0, 1, n)  # per realisation: the same KSZ at every α
+    rows = []
+    for alpha in (0.9, 1.0):
+        label = f"{alpha:g}"
+        rows += _per_map_rows(f"d3/alpha_{label}", "owt", "1,3", clusters + rng.normal(0, 0.05, n))
+        rows += _per_map_rows(f"g3/alpha_{label}", "owt", "1,3", rng.normal(0, 1, n))
+    return pd.DataFrame(rows)
+
+
+def test_d3_at_alpha_1_is_consistent_with_zero_against_the_paired_null():
+    # Against its twins, D3 without strings "detects" (its clusters); against the same
+    # mixture at α = 1, realisation by realisation, it does not.
+    per_map = _clusters_only_sweep()
+    curves = pd.DataFrame(
+        {
+            "estimator": ["owt", "owt"],
+            "band": ["1,3", "1,3"],
+            "alpha": [0.9, 1.0],
+            "value": [5.0, 5.0],
+            "error": [0.2, 0.2],
+        }
+    )
+    paired = paired_null_curves(per_map, curves, "d3", root_seed=1, n_bootstrap=500)
+    at_one = paired[paired["alpha"] == 1.0].iloc[0]
+    assert at_one["paired_value"] == 0.0 and np.isnan(at_one["paired_significance"])
+    below = paired[paired["alpha"] == 0.9].iloc[0]
+    assert abs(below["paired_value"]) <= 3 * below["paired_error"]  # no strings: no detection
+    assert below["paired_error"] > 0
+    twins_significance = curves["value"] / curves["error"]
+    assert (twins_significance > 3).all()  # the twin-based test flags the clusters
+
+
+def test_the_paired_null_detects_strings_added_to_the_clusters():
+    per_map = _clusters_only_sweep()
+    strings = per_map["group"] == "d3/alpha_0.9"
+    per_map.loc[strings, "kurtosis"] += 1.0  # the strings' own excess kurtosis
+    curves = pd.DataFrame(
+        {
+            "estimator": ["owt", "owt"],
+            "band": ["1,3", "1,3"],
+            "alpha": [0.9, 1.0],
+            "value": [6.0, 5.0],
+            "error": [0.2, 0.2],
+        }
+    )
+    paired = paired_null_curves(per_map, curves, "d3", root_seed=1, n_bootstrap=500)
+    below = paired[paired["alpha"] == 0.9].iloc[0]
+    assert below["paired_significance"] > 10
+
+
+def test_an_error_of_zero_gives_no_significance():
+    # Two realisations used to give errors of 0 and significances of ±1e14 or inf.
+    assert np.isnan(significance(np.array([1.0]), np.array([0.0]))[0])
+    assert np.isnan(significance(np.array([1.0]), np.array([np.nan]))[0])
+    assert significance(np.array([3.0]), np.array([1.5]))[0] == 2.0
+
+
+def test_wilson_interval_matches_its_formula_and_covers():
+    low, high = wilson_interval(10, 100)
+    assert (round(low, 4), round(high, 4)) == (0.0552, 0.1744)  # the textbook values
+    assert wilson_interval(100, 100)[1] == 1.0 and wilson_interval(0, 100)[0] == 0.0
+    rng = np.random.default_rng(3)
+    covered = [
+        (lambda lo, hi: lo <= 0.2 <= hi)(*wilson_interval(int(rng.binomial(80, 0.2)), 80))
+        for _ in range(2000)
+    ]
+    assert np.mean(covered) == pytest.approx(0.95, abs=0.02)
+
+
+def _noise_study(rng, n, bands):
+    rows = []
+    for band in bands:
+        rows += _per_map_rows("d2/alpha_0.82", "ridgelet16", band, rng.normal(0, 1, n))
+        rows += _per_map_rows("g2/alpha_0.82", "ridgelet16", band, rng.normal(0, 1, n))
+    for transform, band in (("atrous", "1"), ("curvelet", "1,1")):
+        rows += _per_map_rows("d2/alpha_0.82", transform, band, rng.normal(0, 1, n))
+        rows += _per_map_rows("g2/alpha_0.82", transform, band, rng.normal(0, 1, n))
+    return pd.DataFrame(rows)
+
+
+def test_the_single_map_band_is_chosen_on_held_out_realisations():
+    # Pure noise in twelve bands, 40 maps as in a small study, 150 repetitions: choosing
+    # the band on the maps it then scores picks the luckiest (≈ 9 % "detected" at a
+    # nominal 5 %); chosen on the even realisations and scored on the odd ones, the
+    # false-alarm rate is the nominal one (its standard error here: ≈ 0.4 %).
+    rng = np.random.default_rng(4)
+    bands = [str(b) for b in range(1, 13)]
+    rates = []
+    for _ in range(150):
+        table, _ = single_map_table(
+            _noise_study(rng, 40, bands), None, "d2/alpha_0.82", "g2/alpha_0.82"
+        )
+        row = table[table["estimator"] == "ridgelet16"].iloc[0]
+        assert row["n_maps"] == 20 and row["n_twins"] == 20
+        rates.append(row["detected_at_5pc"])
+    assert np.mean(rates) == pytest.approx(0.05, abs=0.012)

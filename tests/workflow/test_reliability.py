@@ -107,7 +107,7 @@ def test_a_study_whose_ksz_maps_are_all_empty_runs_to_the_end(repo, tmp_path):
     # config: its KSZ bands have no moments (NaN, left blank), the rest of the study stands.
     folder = copy_workflow(repo, tmp_path / "empty")
     (folder / "config" / "empty_ksz.yaml").write_text(
-        "realisations: 2\nksz:\n  mass_min: 3.0e+15\n"
+        "realisations: 3\nksz:\n  mass_min: 3.0e+15\n"
     )
     run_snakemake(
         folder, "--cores", "2", "--configfile", "config/tiny.yaml", "config/empty_ksz.yaml"

@@ -102,6 +102,9 @@ rule detection:
     params:
         alphas=ALPHAS,
         g_mu=STUDY["strings"]["g_mu"],
+        root_seed=STUDY["root_seed"],
+        n_bootstrap=STUDY["statistics"]["n_bootstrap"],
+        n_string_maps=STUDY["strings"]["n_maps"],
     script:
         "../scripts/detection.py"
 

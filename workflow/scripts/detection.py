@@ -14,14 +14,15 @@ from nongauss.io import (
 from nongauss.plots import plot_detection, plot_roc, plot_single_map_rates
 from nongauss.stats.detection import detection_groups, detection_study
 
-inputs, alphas = snakemake.input, snakemake.params.alphas
+inputs, params, alphas = snakemake.input, snakemake.params, snakemake.params.alphas
+factor = read_scalars(inputs.normalisation)["factor"]
 study = detection_study(
     read_kurtosis_table(inputs.kurtosis),
     read_products_table(inputs.products),
     read_per_map_kurtosis(inputs.kurtosis, detection_groups(alphas)),
     alphas,
-    read_scalars(inputs.normalisation)["factor"],
-    snakemake.params.g_mu,
+    factor,
+    *(params.g_mu, params.root_seed, params.n_bootstrap, params.n_string_maps),
 )
 write_frames(snakemake.output.table, study.frames, {"alphas": list(alphas), "detection_sigma": 3.0})
 plot_detection(study.curves, snakemake.output.curves)

@@ -402,6 +402,15 @@ def render_summary(
     return "\n".join(lines)
 
 
+def _rate(row: object, key: str) -> str:
+    """A detection fraction with its Wilson interval, where the table has one."""
+    value = getattr(row, key)
+    low, high = getattr(row, f"{key}_low", None), getattr(row, f"{key}_high", None)
+    if low is None or low != low:
+        return f"{value:.2f}"
+    return f"{value:.2f} [{low:.2f}, {high:.2f}]"
+
+
 def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
     """The summary's section beyond the paper: string-fraction limits and single-map rates."""
     lines = ["# Beyond the paper: detection power", ""]
@@ -428,27 +437,46 @@ def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
         if limits is None:
             continue
         with_tension = "smallest_detected_g_mu" in limits
+        with_paired = "smallest_detected_fraction_paired" in limits
         cells = []
         for row in limits.itertuples(index=False):
             fraction = row.smallest_detected_fraction
             shown = "none in the sweep" if fraction != fraction else f"{fraction:.3g}"
             g_mu = row.smallest_detected_g_mu if with_tension else float("nan")
             shown_g_mu = "–" if g_mu != g_mu else f"{g_mu:.3g}"
+            paired = row.smallest_detected_fraction_paired if with_paired else float("nan")
+            shown_paired = "–" if paired != paired else f"{paired:.3g}"
+            null = row.null_significance
             cells.append(
-                [row.estimator, row.band, shown, shown_g_mu, f"{row.null_significance:.2f}"]
+                [
+                    row.estimator,
+                    row.band,
+                    shown,
+                    shown_g_mu,
+                    shown_paired if with_paired else "(no α = 1 in the sweep)",
+                    "–" if null != null else f"{null:.2f}",
+                ]
             )
-        headers = ["estimator", "band", "smallest detected 1 − α", "its Gμ"]
+        headers = ["estimator", "band", "smallest detected 1 − α (twins)", "its Gμ"]
+        headers += ["… against D at α = 1 (paired)", "significance at α = 1 (twins)"]
         lines += [
             f"## Smallest string power fraction 1 − α detected at 3σ, {title}",
             "",
-            *markdown_table([*headers, "significance at α = 1 (null)"], cells),
+            "Against the twins (is anything non-Gaussian?) and against the same mixture at "
+            "α = 1, realisation by realisation (are strings there?): for D3 only the "
+            "second asks the question, the clusters pass the first.",
+            "",
+            *markdown_table(headers, cells),
             "",
         ]
     lines += [
         f"## Single-map detection rates, α = {alpha_label}",
         "",
         "One observed sky: a map is detected when its statistic exceeds the twins' "
-        "(1 − rate) quantile.",
+        "(1 − rate) quantile. Each transform's band is chosen on the even realisations and "
+        "the rates measured on the odd ones (maps against their own twins), with 95 % "
+        'Wilson intervals; with 50 twins "1 %" is "above every twin", ≈ 2 % of '
+        "Gaussian maps.",
         "",
     ]
     cells = []
@@ -462,8 +490,8 @@ def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
                 mixture.upper(),
                 row.estimator,
                 row.band,
-                f"{row.detected_at_5pc:.2f}",
-                f"{row.detected_at_1pc:.2f}",
+                _rate(row, "detected_at_5pc"),
+                _rate(row, "detected_at_1pc"),
                 f"{row.roc_auc:.3f}",
             ]
             for row in table.itertuples(index=False)
