@@ -37,9 +37,8 @@ study, each in its own results folder: `config/tiny.yaml` (a first try, a minute
 `config/instruments.yaml` (instruments), `config/ksz/*.yaml` (KSZ models,
 [ksz_models.md](ksz_models.md)).
 
-| key | type | default | allowed | meaning |
-|---|---|---|---|---|
 """
+COLUMNS = ["key", "type", "default", "allowed", "meaning"]
 
 
 def _type(node: dict[str, Any]) -> str:
