@@ -76,25 +76,25 @@ def _default(node: dict[str, Any]) -> str:
     )
 
 
-def _rows(node: dict[str, Any], prefix: str = "") -> list[str]:
+def _rows(node: dict[str, Any], prefix: str = "") -> list[list[str]]:
     rows = []
     for key, child in node.get("properties", {}).items():
         name = f"{prefix}{key}"
-        description = " ".join(str(child.get("description", "")).split()).replace("|", "\\|")
+        description = " ".join(str(child.get("description", "")).split())
         if child.get("type") == "object" and "properties" in child:
-            rows.append(f"| **`{name}`** | section | | | {description} |")
+            rows.append([f"**`{name}`**", "section", "", "", description])
             rows += _rows(child, f"{name}.")
             continue
-        rows.append(
-            f"| `{name}` | {_type(child)} | {_default(child)} | {_allowed(child)} | {description} |"
-        )
+        rows.append([f"`{name}`", _type(child), _default(child), _allowed(child), description])
     return rows
 
 
 def render() -> str:
     """The page's text from the schema."""
+    from nongauss.markdown import markdown_table
+
     schema = yaml.safe_load(SCHEMA.read_text())
-    return HEADER + "\n".join(_rows(schema)) + "\n"
+    return HEADER + "\n".join(markdown_table(COLUMNS, _rows(schema))) + "\n"
 
 
 def main() -> None:
