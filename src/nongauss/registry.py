@@ -112,6 +112,8 @@ class Component:
     simulate: Callable[..., Any]
     #: One map per realisation (CMB, KSZ), or ``strings.n_maps`` maps shared by them.
     per_realisation: bool = True
+    #: The config sections its maps depend on (editing one reruns its simulations).
+    config_sections: tuple[str, ...] = ("map", "root_seed", "cosmology")
 
 
 TRANSFORMS: dict[str, Transform] = {}
@@ -349,9 +351,14 @@ def _simulate_strings(settings, rng, context):
     return synthesise_strings(settings.cosmology, settings.strings, *geometry_, rng)
 
 
-register_component(Component("cmb", "CMB", 1, _simulate_cmb))
-register_component(Component("ksz", "KSZ", 2, _simulate_ksz))
-register_component(Component("cs", "CS", 3, _simulate_strings, per_realisation=False))
+_SKY = ("map", "root_seed", "cosmology")
+register_component(Component("cmb", "CMB", 1, _simulate_cmb, config_sections=_SKY))
+register_component(Component("ksz", "KSZ", 2, _simulate_ksz, config_sections=(*_SKY, "ksz")))
+register_component(
+    Component(
+        "cs", "CS", 3, _simulate_strings, per_realisation=False, config_sections=(*_SKY, "strings")
+    )
+)
 
 
 import_plugins(m for m in os.environ.get(PLUGINS_VARIABLE, "").split(",") if m)

@@ -8,6 +8,7 @@ from snakemake.exceptions import WorkflowError
 from nongauss.datasets import alpha_label, paper_table_names
 from nongauss.config import ConfigError, complete_config, config_digest
 from nongauss.paper import PAPER_ALPHA
+from nongauss.registry import COMPONENTS
 from nongauss.sims.mixtures import string_map_index
 
 try:
@@ -70,7 +71,13 @@ def smk_batch_files(pattern, size):
 
 STRING_MAPS = smk_realisations(STUDY["strings"]["n_maps"])
 ALPHAS = [alpha_label(alpha) for alpha in STUDY["alphas"]]
-COMPONENT_REALISATIONS = {"cmb": REALISATIONS, "ksz": REALISATIONS, "cs": STRING_MAPS}
+# The components (nongauss.registry): one map per realisation, or a shared ensemble.
+REALISATION_COMPONENTS = [c for c in COMPONENTS if COMPONENTS[c].per_realisation]
+ENSEMBLE_COMPONENTS = [c for c in COMPONENTS if not COMPONENTS[c].per_realisation]
+COMPONENT_REALISATIONS = {
+    c: REALISATIONS if COMPONENTS[c].per_realisation else STRING_MAPS
+    for c in COMPONENTS
+}
 
 SPECTRUM = f"{RESULTS}/spectrum/cmb_cl.h5"
 COMPONENT_MAP = f"{RESULTS}/maps/{{component}}/{{realisation}}.h5"
@@ -138,9 +145,7 @@ def smk_section(*keys):
 # Config sections each kind of job depends on, passed as params so that editing
 # a section reruns exactly the jobs that use it (docs/outputs.md, what reruns).
 SKY_SECTIONS = {
-    "cmb": ("map", "root_seed", "cosmology"),
-    "ksz": ("map", "root_seed", "cosmology", "ksz"),
-    "cs": ("map", "root_seed", "cosmology", "strings"),
+    name: component.config_sections for name, component in COMPONENTS.items()
 }
 NORMALISATION_CONFIG = smk_section("map", "cosmology", "strings")
 CLUSTER_MODEL_CONFIG = smk_section("map", "cosmology", "ksz")
@@ -148,8 +153,6 @@ ANALYSIS_CONFIG = smk_section("map", "root_seed", "boundary", "transforms")
 # Mixtures also see the instrument (components are analysed as simulated).
 MIXTURE_CONFIG = smk_section("map", "root_seed", "boundary", "transforms", "instrument")
 COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
-# Components simulated per realisation (by the sky jobs) and the strings (own maps).
-REALISATION_COMPONENTS = ["cmb", "ksz"]
 
 
 def smk_sky_configs(components):

@@ -80,7 +80,7 @@ if LAST_BATCH is not None:
 rule strings:
     """String map {realisation} (of strings.n_maps), and every transform of it."""
     output:
-        **smk_component_outputs(["cs"]),
+        **smk_component_outputs(ENSEMBLE_COMPONENTS),
     log:
         smk_log("strings", "realisation"),
     benchmark:
@@ -90,9 +90,9 @@ rule strings:
         ENV
     params:
         realisations=lambda wildcards: [wildcards.realisation],
-        components=["cs"],
-        sky=smk_sky_configs(["cs"]),
-        sky_digests=smk_sky_digests(["cs"]),
+        components=ENSEMBLE_COMPONENTS,
+        sky=smk_sky_configs(ENSEMBLE_COMPONENTS),
+        sky_digests=smk_sky_digests(ENSEMBLE_COMPONENTS),
         analysis=ANALYSIS_CONFIG,
         digest=config_digest(ANALYSIS_CONFIG),
         component_twins=COMPONENT_TWINS,
