@@ -125,3 +125,12 @@ def test_a_study_whose_ksz_maps_are_all_empty_runs_to_the_end(repo, tmp_path):
     assert "| Curvelets |  |  |  |" in (folder / "results/tiny/tables/table2_ksz.md").read_text()
     assert "every ksz map is empty" in (folder / "results" / "tiny" / "summary.md").read_text()
     assert "KSZ map without any cluster" in (folder / "results/tiny/logs/sky/000.log").read_text()
+
+
+@pytest.mark.parametrize("alphas", ["[5.0e-05, 0.82]", "[1.0e-06]", "[0.333333]"])
+def test_every_alpha_the_schema_accepts_plans_its_jobs(repo, tmp_path, alphas):
+    # alphas: [5.0e-05] is valid, but its label "5e-05" failed the wildcard's [0-9.]+.
+    folder = copy_workflow(repo, tmp_path / "alphas")
+    (folder / "config" / "alphas.yaml").write_text(f"alphas: {alphas}\n")
+    jobs = scheduled_jobs(folder, "config/tiny.yaml", "config/alphas.yaml")
+    assert jobs["analyse_mixtures_last"] == 2 * len(alphas.split(","))

@@ -2,6 +2,7 @@
 
 
 import os
+import re
 
 from snakemake.exceptions import WorkflowError
 
@@ -227,11 +228,12 @@ def smk_alpha_inputs(wildcards):
 
 
 wildcard_constraints:
-    component="cmb|ksz|cs",
+    component="|".join(COMPONENTS),
     mixture="d2|d3",
     realisation=r"\d\d\d\d+",
     batch=r"\d\d\d+",
-    alpha=r"[0-9.]+",
+    # The study's own α labels, exactly: "5e-05" is one (a character class was not).
+    alpha="|".join(re.escape(alpha) for alpha in ALPHAS),
     name=r"[A-Za-z0-9_]+?",
     extension="csv|md",
 
