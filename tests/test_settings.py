@@ -141,3 +141,16 @@ def test_trusted_configs_get_the_same_defaults(repo):
         tiny = yaml.safe_load(handle)
     assert complete_config(tiny, validate=False) == complete_config(tiny)
     assert complete_config({}, validate=False) == default_config()
+
+
+@pytest.mark.parametrize("folder", ["/", "/home", "/usr/local/results", "..", "../elsewhere", "."])
+def test_results_dir_that_is_no_place_for_a_study_is_refused(folder):
+    with pytest.raises(ConfigError, match="results_dir"):
+        settings_from_config({"results_dir": folder})
+
+
+@pytest.mark.parametrize(
+    "folder", ["results", "results/planck", "/scratch/me/results", "out/../results"]
+)
+def test_results_dir_inside_the_project_or_of_the_user_is_accepted(folder):
+    assert settings_from_config({"results_dir": folder}).config["results_dir"] == folder

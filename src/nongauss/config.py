@@ -290,6 +290,14 @@ def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
     from nongauss.datasets import alpha_label
 
     _check_transform_sections(config)
+    check_results_dir(config["results_dir"])
+    for label, folder in config.get("comparison", {}).items():
+        try:
+            check_results_dir(folder)
+        except ConfigError as error:
+            raise ConfigError(
+                str(error).replace("'results_dir'", f"'comparison.{label}'")
+            ) from None
     for index, alpha in enumerate(config["alphas"]):
         # Paths, groups and the jobs' α all come from the label: it must be α itself
         # (0.8200001 would run as 0.82, beside a 0.82 of the same name).
@@ -333,6 +341,54 @@ def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
             f"config key 'cosmology.lmax' = {lmax} is below the map's Nyquist "
             f"multipole {nyquist:.0f} (map.pixel_arcmin = "
             f"{config['map']['pixel_arcmin']}): expected >= {math.ceil(nyquist)}"
+        )
+
+
+#: Folders a study must never write into (nor below): the system's own.
+SYSTEM_FOLDERS = (
+    "/bin",
+    "/boot",
+    "/dev",
+    "/etc",
+    "/lib",
+    "/lib64",
+    "/proc",
+    "/sbin",
+    "/sys",
+    "/usr",
+    "/var",
+)
+
+
+def check_results_dir(value: str) -> None:
+    """``results_dir`` is inside the project, or an absolute folder that is not the system's.
+
+    Refused: a relative path that climbs out of the project (``..``), the root or a
+    top-level folder (``/``, ``/home``), and anything in a system folder (``/usr/...``).
+    """
+    import posixpath
+
+    normal = posixpath.normpath(value)
+    if not posixpath.isabs(normal):
+        if normal == ".." or normal.startswith("../"):
+            raise ConfigError(
+                f"config key 'results_dir' = {value!r} leaves the project folder: expected a "
+                "folder inside it (results, results/planck) or an absolute path"
+            )
+        if normal == ".":
+            raise ConfigError(
+                f"config key 'results_dir' = {value!r} is the project folder itself: expected "
+                "a folder inside it (results)"
+            )
+        return
+    parts = [part for part in normal.split("/") if part]
+    if len(parts) < 2 or any(
+        normal == folder or normal.startswith(folder + "/") for folder in SYSTEM_FOLDERS
+    ):
+        raise ConfigError(
+            f"config key 'results_dir' = {value!r} is a system or top-level folder: expected "
+            "a folder inside the project, or an absolute path below a folder of yours "
+            "(/scratch/me/results)"
         )
 
 
