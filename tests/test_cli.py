@@ -171,3 +171,86 @@ def test_help_explains_every_option(capsys):
     text = capsys.readouterr().out
     for option in ("--twins", "--transforms", "--out", "--config", "--dataset", "--seed"):
         assert option in text
+
+
+def test_the_output_may_not_be_the_input(tmp_path, string_map, capsys):
+    # `nongauss analyse mine.h5 --out mine.h5` used to replace the map with the table.
+    import os
+
+    from nongauss.io import write_map
+
+    path = tmp_path / "mine.h5"
+    write_map(path, string_map, {"component": "cs"})
+    before = path.read_bytes()
+    assert main(["analyse", str(path), "--twins", "0", "--out", str(path)]) == 2
+    assert "is the input" in capsys.readouterr().err
+    link = tmp_path / "link.h5"
+    os.symlink(path, link)
+    assert main(["analyse", str(path), "--twins", "0", "--out", str(link)]) == 2
+    assert "is the input" in capsys.readouterr().err
+    assert path.read_bytes() == before
+
+
+def test_an_unwritable_or_full_output_folder_is_refused_before_work(
+    tmp_path, string_map, capsys, monkeypatch
+):
+    # Found after the whole computation, as a traceback, before. The folder's permissions
+    # are asked of the system (a test run as root may write anywhere: ask it to say no).
+    import os
+    import shutil
+
+    np.save(tmp_path / "map.npy", string_map)
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    real_access = os.access
+    monkeypatch.setattr(
+        os, "access", lambda p, m: False if str(p) == str(locked) else real_access(p, m)
+    )
+    assert main(["analyse", str(tmp_path / "map.npy"), "--out", str(locked / "t.csv")]) == 2
+    assert "not writable" in capsys.readouterr().err
+    monkeypatch.setattr(shutil, "disk_usage", lambda p: shutil._ntuple_diskusage(10, 10, 0))
+    assert main(["simulate", "cmb", "--seed", "1", "--out", str(tmp_path / "c.npy")]) == 2
+    assert "MB free" in capsys.readouterr().err
+    assert not (tmp_path / "c.npy").exists()
+
+
+def test_a_stale_products_companion_is_removed(tmp_path, string_map, capsys):
+    np.save(tmp_path / "map.npy", string_map)
+    out = tmp_path / "table.csv"
+    assert main(["analyse", str(tmp_path / "map.npy"), "--twins", "2", "--out", str(out)]) == 0
+    companion = tmp_path / "table_products.csv"
+    assert companion.exists()
+    # Without twins there are no products: the old file would pass for this table's.
+    assert main(["analyse", str(tmp_path / "map.npy"), "--twins", "0", "--out", str(out)]) == 0
+    assert not companion.exists()
+    capsys.readouterr()
+
+
+def test_a_config_with_a_yaml_error_is_one_line(tmp_path, capsys):
+    config = tmp_path / "bad.yaml"
+    config.write_text("map:\n  n_pixels: [256\n")
+    assert (
+        main(
+            [
+                "simulate",
+                "cmb",
+                "--seed",
+                "1",
+                "--out",
+                str(tmp_path / "c.npy"),
+                "--config",
+                str(config),
+            ]
+        )
+        == 2
+    )
+    error = capsys.readouterr().err
+    assert "is not valid YAML at line" in error and "Traceback" not in error
+    assert len(error.strip().splitlines()) == 1
+
+
+def test_a_seed_beyond_int64_is_refused_before_work(tmp_path, capsys):
+    out = tmp_path / "x.h5"
+    assert main(["simulate", "cmb", "--seed", str(2**70), "--out", str(out)]) == 2
+    assert "--seed must be >= 0 and < 2**63" in capsys.readouterr().err
+    assert not out.exists()

@@ -59,13 +59,40 @@ def _settings(config_path: str | None, image_shape: tuple[int, int] | None = Non
     return settings_from_config(config)
 
 
-def check_output_path(out: Path) -> None:
-    """Refuse, before any work, an --out whose folder is missing or that is a folder."""
+#: Largest seed a map's provenance can record (an HDF5 int64 spawn key).
+MAX_SEED = 2**63 - 1
+
+
+def check_output_path(out: Path, inputs: Sequence[str | None] = (), size: int = 0) -> None:
+    """Refuse, before any work, an --out that cannot or must not be written.
+
+    Its folder must exist and be writable with ``size`` bytes free; it must not be a
+    folder, nor any of ``inputs`` (the same file, or a link to it): the table would
+    replace the map it was made from.
+    """
+    import os
+    import shutil
+
     folder = out.parent  # "." for a bare file name
     if not folder.is_dir():
         raise InputError(f"--out {str(out)!r}: the folder {str(folder)!r} does not exist")
     if out.is_dir():
         raise InputError(f"--out {str(out)!r} is a folder: expected a file name")
+    for given in filter(None, inputs):
+        source = Path(given)
+        same = source.exists() and (
+            out.resolve() == source.resolve() or (out.exists() and os.path.samefile(out, source))
+        )
+        if same:
+            raise InputError(f"--out {str(out)!r} is the input {str(given)!r}: choose another file")
+    if not os.access(folder, os.W_OK):
+        raise InputError(f"--out {str(out)!r}: the folder {str(folder)!r} is not writable")
+    free = shutil.disk_usage(folder).free
+    if free < size:
+        raise InputError(
+            f"--out {str(out)!r}: {free / 1e6:.1f} MB free in {str(folder)!r}, "
+            f"the output needs about {size / 1e6:.1f} MB"
+        )
 
 
 def analyse_command(args: argparse.Namespace) -> int:
@@ -77,7 +104,7 @@ def analyse_command(args: argparse.Namespace) -> int:
     if out is not None and file_suffix(out) not in OUTPUT_SUFFIXES:
         raise InputError(f"--out {args.out!r}: expected a .csv, .h5 or .hdf5 file")
     if out is not None:
-        check_output_path(out)
+        check_output_path(out, (args.map, args.config), size=1_000_000)
     if args.twins < 0:
         raise InputError(f"--twins must be >= 0, got {args.twins}")
     image = read_user_map(args.map, args.dataset)
@@ -116,18 +143,18 @@ def simulate_command(args: argparse.Namespace) -> int:
         raise InputError(
             f"unknown component {args.component!r}: expected one of {list(COMPONENTS)}"
         )
-    if args.seed < 0:
-        raise InputError(f"--seed must be >= 0, got {args.seed}")
+    if not 0 <= args.seed <= MAX_SEED:
+        raise InputError(f"--seed must be >= 0 and < 2**63, got {args.seed}")
     out = Path(args.out)
     if file_suffix(out) not in {".npy", ".h5", ".hdf5", ".fits"}:
         raise InputError(f"--out {args.out!r}: expected a .npy, .h5, .hdf5 or .fits file")
-    check_output_path(out)
     from nongauss.settings import load_config_file, settings_from_config
 
     settings = settings_from_config(
         load_config_file(args.config, check_map_size=False) if args.config else None,
         check_map_size=False,
     )
+    check_output_path(out, (args.config,), size=8 * settings.map.n_pixels**2)
     started = time.perf_counter()
     image = simulate(args.component, args.seed, settings)
     write_user_map(out, image, _map_attributes(args.component, args.seed, settings))

@@ -264,6 +264,11 @@ def load_config_file(path: str, check_map_size: bool = True) -> dict[str, Any]:
             raw = yaml.safe_load(handle) or {}
     except OSError as error:
         raise ConfigError(f"cannot read config file {path!r}: {error}") from None
+    except yaml.YAMLError as error:  # the line and column, in one line, no traceback
+        mark = getattr(error, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(error, "problem", None) or str(error).splitlines()[0]
+        raise ConfigError(f"config file {path!r} is not valid YAML{where}: {problem}") from None
     if not isinstance(raw, dict):
         raise ConfigError(
             f"config file {path!r} must hold a mapping of keys, got {type(raw).__name__}"

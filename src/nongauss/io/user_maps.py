@@ -141,10 +141,13 @@ def check_user_map(data: Any, name: str = "map") -> np.ndarray:
 def write_user_table(out: Path, table: Any, products: Any) -> None:
     """The CLI's table (and products): CSV (products beside it) or HDF5, atomically."""
     if file_suffix(out) == ".csv":
+        companion = out.with_name(out.stem + "_products.csv")
         with atomic_path(out) as temporary:
             table.to_csv(temporary, index=False)
-        if not products.empty:
-            with atomic_path(out.with_name(out.stem + "_products.csv")) as temporary:
+        if products.empty:  # a companion left by an earlier run would belong to another table
+            companion.unlink(missing_ok=True)
+        else:
+            with atomic_path(companion) as temporary:
                 products.to_csv(temporary, index=False)
         return
     with atomic_h5(out) as handle:
