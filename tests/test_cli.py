@@ -254,3 +254,26 @@ def test_a_seed_beyond_int64_is_refused_before_work(tmp_path, capsys):
     assert main(["simulate", "cmb", "--seed", str(2**70), "--out", str(out)]) == 2
     assert "--seed must be >= 0 and < 2**63" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_fits_maps_are_found_past_an_empty_primary_and_past_masks(tmp_path, string_map, capsys):
+    from astropy.io import fits
+
+    mask = (np.abs(string_map) < 100).astype(np.int16)
+    path = tmp_path / "sky.fits"
+    fits.HDUList(
+        [fits.PrimaryHDU(), fits.ImageHDU(mask, name="MASK"), fits.ImageHDU(string_map, name="T")]
+    ).writeto(path)
+    # The default: the first 2-D floating-point image (the map, not the mask before it).
+    assert main(["analyse", str(path), "--twins", "0", "--transforms", "atrous"]) == 0
+    shown = capsys.readouterr().out
+    assert main(["analyse", str(path), "--hdu", "T", "--twins", "0", "--transforms", "atrous"]) == 0
+    assert capsys.readouterr().out == shown
+    # Only a mask: refused by default, naming it and --hdu; taken when asked for.
+    only_mask = tmp_path / "mask.fits"
+    fits.HDUList([fits.PrimaryHDU(), fits.ImageHDU(mask, name="MASK")]).writeto(only_mask)
+    assert main(["analyse", str(only_mask), "--twins", "0"]) == 2
+    error = capsys.readouterr().err
+    assert "no floating-point image" in error and "--hdu" in error and "MASK" in error
+    assert main(["analyse", str(only_mask), "--hdu", "9", "--twins", "0"]) == 2
+    assert "has no HDU '9'" in capsys.readouterr().err

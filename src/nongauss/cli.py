@@ -107,7 +107,7 @@ def analyse_command(args: argparse.Namespace) -> int:
         check_output_path(out, (args.map, args.config), size=1_000_000)
     if args.twins < 0:
         raise InputError(f"--twins must be >= 0, got {args.twins}")
-    image = read_user_map(args.map, args.dataset)
+    image = read_user_map(args.map, args.dataset, args.hdu)
     settings = _settings(args.config, image.shape)
     known = [instance.table_name for instance in transform_instances(settings.transforms)]
     chosen = args.transforms or known
@@ -194,9 +194,14 @@ def build_parser() -> argparse.ArgumentParser:
         "skewness of the map, the twins' mean and scatter, the normalised kurtosis and the "
         "products of the paper.",
     )
-    analyse.add_argument("map", help="the map: .npy, .fits (first image HDU) or .h5/.hdf5")
+    analyse.add_argument("map", help="the map: .npy, .fits (see --hdu) or .h5/.hdf5")
     analyse.add_argument(
         "--dataset", help="HDF5 dataset of the map (default: 'map' or the only 2-D one)"
+    )
+    analyse.add_argument(
+        "--hdu",
+        help="FITS HDU of the map, a number or a name (default: the first 2-D floating-point "
+        "image; an integer image, such as a mask, needs --hdu)",
     )
     analyse.add_argument(
         "--twins",

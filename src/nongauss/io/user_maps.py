@@ -51,7 +51,9 @@ def file_suffix(path: Path) -> str:
     return ".fits.gz" if name.endswith(".fits.gz") else path.suffix.lower()
 
 
-def read_user_map(path: str | Path, dataset: str | None = None) -> np.ndarray:
+def read_user_map(
+    path: str | Path, dataset: str | None = None, hdu: str | None = None
+) -> np.ndarray:
     """Read a 2-D map from ``.npy``, FITS (first image HDU) or HDF5, as float64.
 
     Refuses a missing or unreadable file, a non-2-D array, NaN or infinite pixels,
@@ -70,7 +72,7 @@ def read_user_map(path: str | Path, dataset: str | None = None) -> np.ndarray:
         if kind == "npy":
             data = np.load(path, allow_pickle=False)
         elif kind == "fits":
-            data = _read_fits(path)
+            data = _read_fits(path, hdu)
         else:
             data = _read_hdf5(path, dataset)
     except InputError:
@@ -80,14 +82,43 @@ def read_user_map(path: str | Path, dataset: str | None = None) -> np.ndarray:
     return check_user_map(data, str(path))
 
 
-def _read_fits(path: Path) -> np.ndarray:
+def _read_fits(path: Path, hdu: str | None = None) -> np.ndarray:
+    """The map of a FITS file: HDU ``hdu`` (a number or a name), or by default the first
+    2-D floating-point image. An integer or boolean image (a mask, counts) is never taken
+    by default: it needs ``hdu``."""
     from astropy.io import fits
 
     with fits.open(path, memmap=False) as hdus:
-        for hdu in hdus:
-            if hdu.data is not None and getattr(hdu.data, "ndim", 0) >= 1:
-                return np.asarray(hdu.data)
-    raise InputError(f"FITS file {str(path)!r} holds no image")
+        if hdu is not None:
+            key: int | str = int(hdu) if str(hdu).isdigit() else hdu
+            try:
+                chosen = hdus[key]
+            except (KeyError, IndexError):
+                names = [f"{i} {h.name}" for i, h in enumerate(hdus)]
+                raise InputError(
+                    f"FITS file {str(path)!r} has no HDU {hdu!r}: it has {', '.join(names)}"
+                ) from None
+            if chosen.data is None or getattr(chosen.data, "ndim", 0) != 2:
+                raise InputError(f"FITS file {str(path)!r}: HDU {hdu!r} holds no 2-D image")
+            return np.asarray(chosen.data)
+        images = [
+            (i, h)
+            for i, h in enumerate(hdus)
+            if h.data is not None
+            and getattr(h.data, "ndim", 0) == 2
+            and getattr(h.data, "dtype", None) is not None
+            and h.data.dtype.kind in "iufb"
+        ]
+        for _, image in images:
+            if image.data.dtype.kind == "f":
+                return np.asarray(image.data)
+        if images:
+            listed = ", ".join(f"{i} ({h.name}, {h.data.dtype})" for i, h in images)
+            raise InputError(
+                f"FITS file {str(path)!r} holds no floating-point image, only {listed}: "
+                "give the map's HDU with --hdu"
+            )
+    raise InputError(f"FITS file {str(path)!r} holds no 2-D image")
 
 
 def _read_hdf5(path: Path, dataset: str | None) -> np.ndarray:
