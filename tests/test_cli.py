@@ -277,3 +277,27 @@ def test_fits_maps_are_found_past_an_empty_primary_and_past_masks(tmp_path, stri
     assert "no floating-point image" in error and "--hdu" in error and "MASK" in error
     assert main(["analyse", str(only_mask), "--hdu", "9", "--twins", "0"]) == 2
     assert "has no HDU '9'" in capsys.readouterr().err
+
+
+def test_progress_says_how_far_along_when_not_on_a_terminal():
+    import io
+
+    from nongauss.cli import progress
+
+    stream = io.StringIO()  # a log file or a pipe: no terminal
+    assert list(progress(range(40), 40, "twins", stream)) == list(range(40))
+    lines = stream.getvalue().splitlines()
+    assert len(lines) == 10 and lines[0].startswith("twins: 4/40 (10 %)")
+    assert lines[-1].startswith("twins: 40/40 (100 %)")
+
+
+def test_a_map_too_small_for_some_transforms_names_those_that_fit(tmp_path, capsys):
+    image = np.random.default_rng(0).standard_normal((96, 96))
+    np.save(tmp_path / "small.npy", image)
+    assert main(["analyse", str(tmp_path / "small.npy"), "--twins", "0"]) == 2
+    error = capsys.readouterr().err
+    assert "owt needs 224" in error and "curvelet needs 100" in error
+    assert "--transforms atrous ridgelet16 ridgelet32" in error
+    command = ["analyse", str(tmp_path / "small.npy"), "--twins", "0", "--transforms"]
+    assert main([*command, "atrous", "ridgelet16", "ridgelet32"]) == 0
+    capsys.readouterr()

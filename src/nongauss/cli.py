@@ -31,11 +31,17 @@ T = TypeVar("T")
 
 
 def progress(items: Iterable[T], total: int, label: str, stream=sys.stderr) -> Iterator[T]:
-    """Yield ``items`` drawing a one-line progress bar on ``stream`` (only on a terminal)."""
+    """Yield ``items``, telling ``stream`` how far along: a redrawn bar on a terminal, and
+    elsewhere (a log file, a pipe) one line at every 10 %."""
     start = time.perf_counter()
     show = hasattr(stream, "isatty") and stream.isatty()
+    step = max(1, total // 10)
     for done, item in enumerate(items, start=1):
         yield item
+        if not show and (done % step == 0 or done == total):
+            elapsed = time.perf_counter() - start
+            stream.write(f"{label}: {done}/{total} ({100 * done // total} %) {elapsed:.0f} s\n")
+            stream.flush()
         if show:
             width = 30
             filled = int(width * done / total)
@@ -109,11 +115,19 @@ def analyse_command(args: argparse.Namespace) -> int:
         raise InputError(f"--twins must be >= 0, got {args.twins}")
     image = read_user_map(args.map, args.dataset, args.hdu)
     settings = _settings(args.config, image.shape)
-    known = [instance.table_name for instance in transform_instances(settings.transforms)]
+    instances = transform_instances(settings.transforms)
+    known = [instance.table_name for instance in instances]
     chosen = args.transforms or known
     unknown = [name for name in chosen if name not in known]
     if unknown:
         raise InputError(f"unknown transforms {unknown}: expected some of {known}")
+    side = min(image.shape)
+    too_big = [i for i in instances if i.table_name in chosen and i.min_pixels > side]
+    if too_big:
+        fit = [i.table_name for i in instances if i.min_pixels <= side]
+        needs = ", ".join(f"{i.table_name} needs {i.min_pixels}" for i in too_big)
+        hint = f"run those that fit with --transforms {' '.join(fit)}" if fit else "none fits"
+        raise InputError(f"map of shape {image.shape} is too small ({needs} pixels a side): {hint}")
     rng = generator(args.seed, "twin", 0, 0)
     table, products = analyse_against_twins(
         image,

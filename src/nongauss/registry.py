@@ -75,6 +75,9 @@ class Transform:
     #: JSON schema of the config section, for transforms added by a plugin (the
     #: built-in ones are described in config.schema.yaml).
     schema: Mapping[str, Any] | None = None
+    #: The smallest map side of one instance (of ``expand``), from its own options;
+    #: default ``min_pixels`` of the options.
+    instance_min_pixels: Callable[[Options], int] | None = None
 
     def instances(self, options: Options) -> list[tuple[str, dict]]:
         if self.expand is None:
@@ -97,6 +100,13 @@ class TransformInstance:
     @property
     def band_labels(self) -> list[str]:
         return self.transform.band_labels(self.options)
+
+    @property
+    def min_pixels(self) -> int:
+        """The smallest map side this table accepts."""
+        if self.transform.instance_min_pixels is not None:
+            return self.transform.instance_min_pixels(self.options)
+        return self.transform.min_pixels(self.options)[0]
 
 
 @dataclass(frozen=True)
@@ -308,6 +318,7 @@ register_transform(
         short=lambda name: name.replace("ridgelet", "R"),
         expand=_ridgelet_instances,
         product_role="directional",
+        instance_min_pixels=lambda o: geometry.min_pixels_blocks(o["block_size"], o["overlap"]),
     )
 )
 register_transform(
