@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from nongauss.cli import main
-from nongauss.io.user_maps import HEALPIX_UNSEEN
+from nongauss.flatsky import HEALPIX_UNSEEN
 
 
 @pytest.fixture(scope="module")
@@ -88,7 +88,7 @@ def test_fits_and_hdf5_maps_are_read(tmp_path, string_map):
     [
         (lambda p: None, "does not exist"),
         (lambda p: p.write_text("not a map"), "cannot read map file"),
-        (lambda p: np.save(p, np.zeros((4, 4, 4))), "must be a 2-D image"),
+        (lambda p: np.save(p, np.zeros((4, 4, 4))), "must be a 2-D array"),
         (lambda p: np.save(p, np.full((300, 300), np.nan)), "NaN or infinite"),
         (lambda p: np.save(p, np.where(np.eye(300) > 0, HEALPIX_UNSEEN, 0.0)), "HEALPix UNSEEN"),
         (lambda p: np.save(p, np.full((300, 300), 3e12)), "beyond any temperature map"),

@@ -31,12 +31,24 @@ def pixel_radians(pixel_arcmin: float) -> float:
     return math.radians(pixel_arcmin / 60.0)
 
 
+#: HEALPix's placeholder of unobserved pixels (healpy.UNSEEN).
+HEALPIX_UNSEEN = -1.6375e30
+
+
 def check_map(image: object, name: str = "image", min_shape: int = 1) -> np.ndarray:
     """Return ``image`` as a float64 2-D array, or raise a ValueError naming the problem.
 
-    Refuses arrays that are not 2-D, hold NaN or infinite pixels, or are smaller
-    than ``min_shape`` pixels along either axis.
+    The one check of a map for the library and the command line: refuses masked arrays
+    (masks are not supported yet: their pixels would be analysed as if observed), arrays
+    that are not 2-D, NaN or infinite pixels, HEALPix UNSEEN placeholders, and maps
+    smaller than ``min_shape`` pixels along either axis.
     """
+    if isinstance(image, np.ma.MaskedArray):
+        masked = int(np.ma.count_masked(image))
+        raise ValueError(
+            f"{name} is a masked array ({masked} masked pixels): masks are not supported "
+            "yet; fill the masked pixels or cut the map to its observed part"
+        )
     array = np.asarray(image)
     if array.ndim != 2:
         raise ValueError(f"{name} must be a 2-D array, got shape {array.shape}")
@@ -45,7 +57,13 @@ def check_map(image: object, name: str = "image", min_shape: int = 1) -> np.ndar
     array = array.astype(np.float64, copy=False)
     if not np.all(np.isfinite(array)):
         bad = int(np.count_nonzero(~np.isfinite(array)))
-        raise ValueError(f"{name} has {bad} NaN or infinite pixels")
+        raise ValueError(f"{name} has {bad} NaN or infinite pixels; fill or cut them")
+    unseen = np.isclose(array, HEALPIX_UNSEEN, rtol=1e-6)
+    if unseen.any():
+        raise ValueError(
+            f"{name} has {int(unseen.sum())} HEALPix UNSEEN pixels (-1.6375e30); "
+            "fill or cut the unobserved region first"
+        )
     if min(array.shape) < min_shape:
         raise ValueError(
             f"{name} of shape {array.shape} is too small: expected at least "

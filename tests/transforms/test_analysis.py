@@ -108,3 +108,18 @@ def test_shared_starlet_planes_give_the_bands_of_each_transform_alone(curvelet_s
         assert [band.label for band in bands[name]] == [band.label for band in expected]
         for band, reference in zip(bands[name], expected, strict=True):
             np.testing.assert_array_equal(band.coefficients, reference.coefficients)
+
+
+def test_analyse_map_refuses_what_the_command_line_refuses():
+    # One check for both: a masked array's mask was ignored and UNSEEN placeholders
+    # analysed as temperatures by the library, while the command line refused them.
+    from nongauss.flatsky import HEALPIX_UNSEEN
+
+    image = np.random.default_rng(2).standard_normal((256, 256))
+    masked = np.ma.masked_array(image, mask=image > 2.5)
+    with pytest.raises(ValueError, match="masked array"):
+        nongauss.analyse_map(masked)
+    holes = image.copy()
+    holes[10:20, 10:20] = HEALPIX_UNSEEN
+    with pytest.raises(ValueError, match="100 HEALPix UNSEEN pixels"):
+        nongauss.analyse_map(holes)

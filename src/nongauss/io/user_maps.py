@@ -26,8 +26,6 @@ __all__ = [
     "write_user_table",
 ]
 
-#: HEALPix's placeholder of unobserved pixels.
-HEALPIX_UNSEEN = -1.6375e30
 #: No temperature map holds values this large (μK, or K, or anything physical).
 ABSURD_MAGNITUDE = 1e10
 MAP_SUFFIXES = {
@@ -144,22 +142,14 @@ def _read_hdf5(path: Path, dataset: str | None) -> np.ndarray:
 
 
 def check_user_map(data: Any, name: str = "map") -> np.ndarray:
-    """Validate a user's map (see :func:`read_user_map`) and return it as float64."""
-    array = np.asarray(data)
-    if array.ndim != 2:
-        raise InputError(f"{name} must be a 2-D image, got an array of shape {array.shape}")
-    if not np.issubdtype(array.dtype, np.number) or np.iscomplexobj(array):
-        raise InputError(f"{name} must hold real numbers, got dtype {array.dtype}")
-    array = array.astype(np.float64)
-    bad = ~np.isfinite(array)
-    if bad.any():
-        raise InputError(f"{name} has {int(bad.sum())} NaN or infinite pixels; fill or cut them")
-    unseen = np.isclose(array, HEALPIX_UNSEEN, rtol=1e-6)
-    if unseen.any():
-        raise InputError(
-            f"{name} has {int(unseen.sum())} HEALPix UNSEEN pixels (-1.6375e30); "
-            "fill or cut the unobserved region first"
-        )
+    """Validate a user's map and return it as float64: :func:`nongauss.flatsky.check_map`
+    (the library's own check), and no absurd magnitudes (a mask or a placeholder)."""
+    from nongauss.flatsky import check_map
+
+    try:
+        array = check_map(data, name)
+    except ValueError as error:
+        raise InputError(str(error)) from None
     peak = float(np.abs(array).max()) if array.size else 0.0
     if peak > ABSURD_MAGNITUDE:
         raise InputError(
