@@ -227,3 +227,40 @@ def test_the_single_map_band_is_chosen_on_held_out_realisations():
         assert row["n_maps"] == 20 and row["n_twins"] == 20
         rates.append(row["detected_at_5pc"])
     assert np.mean(rates) == pytest.approx(0.05, abs=0.012)
+
+
+def test_a_sweep_with_alpha_1_is_judged_against_the_paired_null_too():
+    # The detection study writes the paired null's curves and limits whenever the sweep
+    # holds α = 1 (a first version computed them and dropped them).
+    from nongauss.io import STATS_COLUMNS
+    from nongauss.stats.detection import detection_groups, detection_study
+    from nongauss.stats.reduce import study_tables
+
+    rng = np.random.default_rng(8)
+    rows = []
+    bands = {"owt": ["1,3"], "atrous": ["1"], "curvelet": ["1,1"]}
+    groups = [("d1", np.nan, 2.0), ("g1", np.nan, 0.0)]
+    for alpha, strength in ((0.9, 3.0), (1.0, 2.0)):
+        groups += [("d2", alpha, strength - 2), ("g2", alpha, 0.0)]
+        groups += [("d3", alpha, strength), ("g3", alpha, 0.0)]
+    for dataset, alpha, shift in groups:
+        for transform, labels in bands.items():
+            for band in labels:
+                for i in range(40):
+                    value = shift + rng.normal()
+                    rows.append((dataset, alpha, i, transform, band, value, 0.0, 100))
+    per_map = pd.DataFrame(rows, columns=list(STATS_COLUMNS))
+    summary, products = study_tables(per_map, root_seed=3, n_bootstrap=100)
+    kurtosis = per_map.assign(
+        group=[
+            g if np.isnan(a) else f"{g}/alpha_{a:g}"
+            for g, a in zip(per_map["dataset"], per_map["alpha"], strict=True)
+        ]
+    )[["group", "transform", "band", "realisation", "kurtosis"]]
+    study = detection_study(summary, products, kurtosis, ["0.9", "1"], 1.0, 1e-6, 3, 100, 3)
+    assert {"paired_null/d2", "paired_null/d3"} <= set(study.frames)
+    limits = study.frames["limits/d3"]
+    assert "smallest_detected_fraction_paired" in limits
+    owt = limits[limits["estimator"] == "owt"].iloc[0]
+    assert owt["smallest_detected_fraction_paired"] == pytest.approx(0.1)  # D3(0.9) − D3(1)
+    assert kurtosis["group"].isin(detection_groups(["0.9", "1"])).any()

@@ -433,7 +433,11 @@ def detection_study(
             detection_curves(summary, products, mixture), string_factor, g_mu
         )
         curves[TITLES[mixture]] = frames[f"curves/{mixture}"] = curve
-        frames[f"limits/{mixture}"] = detection_limits(curve)
+        paired = paired_null_curves(per_map, curve, mixture, root_seed, n_bootstrap, n_string_maps)
+        limits = detection_limits(curve, paired=paired if len(paired) else None)
+        frames[f"limits/{mixture}"] = limits
+        if len(paired):
+            frames[f"paired_null/{mixture}"] = paired
     groups = ["d1"] + [group_path(m, float(a)) for m in ("d2", "d3") for a in alpha_labels]
     first = {
         "d1",
