@@ -60,10 +60,26 @@ def _fraction_axis(axis: Any, fractions: Iterable[float]) -> None:
     """The string-fraction axis: symlog (1 − α = 0 is the null) ticked at every value."""
     values = sorted({float(f) for f in fractions})
     axis.set_xscale("symlog", linthresh=0.01)
-    axis.set_xticks(values, [f"{v:g}" for v in values])
+    # Labels turned: 0.05, 0.1 and 0.18 sit close together on a log axis.
+    axis.set_xticks(values, [f"{v:g}" for v in values], rotation=45, fontsize=8)
     axis.set_xlim(-0.002, max(values) * 1.15 if values and max(values) > 0 else 1.0)
     axis.minorticks_off()
     axis.set_xlabel("string power fraction 1 − α")
+
+
+def _headroom(axis: Any) -> None:
+    """Room above and below every drawn point on a symlog axis (nothing clipped)."""
+    values = []
+    for line in axis.get_lines():
+        values.extend(np.asarray(line.get_ydata(), dtype=float).ravel())
+    for collection in axis.collections:  # error bars
+        for segment in getattr(collection, "get_segments", lambda: [])():
+            values.extend(np.asarray(segment)[:, 1])
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    if values.size:
+        top, bottom = values.max(), values.min()
+        axis.set_ylim(min(bottom * 2, -1.0) if bottom < 0 else -0.5, max(top * 2, 4.0))
 
 
 def _pyplot():
@@ -273,6 +289,7 @@ def plot_detection(curves: Mapping[str, pd.DataFrame], path: str | os.PathLike[s
             )
         _fraction_axis(axis, table["string_fraction"])
         axis.set_yscale("symlog", linthresh=1)
+        _headroom(axis)
         axis.set_ylabel(_tex("𝒦 or product (dimensionless, bootstrap errors)"))
         axis.set_title(title)
         axis.grid(True, alpha=0.3)
@@ -382,6 +399,7 @@ def plot_study_comparison(
             axis.axhline(3.0, color="k", lw=0.6, ls=":")
             _fraction_axis(axis, fractions)
             axis.set_yscale("symlog", linthresh=1)
+            _headroom(axis)
             axis.set_title(f"{title}, {estimator}", fontsize=9)
             axis.grid(True, alpha=0.3)
             axis.legend(fontsize=7)
