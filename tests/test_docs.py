@@ -38,6 +38,11 @@ def test_the_configuration_page_lists_every_key_of_the_default_config():
     assert not missing
 
 
+#: The developers' folder of specs, which a user's clone does not have (spelt in two
+#: pieces so that this file does not cite it either).
+DEVELOPERS_FOLDER = "shared" + "/"
+
+
 @pytest.mark.parametrize("page", sorted(p.name for p in DOCS.glob("*.md")))
 def test_no_page_cites_the_developers_specs(page):
-    assert "shared/" not in (DOCS / page).read_text()
+    assert DEVELOPERS_FOLDER not in (DOCS / page).read_text()
