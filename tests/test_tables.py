@@ -117,3 +117,16 @@ def test_maxima_of_empty_maps_are_blank_not_an_error():
     assert list(table["method"]) == PAPER_ROWS
     assert table["kurtosis_mean"].isna().all() and (table["scale"] == "").all()
     assert "| Curvelets |  |  |  |" in to_markdown(table, "Table 2")
+
+
+def test_the_comparison_with_the_paper_survives_empty_maps():
+    # A study whose KSZ maps are all empty has n_realisations 0 in its KSZ bands: no
+    # error, NaN, not a ZeroDivisionError in the paper's tables job.
+    from nongauss.paper import paper_comparison
+
+    summary = fake_summary().assign(n_realisations=3)
+    summary.loc[summary["group"] == "ksz", ["n_realisations", "kurtosis_mean"]] = [0, np.nan]
+    comparison = paper_comparison(summary, fake_products(), "0.82")
+    ksz = comparison[(comparison["dataset"] == "ksz") & (comparison["quantity"] == "kurtosis_mean")]
+    assert ksz["error"].isna().all()
+    assert np.isfinite(comparison.loc[comparison["dataset"] == "d1", "ratio"]).any()

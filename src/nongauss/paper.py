@@ -71,6 +71,9 @@ def _ours(
     band = hit.iloc[0]
     n = float(band["n_realisations"])
     quantity = row["quantity"]
+    if quantity in {"kurtosis_mean", "kurtosis_std", "kurtosis_over_sigma_gaussian"} and n < 2:
+        # Empty maps (a KSZ without clusters): no moments, no error.
+        return float(band[quantity]) if quantity in band else math.nan, math.nan
     if quantity == "kurtosis_mean":
         return float(band["kurtosis_mean"]), float(band["kurtosis_std"]) / math.sqrt(n)
     if quantity == "kurtosis_std":
