@@ -154,3 +154,20 @@ def test_results_dir_that_is_no_place_for_a_study_is_refused(folder):
 )
 def test_results_dir_inside_the_project_or_of_the_user_is_accepted(folder):
     assert settings_from_config({"results_dir": folder}).config["results_dir"] == folder
+
+
+def test_numbers_given_on_the_command_line_are_numbers():
+    # `snakemake --config 'alphas=[0.9]'` hands over the text "0.9"; it was refused with
+    # "'0.9' is text: write it without quotes", though no quotes were written.
+    from nongauss.config import complete_config, numbers_from_command_line
+
+    config = {"alphas": ["0.9"], "map": {"n_pixels": "256"}, "results_dir": "results/x"}
+    command_line = {"alphas": ["0.9"], "map": {"n_pixels": "256"}}
+    converted = numbers_from_command_line(config, command_line)
+    assert converted["alphas"] == [0.9] and converted["map"]["n_pixels"] == 256
+    assert converted["results_dir"] == "results/x"  # text keys stay text
+    assert complete_config(converted, check_map_size=False)["alphas"] == [0.9]
+    # Keys the command line did not give keep a config file's rules: text is refused.
+    untouched = numbers_from_command_line({"alphas": ["0.9"]}, {})
+    with pytest.raises(ConfigError, match="is text"):
+        complete_config(untouched)

@@ -15,6 +15,7 @@ import copy
 import hashlib
 import json
 import math
+from collections.abc import Mapping
 from functools import cache
 from importlib import resources
 from typing import Any
@@ -27,6 +28,7 @@ __all__ = [
     "load_config_file",
     "load_schema",
     "min_map_pixels",
+    "numbers_from_command_line",
 ]
 
 
@@ -248,6 +250,45 @@ def _check_transform_sections(config: dict[str, Any]) -> None:
         if errors:
             where = "".join(f".{part}" for part in errors[0].absolute_path)
             raise ConfigError(f"config key 'transforms.{name}{where}': {errors[0].message}")
+
+
+def numbers_from_command_line(
+    config: dict[str, Any], command_line: Mapping[str, Any]
+) -> dict[str, Any]:
+    """``config`` with the command line's numbers as numbers.
+
+    ``snakemake --config 'alphas=[0.9]'`` hands the workflow the text "0.9": text that a
+    number-typed key receives from the command line (``command_line``, the ``--config``
+    values) and that reads as a number is that number. A config file keeps its own rules
+    (text there is refused, with the spelling to use).
+    """
+    schema = load_schema()
+    out = copy.deepcopy(config)
+
+    def convert(value: Any, node: dict[str, Any]) -> Any:
+        if isinstance(value, list):
+            items = node.get("items", {})
+            return [convert(v, items) for v in value]
+        if isinstance(value, str) and node.get("type") in {"number", "integer"}:
+            try:
+                number = float(value)
+            except ValueError:
+                return value
+            if node.get("type") == "integer" and number.is_integer():
+                return int(number)
+            return number
+        return value
+
+    def walk(target: dict[str, Any], given: Mapping[str, Any], node: dict[str, Any]) -> None:
+        for key, value in given.items():
+            child = node.get("properties", {}).get(key, {})
+            if isinstance(value, Mapping) and isinstance(target.get(key), dict):
+                walk(target[key], value, child)
+            elif key in target:
+                target[key] = convert(target[key], child)
+
+    walk(out, command_line, schema)
+    return out
 
 
 def default_config() -> dict[str, Any]:

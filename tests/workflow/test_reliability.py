@@ -134,3 +134,9 @@ def test_every_alpha_the_schema_accepts_plans_its_jobs(repo, tmp_path, alphas):
     (folder / "config" / "alphas.yaml").write_text(f"alphas: {alphas}\n")
     jobs = scheduled_jobs(folder, "config/tiny.yaml", "config/alphas.yaml")
     assert jobs["analyse_mixtures_last"] == 2 * len(alphas.split(","))
+
+
+def test_an_alpha_given_on_the_command_line_plans_its_jobs(repo, tmp_path):
+    folder = copy_workflow(repo, tmp_path / "command_line")
+    jobs = scheduled_jobs(folder, "config/tiny.yaml", "--config", "alphas=[0.9]")
+    assert jobs["analyse_mixtures_last"] == 2

@@ -7,12 +7,19 @@ import re
 from snakemake.exceptions import WorkflowError
 
 from nongauss.datasets import alpha_label, paper_table_names
-from nongauss.config import ConfigError, complete_config, config_digest
+from nongauss.config import (
+    ConfigError,
+    complete_config,
+    config_digest,
+    numbers_from_command_line,
+)
 from nongauss.paper import PAPER_ALPHA
 from nongauss.registry import COMPONENTS
 from nongauss.sims.mixtures import string_map_index
 
 try:
+    # `--config 'alphas=[0.9]'` arrives as text: the command line's numbers are numbers.
+    config.update(numbers_from_command_line(config, workflow.config_settings.config))
     STUDY = complete_config(config)
 except ConfigError as error:
     raise WorkflowError(f"invalid configuration: {error}") from None
