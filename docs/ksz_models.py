@@ -16,7 +16,6 @@ a-g each preset reproduces.
 from __future__ import annotations
 
 import argparse
-import subprocess
 import time
 from pathlib import Path
 
@@ -123,12 +122,9 @@ def preset_row(
 
 
 def render(rows: list[dict], n_realisations: int, seconds: float) -> str:
-    commit = subprocess.run(
-        ["git", "-C", str(DOCS.parent), "rev-parse", "--short", "HEAD"],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout.strip()
+    from make_headline import git_commit  # the docs scripts' one provenance helper
+
+    commit = git_commit()
     lines = [
         "# The KSZ model and D1's non-Gaussianity",
         "",

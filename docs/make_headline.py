@@ -23,6 +23,16 @@ import h5py
 DOCS = Path(__file__).resolve().parent
 
 
+def git_commit() -> str:
+    """The short commit of the checkout (stamped on every generated page)."""
+    return subprocess.run(
+        ["git", "-C", str(DOCS.parent), "rev-parse", "--short", "HEAD"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", default="results")
@@ -37,12 +47,7 @@ def main() -> None:
     with h5py.File(tables / "kurtosis.h5") as handle:
         digest = handle.attrs["config_digest"]
         realisations = int(handle["d1/atrous/1"].attrs["n_realisations"])
-    commit = subprocess.run(
-        ["git", "-C", str(DOCS.parent), "rev-parse", "--short", "HEAD"],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout.strip()
+    commit = git_commit()
     figures = [f"normalised_kurtosis_alpha_{args.alpha}.png", f"products_alpha_{args.alpha}.png"]
     for name in figures:
         shutil.copy(results / "figures" / name, DOCS / name)
@@ -103,6 +108,7 @@ def write_layouts(overlap: Path, side_by_side: Path, alpha: str, commit: str) ->
     """docs/layouts.md: overlapping blocks (the study) and side-by-side blocks (the paper's
     tables), against the paper, Tables 1 (CMB), 5-7 and A1."""
     from nongauss.markdown import markdown_table
+    from nongauss.paper import KEY_COLUMNS
 
     tables = ("1", "5", "6", "7", "A1")
     ours = _comparison_rows(overlap, tables)
@@ -134,16 +140,8 @@ def write_layouts(overlap: Path, side_by_side: Path, alpha: str, commit: str) ->
         for k in keep
         if k[4] != "kurtosis_std"
     ]
-    headers = [
-        "table",
-        "dataset",
-        "transform",
-        "band",
-        "quantity",
-        "paper",
-        "overlapping blocks (the study)",
-        "side-by-side blocks (config/paper.yaml)",
-    ]
+    headers = [*KEY_COLUMNS, "paper", "overlapping blocks (the study)"]
+    headers.append("side-by-side blocks (config/paper.yaml)")
     text = [
         "# Block layouts: the study's overlapping blocks, the paper's side-by-side ones",
         "",

@@ -21,10 +21,18 @@ from importlib import resources
 import numpy as np
 import pandas as pd
 
-__all__ = ["PAPER_ALPHA", "paper_comparison", "paper_values", "render_comparison"]
+__all__ = [
+    "KEY_COLUMNS",
+    "PAPER_ALPHA",
+    "paper_comparison",
+    "paper_values",
+    "render_comparison",
+]
 
 #: The paper's mixtures at the α of its study.
 PAPER_ALPHA = "0.82"
+#: What names a value of the paper: its table, dataset, transform, band and quantity.
+KEY_COLUMNS: tuple[str, ...] = ("table", "dataset", "transform", "band", "quantity")
 
 
 @cache
@@ -109,21 +117,8 @@ def paper_comparison(
         table["error"] = error
         table["ratio"] = np.where(paper != 0, ours / paper, np.nan)
         table["pull"] = np.where(error > 0, (ours - paper) / error, np.nan)
-    return table.rename(columns={"value": "paper"})[
-        [
-            "table",
-            "dataset",
-            "transform",
-            "band",
-            "quantity",
-            "paper",
-            "ours",
-            "error",
-            "ratio",
-            "pull",
-            "note",
-        ]
-    ]
+    columns = [*KEY_COLUMNS, "paper", "ours", "error", "ratio", "pull", "note"]
+    return table.rename(columns={"value": "paper"})[columns]
 
 
 def render_comparison(comparison: pd.DataFrame, alpha_label: str) -> str:

@@ -436,26 +436,15 @@ def component_spectra_figure(
     n, pixel = settings.map.n_pixels, settings.map.pixel_arcmin
     nyquist = np.pi / np.radians(pixel / 60)
     edges = np.geomspace(60, nyquist, 31)
-    curves = []
-    model_cmb = pixel_averaged_cmb_power(spectrum, (n, n), pixel, real=False)
-    ell, cl, _ = band_average(model_cmb, pixel, edges)
-    curves.append(
-        (
-            "CAMB input, pixel-averaged",
-            ell,
-            ell * (ell + 1) * cl / (2 * np.pi),
-            {"color": "k", "lw": 1},
-        )
-    )
-    ell, d_ell, count = mean_band_power(cmb_maps, pixel, edges)
-    curves.append(
-        (
-            f"CMB maps (mean of {count})",
-            ell,
-            d_ell,
-            {"color": "k", "ls": "none", "marker": "o", "ms": 3},
-        )
-    )
+
+    def model(label: str, power: np.ndarray, colour: str) -> tuple:
+        ell, cl, _ = band_average(power, pixel, edges)
+        return label, ell, ell * (ell + 1) * cl / (2 * np.pi), {"color": colour, "lw": 1}
+
+    def measured(label: str, maps: Iterable[np.ndarray], scale: float, style: dict) -> tuple:
+        ell, d_ell, count = mean_band_power(maps, pixel, edges)
+        return f"{label} (mean of {count})", ell, scale * d_ell, {"ms": 3, **style}
+
     ell_grid = np.geomspace(10, 3e5, 300)
     sky = one_halo_spectrum(cluster_model, settings.ksz, ell_grid, map_solid_angle(n, pixel))
 
@@ -463,33 +452,24 @@ def component_spectra_figure(
         at = np.log(np.maximum(values, 1.0))
         return np.exp(np.interp(at, np.log(ell_grid), np.log(sky)))
 
-    ell, cl, _ = band_average(
-        pixel_averaged_power(ksz_power, (n, n), pixel, 4, real=False), pixel, edges
-    )
-    curves.append(
-        (
+    curves = [
+        model(
+            "CAMB input, pixel-averaged",
+            pixel_averaged_cmb_power(spectrum, (n, n), pixel, real=False),
+            "k",
+        ),
+        measured("CMB maps", cmb_maps, 1.0, {"color": "k", "ls": "none", "marker": "o"}),
+        model(
             "KSZ one-halo model, pixel-averaged",
-            ell,
-            ell * (ell + 1) * cl / (2 * np.pi),
-            {"color": "tab:red", "lw": 1},
-        )
-    )
-    ell, d_ell, count = mean_band_power(ksz_maps, pixel, edges)
-    curves.append(
-        (
-            f"KSZ maps (mean of {count})",
-            ell,
-            d_ell,
-            {"color": "tab:red", "ls": "none", "marker": "s", "ms": 3},
-        )
-    )
-    ell, d_ell, count = mean_band_power(string_maps, pixel, edges)
-    curves.append(
-        (
-            f"(1−α)·CS, α = {alpha:g} (mean of {count})",
-            ell,
-            (1 - alpha) * string_factor**2 * d_ell,
-            {"color": "tab:blue", "ls": "--", "marker": "^", "ms": 3},
-        )
-    )
+            pixel_averaged_power(ksz_power, (n, n), pixel, 4, real=False),
+            "tab:red",
+        ),
+        measured("KSZ maps", ksz_maps, 1.0, {"color": "tab:red", "ls": "none", "marker": "s"}),
+        measured(
+            f"(1−α)·CS, α = {alpha:g}",
+            string_maps,
+            (1 - alpha) * string_factor**2,
+            {"color": "tab:blue", "ls": "--", "marker": "^"},
+        ),
+    ]
     plot_spectra(curves, path, title="Power spectra of the simulated components")

@@ -140,19 +140,18 @@ def _clusters_only_sweep(n=60, seed=0):
     return pd.DataFrame(rows)
 
 
+def _owt_curves(values):
+    """The OWT band 1,3's curve at α = 0.9 and 1 (what detection_curves would give)."""
+    return pd.DataFrame(
+        {"estimator": "owt", "band": "1,3", "alpha": [0.9, 1.0], "value": values, "error": 0.2}
+    )
+
+
 def test_d3_at_alpha_1_is_consistent_with_zero_against_the_paired_null():
     # Against its twins, D3 without strings "detects" (its clusters); against the same
     # mixture at α = 1, realisation by realisation, it does not.
     per_map = _clusters_only_sweep()
-    curves = pd.DataFrame(
-        {
-            "estimator": ["owt", "owt"],
-            "band": ["1,3", "1,3"],
-            "alpha": [0.9, 1.0],
-            "value": [5.0, 5.0],
-            "error": [0.2, 0.2],
-        }
-    )
+    curves = _owt_curves(values=[5.0, 5.0])
     paired = paired_null_curves(per_map, curves, "d3", root_seed=1, n_bootstrap=500)
     at_one = paired[paired["alpha"] == 1.0].iloc[0]
     assert at_one["paired_value"] == 0.0 and np.isnan(at_one["paired_significance"])
@@ -167,15 +166,7 @@ def test_the_paired_null_detects_strings_added_to_the_clusters():
     per_map = _clusters_only_sweep()
     strings = per_map["group"] == "d3/alpha_0.9"
     per_map.loc[strings, "kurtosis"] += 1.0  # the strings' own excess kurtosis
-    curves = pd.DataFrame(
-        {
-            "estimator": ["owt", "owt"],
-            "band": ["1,3", "1,3"],
-            "alpha": [0.9, 1.0],
-            "value": [6.0, 5.0],
-            "error": [0.2, 0.2],
-        }
-    )
+    curves = _owt_curves(values=[6.0, 5.0])
     paired = paired_null_curves(per_map, curves, "d3", root_seed=1, n_bootstrap=500)
     below = paired[paired["alpha"] == 0.9].iloc[0]
     assert below["paired_significance"] > 10

@@ -318,6 +318,8 @@ def judge_findings(
 
 def _quoted_lines(finding: Finding, comparison: pd.DataFrame) -> list[str]:
     """The paper's values a finding rests on, ours beside them (a Markdown table)."""
+    from nongauss.paper import KEY_COLUMNS
+
     picked = []
     for table, dataset, quantity, transform in finding.paper_rows:
         rows = comparison[
@@ -345,16 +347,7 @@ def _quoted_lines(finding: Finding, comparison: pd.DataFrame) -> list[str]:
         ]
         for r in rows.itertuples(index=False)
     ]
-    headers = [
-        "paper's table",
-        "dataset",
-        "transform",
-        "band",
-        "quantity",
-        "paper",
-        "ours",
-        "ours/paper",
-    ]
+    headers = ["paper's table", *KEY_COLUMNS[1:], "paper", "ours", "ours/paper"]
     return [
         "The paper's values it rests on, ours beside them:",
         "",
