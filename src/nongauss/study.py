@@ -118,12 +118,16 @@ def stored_component(
     return image, attributes
 
 
-def read_sky_context(paths: Mapping[str, str]) -> dict[str, object]:
+def read_sky_context(paths: Mapping[str, str], rerun: str | None = None) -> dict[str, object]:
     """The CMB spectrum and the cluster model a sky job was given (``paths`` by name).
 
     A missing one is None (the job simulates no component that needs it); a corrupt one
-    is refused naming the rule that regenerates it.
+    is refused naming the command that regenerates it: ``rerun`` (the study's own
+    command, config files included; by default the workflow's ``NONGAUSS_RERUN``).
     """
+    import os
+
+    rerun = rerun or os.environ.get("NONGAUSS_RERUN", "snakemake --cores 2")
     from nongauss.io import read_cluster_model, read_spectrum
 
     readers = {
@@ -131,6 +135,6 @@ def read_sky_context(paths: Mapping[str, str]) -> dict[str, object]:
         "cluster_model": (read_cluster_model, "cluster_model"),
     }
     return {
-        name: reader(paths[name], remedy=f"snakemake --forcerun {rule}") if name in paths else None
+        name: reader(paths[name], remedy=f"{rerun} --forcerun {rule}") if name in paths else None
         for name, (reader, rule) in readers.items()
     }

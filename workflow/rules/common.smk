@@ -26,6 +26,14 @@ except ConfigError as error:
 config.update(STUDY)
 
 ENV = "../envs/nongauss.yaml"
+# The command that reruns this study, its config files included: the remedy that a
+# message about a corrupt intermediate prints.
+SNAKEMAKE_COMMAND = " ".join(
+    [
+        "snakemake --cores 2",
+        *(f"--configfile {f}" for f in workflow.overwrite_configfiles),
+    ]
+)
 RESULTS = STUDY["results_dir"]
 
 

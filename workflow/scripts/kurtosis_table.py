@@ -1,5 +1,6 @@
 """Rule kurtosis_table: reduce the per-map statistics into kurtosis.h5 and products.h5."""
 
+import os
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
@@ -14,7 +15,8 @@ from nongauss.io import (
 from nongauss.stats.reduce import add_group_column, study_tables
 
 params = snakemake.params
-remedy = "snakemake --cores 2 --force {path} && snakemake --cores 2"
+command = os.environ.get("NONGAUSS_RERUN", "snakemake --cores 2")
+remedy = f"{command} --force {{path}} && {command}"
 try:
     per_map = add_group_column(read_all_stats(snakemake.input.stats, remedy))
 except CorruptFileError as error:

@@ -13,7 +13,17 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-__all__ = ["CorruptFileError", "atomic_h5", "atomic_path"]
+__all__ = [
+    "CHECKSUM_ATTRIBUTE",
+    "CorruptFileError",
+    "atomic_h5",
+    "atomic_path",
+    "content_checksum",
+    "verify_checksum",
+]
+
+#: Root attribute of every HDF5 file the study writes: the SHA-256 of its content.
+CHECKSUM_ATTRIBUTE = "content_sha256"
 
 
 class CorruptFileError(OSError):
@@ -37,10 +47,71 @@ def atomic_path(path: str | os.PathLike[str], suffix: str = "") -> Iterator[Path
         temporary.unlink(missing_ok=True)
 
 
+def _attribute_bytes(value: Any) -> bytes:
+    import numpy as np
+
+    array = np.asarray(value)
+    if array.dtype.kind in "OUS":  # text: its characters, whatever h5py's string type
+        return "\x1f".join(str(v) for v in array.ravel().tolist()).encode()
+    return array.dtype.str.encode() + array.tobytes()
+
+
+def content_checksum(handle: Any) -> str:
+    """SHA-256 of an HDF5 file's content: every dataset's dtype, shape and bytes and
+    every attribute (but the checksum itself), object by object in name order.
+
+    HDF5 attributes carry no checksum of their own, and the study keeps its summaries in
+    attributes: a digest of the whole content guards both.
+    """
+    import hashlib
+
+    import h5py
+
+    digest = hashlib.sha256()
+
+    def add(name: str, node: Any) -> None:
+        digest.update(name.encode() + b"\x00")
+        if isinstance(node, h5py.Dataset):
+            data = node[()]
+            digest.update(str(node.dtype).encode() + str(node.shape).encode())
+            digest.update(_attribute_bytes(data))
+        for key in sorted(node.attrs):
+            if key != CHECKSUM_ATTRIBUTE:
+                digest.update(key.encode() + b"=" + _attribute_bytes(node.attrs[key]) + b";")
+
+    add("/", handle)
+    names: list[str] = []
+    handle.visit(names.append)
+    for name in sorted(names):
+        add(name, handle[name])
+    return digest.hexdigest()
+
+
+def verify_checksum(
+    handle: Any, path: str | os.PathLike[str], what: str, remedy: str | None
+) -> None:
+    """Refuse a file whose content does not match the checksum it was written with."""
+    stored = handle.attrs.get(CHECKSUM_ATTRIBUTE)
+    hint = f"; regenerate it with: {remedy}" if remedy else ""
+    if stored is None:
+        raise CorruptFileError(f"{what} {os.fspath(path)!r} has no content checksum{hint}")
+    try:
+        actual = content_checksum(handle)
+    except (OSError, ValueError, KeyError) as error:  # a chunk that no longer decodes
+        raise CorruptFileError(f"cannot read {what} {os.fspath(path)!r} ({error}){hint}") from None
+    if actual != str(stored):
+        raise CorruptFileError(
+            f"{what} {os.fspath(path)!r} is corrupt: its content does not match its checksum{hint}"
+        )
+
+
 @contextlib.contextmanager
 def atomic_h5(path: str | os.PathLike[str]) -> Iterator[Any]:
-    """Open an HDF5 file for writing that appears at ``path`` only once complete."""
+    """Open an HDF5 file for writing that appears at ``path`` only once complete, with
+    the checksum of its content (:func:`content_checksum`) as a root attribute."""
     import h5py
 
     with atomic_path(path) as temporary, h5py.File(temporary, "w", track_order=True) as handle:
         yield handle
+        handle.flush()
+        handle.attrs[CHECKSUM_ATTRIBUTE] = content_checksum(handle)

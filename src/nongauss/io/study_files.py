@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from nongauss import __version__
-from nongauss.io.atomic import CorruptFileError, atomic_h5
+from nongauss.io.atomic import CorruptFileError, atomic_h5, verify_checksum
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -125,13 +125,21 @@ def write_map(path: str | os.PathLike[str], image: np.ndarray, attrs: Mapping[st
 
 
 def _open_for_reading(path: str | os.PathLike[str], what: str, remedy: str | None):
+    """The open file, once its content matches its checksum; else a CorruptFileError
+    naming the file and the command that regenerates it."""
     import h5py
 
     try:
-        return h5py.File(path, "r")
+        handle = h5py.File(path, "r")
     except OSError as error:
         hint = f"; regenerate it with: {remedy}" if remedy else ""
         raise CorruptFileError(f"cannot read {what} {os.fspath(path)!r} ({error}){hint}") from None
+    try:
+        verify_checksum(handle, path, what, remedy)
+    except CorruptFileError:
+        handle.close()
+        raise
+    return handle
 
 
 def read_map(
@@ -251,12 +259,12 @@ def write_kurtosis_table(
                     node.attrs[name] = np.float64(value)
 
 
-def read_kurtosis_table(path: str | os.PathLike[str]) -> pd.DataFrame:
+def read_kurtosis_table(path: str | os.PathLike[str], remedy: str | None = None) -> pd.DataFrame:
     """The summary rows of a kurtosis table: group, transform, band and the summaries."""
     import pandas as pd
 
     rows = []
-    with _open_for_reading(path, "kurtosis table", "snakemake --cores 2") as handle:
+    with _open_for_reading(path, "kurtosis table", remedy or "snakemake --cores 2") as handle:
         for name, node in _walk(handle):
             if "n_realisations" in node.attrs:  # a band's node (its mean may not apply)
                 group, transform, band = name.rsplit("/", 2)
@@ -362,12 +370,12 @@ def write_products_table(
                 node.create_dataset(column, data=rows[column].to_numpy(np.float64))
 
 
-def read_products_table(path: str | os.PathLike[str]) -> pd.DataFrame:
+def read_products_table(path: str | os.PathLike[str], remedy: str | None = None) -> pd.DataFrame:
     """The rows of a products table: group, product, band_a, band_b, value, error."""
     import pandas as pd
 
     frames = []
-    with _open_for_reading(path, "products table", "snakemake --cores 2") as handle:
+    with _open_for_reading(path, "products table", remedy or "snakemake --cores 2") as handle:
         for name, node in _walk(handle):
             if "value" in node:
                 group, product = name.rsplit("/", 1)
@@ -397,13 +405,13 @@ def write_frames(
                 node.create_dataset(column, data=values)
 
 
-def read_frames(path: str | os.PathLike[str]) -> dict[str, pd.DataFrame]:
+def read_frames(path: str | os.PathLike[str], remedy: str | None = None) -> dict[str, pd.DataFrame]:
     """The tables written by :func:`write_frames`, by name."""
     import h5py
     import pandas as pd
 
     frames = {}
-    with _open_for_reading(path, "table file", "snakemake --cores 2") as handle:
+    with _open_for_reading(path, "table file", remedy or "snakemake --cores 2") as handle:
         for name, node in _walk(handle):
             columns = {k: v[...] for k, v in node.items() if isinstance(v, h5py.Dataset)}
             if columns:
@@ -415,12 +423,14 @@ def read_frames(path: str | os.PathLike[str]) -> dict[str, pd.DataFrame]:
     return frames
 
 
-def read_per_map_kurtosis(path: str | os.PathLike[str], groups: list[str]) -> pd.DataFrame:
+def read_per_map_kurtosis(
+    path: str | os.PathLike[str], groups: list[str], remedy: str | None = None
+) -> pd.DataFrame:
     """Per-realisation kurtosis of every band of ``groups`` in a kurtosis table (long format)."""
     import pandas as pd
 
     frames = []
-    with _open_for_reading(path, "kurtosis table", "snakemake --cores 2") as handle:
+    with _open_for_reading(path, "kurtosis table", remedy or "snakemake --cores 2") as handle:
         for group in groups:
             if group not in handle:
                 raise CorruptFileError(f"kurtosis table {os.fspath(path)!r} has no group {group!r}")
