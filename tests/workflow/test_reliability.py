@@ -88,17 +88,39 @@ def test_editing_the_root_seed_reruns_every_random_thing(tiny_run):
     assert "cmb_spectrum" not in jobs and "cluster_model" not in jobs
 
 
-def test_a_truncated_intermediate_names_itself_and_its_remedy(repo, tiny_run, tmp_path):
+def _truncate(path: Path) -> None:
+    path.write_bytes(path.read_bytes()[:500])
+
+
+def _change_a_value(path: Path) -> None:
+    import h5py
+
+    with h5py.File(path, "r+") as handle:  # a value changed, its checksum left as it was
+        handle["kurtosis"][0] += 1.0
+
+
+@pytest.mark.parametrize("damage", [_truncate, _change_a_value], ids=["truncated", "changed"])
+def test_a_corrupt_intermediate_names_itself_and_its_remedy(repo, tiny_run, tmp_path, damage):
     folder = copy_workflow(repo, tmp_path / "corrupt")
     for name in ("results", ".snakemake"):
         subprocess.run(["cp", "-a", str(tiny_run / name), str(folder / name)], check=True)
     victim = folder / "results" / "tiny" / "stats" / "cmb" / "0001.h5"
-    victim.write_bytes(victim.read_bytes()[:500])
-    result = run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", check=False)
+    damage(victim)
+    result = run_snakemake(
+        folder,
+        "--cores",
+        "2",
+        "--configfile",
+        "config/tiny.yaml",
+        "--forcerun",
+        "kurtosis_table",
+        check=False,
+    )
     assert result.returncode != 0
     log = (folder / "results" / "tiny" / "logs" / "kurtosis_table" / "job.log").read_text()
     assert "results/tiny/stats/cmb/0001.h5" in log
-    assert "regenerate it with: snakemake --cores 2 --force results/tiny/stats/cmb/0001.h5" in log
+    command = "snakemake --cores 2 --configfile config/tiny.yaml"
+    assert f"regenerate it with: {command} --force results/tiny/stats/cmb/0001.h5" in log
     assert "Traceback" not in log  # the message, not a traceback from inside h5py
 
 

@@ -26,14 +26,23 @@ except ConfigError as error:
 config.update(STUDY)
 
 ENV = "../envs/nongauss.yaml"
+
+
+def smk_relative(path):
+    """A path inside the working folder as a relative one (as the user typed it)."""
+    relative = os.path.relpath(path)
+    return path if relative.startswith("..") else relative
+
+
 # The command that reruns this study, its config files included: the remedy that a
 # message about a corrupt intermediate prints.
 SNAKEMAKE_COMMAND = " ".join(
     [
         "snakemake --cores 2",
-        *(f"--configfile {f}" for f in workflow.overwrite_configfiles),
+        *(f"--configfile {smk_relative(f)}" for f in workflow.overwrite_configfiles),
     ]
 )
+os.environ["NONGAUSS_RERUN"] = SNAKEMAKE_COMMAND  # read by the jobs
 RESULTS = STUDY["results_dir"]
 
 
