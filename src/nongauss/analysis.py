@@ -55,8 +55,9 @@ def analyse_map(
     DataFrame with columns ``transform`` (the table names of
     :mod:`nongauss.registry`: "owt", "atrous", "ridgelet16", "ridgelet32",
     "curvelet" by default), ``band`` (the paper's label), ``kurtosis``, ``skewness``,
-    ``n_coefficients``, one row per band in the paper's order. A band whose
-    coefficients are all equal has no defined skewness or kurtosis: NaN.
+    ``n_coefficients``, ``note``, one row per band in the paper's order. A band whose
+    coefficients are all equal has no defined skewness or kurtosis: NaN, and its
+    ``note`` says why (empty otherwise).
 
     >>> import numpy as np, nongauss
     >>> image = np.random.default_rng(0).standard_normal((256, 256))

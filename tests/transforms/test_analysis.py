@@ -12,7 +12,14 @@ EXPECTED_BANDS = {"owt": 15, "atrous": 5, "ridgelet16": 2, "ridgelet32": 3, "cur
 
 def test_columns_and_band_list():
     table = nongauss.analyse_map(np.random.default_rng(0).standard_normal((256, 256)))
-    assert list(table.columns) == ["transform", "band", "kurtosis", "skewness", "n_coefficients"]
+    assert list(table.columns) == [
+        "transform",
+        "band",
+        "kurtosis",
+        "skewness",
+        "n_coefficients",
+        "note",
+    ]
     assert list(table["transform"].unique()) == list(EXPECTED_BANDS)
     assert table.groupby("transform", sort=False).size().to_dict() == EXPECTED_BANDS
     assert table["kurtosis"].dtype == np.float64

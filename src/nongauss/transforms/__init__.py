@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from nongauss.transforms.atrous import atrous, starlet_planes
-from nongauss.transforms.bands import BOUNDARY_MODES, Band
+from nongauss.transforms.bands import BOUNDARY_MODES, Band, centre
 from nongauss.transforms.curvelet import curvelet
 from nongauss.transforms.owt import owt
 from nongauss.transforms.ridgelet import ridgelet
@@ -54,7 +54,7 @@ def run_transforms(
     planes = None
     if len(sharing) > 1 and len(n_planes) == 1:
         (count,) = n_planes
-        check_map(image, min_shape=min_pixels_atrous(count))
+        image = centre(check_map(image, min_shape=min_pixels_atrous(count)))
         planes = starlet_planes(image, count, boundary)
     bands = {}
     for instance in instances:

@@ -12,7 +12,7 @@ import numpy as np
 
 from nongauss.flatsky import check_map
 from nongauss.geometry import min_pixels_atrous
-from nongauss.transforms.bands import Band, border_frame, check_boundary, pad
+from nongauss.transforms.bands import Band, border_frame, centre, check_boundary, pad
 
 __all__ = ["atrous", "starlet_planes"]
 
@@ -69,7 +69,7 @@ def atrous(
     planes : ``starlet_planes(image, n_scales, boundary)`` if already at hand (the
         curvelet transform starts from the same planes)
     """
-    image = check_map(image, min_shape=min_pixels_atrous(n_scales))
+    image = centre(check_map(image, min_shape=min_pixels_atrous(n_scales)))
     if planes is None:
         planes = starlet_planes(image, n_scales, boundary)
     return [

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["BOUNDARY_MODES", "Band", "border_frame", "pad"]
+__all__ = ["BOUNDARY_MODES", "Band", "border_frame", "centre", "pad", "working_copy"]
 
 #: Boundary modes (docs/transforms.md) and the numpy ``pad`` mode of each.
 BOUNDARY_MODES: dict[str, str] = {
@@ -59,3 +59,29 @@ def border_frame(plane: np.ndarray, width: int) -> np.ndarray:
         )
     inner = plane[width : plane.shape[0] - width, width : plane.shape[1] - width]
     return np.ascontiguousarray(inner, dtype=np.float64).ravel()
+
+
+def centre(image: np.ndarray) -> np.ndarray:
+    """``image`` in float64 less its mean: what every transform starts from.
+
+    Detail bands do not see a constant, but rounding does: an offset of 10¹² (a map of
+    absolute temperatures) carried through the filters adds rounding noise of 10¹²·ε
+    to every coefficient (docs/transforms.md, "Numerics").
+    """
+    array = np.asarray(image, dtype=np.float64)
+    return array - np.add.reduce(array, axis=None, dtype=np.float64) / array.size
+
+
+def working_copy(image: np.ndarray, dtype: type) -> tuple[np.ndarray, float]:
+    """(``image``/u in ``dtype``, u), u the largest absolute value (1 if all are 0).
+
+    The ridgelets' float32 working copy is made of a centred map (:func:`centre`) or a
+    starlet plane scaled to unit size: float32 then keeps 7 digits of the fluctuations,
+    and a map of 10⁻¹⁵⁰ or 10¹⁵⁰ neither underflows nor overflows. Multiply by u to go
+    back. (A plane is not centred: its mean enters the curvelets' coarse ridgelet band.)
+    """
+    array = np.asarray(image, dtype=np.float64)
+    unit = float(np.max(np.abs(array))) if array.size else 0.0
+    if not np.isfinite(unit) or unit == 0:
+        unit = 1.0
+    return (array / unit).astype(dtype, copy=False), unit

@@ -19,8 +19,9 @@ import numpy as np
 from nongauss.flatsky import check_map
 from nongauss.geometry import curvelet_block_sizes
 from nongauss.transforms.atrous import starlet_planes
-from nongauss.transforms.bands import Band
+from nongauss.transforms.bands import Band, centre, working_copy
 from nongauss.transforms.ridgelet import (
+    WORKING_DTYPE,
     block_grid,
     interior_coefficients,
     local_ridgelet_scales,
@@ -45,7 +46,7 @@ def curvelet(
     starlet detail planes and ``min_block_size`` B_min; ``planes`` is
     ``starlet_planes(image, n_scales, boundary)`` if already at hand.
     """
-    image = check_map(image)
+    image = centre(check_map(image))
     sizes = curvelet_block_sizes(n_scales, min_block_size)
     for size in sizes:  # refuse a too-small map before any work
         block_grid(image.shape, size, overlap)
@@ -53,9 +54,11 @@ def curvelet(
         planes = starlet_planes(image, n_scales, boundary)
     bands = []
     for j, (plane, size) in enumerate(zip(planes[:-1], sizes, strict=True), start=1):
-        scales, _ = local_ridgelet_scales(plane, size, overlap, boundary, normalise)
+        working, unit = working_copy(plane, WORKING_DTYPE)
+        scales, _ = local_ridgelet_scales(working, size, overlap, boundary, normalise)
+        unit = 1.0 if normalise else unit  # MAD-normalised coefficients have no unit
         bands += [
-            Band(label=f"{j},{r}", coefficients=interior_coefficients(scale, exclude_border))
+            Band(f"{j},{r}", interior_coefficients(scale, exclude_border, unit))
             for r, scale in enumerate(scales, start=1)
         ]
     return bands

@@ -18,7 +18,7 @@ import numpy as np
 
 from nongauss.flatsky import check_map
 from nongauss.geometry import OWT_BORDER, min_pixels_owt
-from nongauss.transforms.bands import Band, border_frame, check_boundary
+from nongauss.transforms.bands import Band, border_frame, centre, check_boundary
 
 __all__ = ["check_wavelet", "owt", "owt_bands"]
 
@@ -103,7 +103,7 @@ def owt(
     wavelet : a PyWavelets discrete wavelet (default ``rbio4.4``, the reference 7/9)
     boundary : "mirror" (pywt 'reflect', default), "edge" ('constant') or "periodic"
     """
-    image = check_map(image)
+    image = centre(check_map(image))
     if n_scales < 1:
         raise ValueError(f"n_scales must be >= 1, got {n_scales}")
     if min(image.shape) < min_pixels_owt(n_scales):

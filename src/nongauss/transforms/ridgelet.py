@@ -18,7 +18,7 @@ import numpy as np
 
 from nongauss.flatsky import check_map
 from nongauss.geometry import MIN_BLOCK_SIZE, block_step, min_pixels_blocks
-from nongauss.transforms.bands import Band, check_boundary
+from nongauss.transforms.bands import Band, centre, check_boundary, working_copy
 from nongauss.transforms.radon import half_spectrum_matrices, n_ridgelet_scales, rectopolar_half
 
 __all__ = ["WORKING_DTYPE", "BlockGrid", "block_grid", "local_ridgelet_scales", "mad", "ridgelet"]
@@ -150,7 +150,9 @@ def local_ridgelet_scales(
     """Every 1-D scale (details, then coarse) of the local ridgelet transform.
 
     Scale s is an array (2B directions, ceil(B/2^s) positions, n_blocks_0, n_blocks_1)
-    of ``dtype`` (the working precision, :data:`WORKING_DTYPE` unless asked).
+    of ``dtype`` (the working precision, :data:`WORKING_DTYPE` unless asked); give it
+    a :func:`~nongauss.transforms.bands.working_copy` of a map, not a map of absolute
+    values, so that the precision holds the fluctuations.
     All blocks go through one batched half-spectrum FFT, one gather, one matrix product for all
     scales; with ``normalise`` each coefficient is divided by the MAD of its
     (scale, direction, position) over all blocks, in one call.
@@ -174,11 +176,15 @@ def local_ridgelet_scales(
     return scales, grid
 
 
-def interior_coefficients(scale: np.ndarray, exclude_border: bool) -> np.ndarray:
-    """The coefficients of one scale's non-border blocks, flattened, float64."""
+def interior_coefficients(scale: np.ndarray, exclude_border: bool, unit: float = 1.0) -> np.ndarray:
+    """The coefficients of one scale's non-border blocks, flattened, float64, times ``unit``
+    (the working copy's, :func:`~nongauss.transforms.bands.working_copy`)."""
     if exclude_border:
         scale = scale[..., 1:-1, 1:-1]
-    return np.ascontiguousarray(scale, dtype=np.float64).ravel()
+    coefficients = np.ascontiguousarray(scale, dtype=np.float64).ravel()
+    if unit != 1.0:
+        coefficients *= unit
+    return coefficients
 
 
 def ridgelet(
@@ -203,10 +209,11 @@ def ridgelet(
     normalise : divide each coefficient by the MAD of its (scale, direction, position)
     exclude_border : leave out the first and last block row and column
     """
-    image = check_map(image)
-    scales, _ = local_ridgelet_scales(image, block_size, overlap, boundary, normalise)
+    working, unit = working_copy(centre(check_map(image)), WORKING_DTYPE)
+    scales, _ = local_ridgelet_scales(working, block_size, overlap, boundary, normalise)
+    unit = 1.0 if normalise else unit  # MAD-normalised coefficients have no unit
     n_details = n_ridgelet_scales(block_size) - 1
     return [
-        Band(label=str(r), coefficients=interior_coefficients(scales[r - 1], exclude_border))
+        Band(str(r), interior_coefficients(scales[r - 1], exclude_border, unit))
         for r in range(1, n_details + 1)
     ]
