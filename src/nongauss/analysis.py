@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from nongauss.flatsky import check_map
+from nongauss.limits import Estimate, analysis_estimate, check_memory
 from nongauss.settings import Settings, settings_from_config
 from nongauss.stats.moments import band_moments
 from nongauss.transforms import run_transforms
@@ -21,7 +22,7 @@ from nongauss.transforms import run_transforms
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["analyse_against_twins", "analyse_map"]
+__all__ = ["analyse_against_twins", "analyse_map", "estimate_cost"]
 
 
 def _settings(settings: Settings | dict | None) -> Settings:
@@ -38,8 +39,38 @@ def band_columns(
     return band_moments(bands)
 
 
+def estimate_cost(
+    shape: tuple[int, ...],
+    settings: Settings | dict | None = None,
+    transforms: Sequence[str] | None = None,
+    n_maps: int = 1,
+) -> Estimate:
+    """Peak memory and one-core time of analysing ``n_maps`` maps of ``shape``
+    (:mod:`nongauss.limits`)."""
+    from nongauss.registry import transform_instances
+
+    instances = transform_instances(_settings(settings).transforms, transforms)
+    return analysis_estimate(shape, [i.transform.name for i in instances], n_maps)
+
+
+def check_cost(
+    shape: tuple[int, ...],
+    settings: Settings,
+    transforms: Sequence[str] | None,
+    remedy: str = "pass ignore_memory_limit=True to go on anyway",
+) -> Estimate:
+    """The cost of analysing a map of ``shape``, refused above the available memory."""
+    estimate = estimate_cost(shape, settings, transforms)
+    what = f"analysing a {shape[0]}×{shape[1]} map"
+    check_memory(estimate.bytes, what, f"cut it into patches, run fewer transforms, or {remedy}")
+    return estimate
+
+
 def analyse_map(
-    image: Any, settings: Settings | dict | None = None, transforms: Sequence[str] | None = None
+    image: Any,
+    settings: Settings | dict | None = None,
+    transforms: Sequence[str] | None = None,
+    ignore_memory_limit: bool = False,
 ) -> pd.DataFrame:
     """Kurtosis and skewness of every band of every transform of one map.
 
@@ -49,6 +80,9 @@ def analyse_map(
     settings : a :class:`~nongauss.settings.Settings`, a config dict (completed
         with the study's defaults), or None for the paper's settings
     transforms : table names to run (default: all those of the settings)
+    ignore_memory_limit : go on when the estimated peak memory (:func:`estimate_cost`)
+        exceeds the machine's available memory, which is otherwise refused before any
+        work (:class:`~nongauss.limits.MemoryLimitError`)
 
     Returns
     -------
@@ -67,7 +101,10 @@ def analyse_map(
     """
     import pandas as pd
 
-    return pd.DataFrame(band_columns(image, _settings(settings), transforms))
+    image, settings = check_map(image), _settings(settings)
+    if not ignore_memory_limit:
+        check_cost(image.shape, settings, transforms)
+    return pd.DataFrame(band_columns(image, settings, transforms))
 
 
 def analyse_against_twins(
@@ -77,6 +114,7 @@ def analyse_against_twins(
     settings: Settings | dict | None = None,
     transforms: Sequence[str] | None = None,
     progress: Callable[[Iterable, int], Iterable] | None = None,
+    ignore_memory_limit: bool = False,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """One observed map against ``n_twins`` Gaussian twins of its own (paper §4.2 for one sky).
 
@@ -85,7 +123,8 @@ def analyse_against_twins(
     (K − mean of the twins)/scatter of the twins (NaN with fewer than 2 twins);
     ``products`` the paper's products of those normalised values (Table 7 / A4).
     Each twin has exactly the map's 2-D power spectrum
-    (:func:`nongauss.sims.mixtures.gaussian_twin`).
+    (:func:`nongauss.sims.mixtures.gaussian_twin`). ``ignore_memory_limit`` as in
+    :func:`analyse_map`.
     """
     import pandas as pd
 
@@ -94,6 +133,8 @@ def analyse_against_twins(
 
     settings = _settings(settings)
     image = check_map(image)
+    if not ignore_memory_limit:
+        check_cost(image.shape, settings, transforms)
     table = pd.DataFrame(band_columns(image, settings, transforms))
     twins = []
     steps: Iterable[int] = range(n_twins)

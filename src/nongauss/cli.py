@@ -101,6 +101,26 @@ def check_output_path(out: Path, inputs: Sequence[str | None] = (), size: int = 
         )
 
 
+#: An analysis estimated to take longer (one core) or more memory is announced first.
+ANNOUNCE_SECONDS, ANNOUNCE_BYTES = 10.0, 1e9
+
+
+def check_analysis_cost(shape, settings, chosen, n_twins: int, ignore_limit: bool) -> None:
+    """Say what a large analysis will cost before it starts; refuse it above the
+    machine's available memory unless --ignore-memory-limit."""
+    from nongauss.analysis import check_cost, estimate_cost
+
+    if not ignore_limit:
+        check_cost(shape, settings, chosen, remedy="pass --ignore-memory-limit to go on anyway")
+    cost = estimate_cost(shape, settings, chosen, n_maps=1 + n_twins)
+    if cost.seconds > ANNOUNCE_SECONDS or cost.bytes > ANNOUNCE_BYTES:
+        print(
+            f"nongauss analyse: a {shape[0]}×{shape[1]} map and {n_twins} twins: "
+            f"{cost.describe()} (one core, estimated)",
+            file=sys.stderr,
+        )
+
+
 def analyse_command(args: argparse.Namespace) -> int:
     from nongauss.analysis import analyse_against_twins
     from nongauss.registry import transform_instances
@@ -128,6 +148,7 @@ def analyse_command(args: argparse.Namespace) -> int:
         needs = ", ".join(f"{i.table_name} needs {i.min_pixels}" for i in too_big)
         hint = f"run those that fit with --transforms {' '.join(fit)}" if fit else "none fits"
         raise InputError(f"map of shape {image.shape} is too small ({needs} pixels a side): {hint}")
+    check_analysis_cost(image.shape, settings, chosen, args.twins, args.ignore_memory_limit)
     rng = generator(args.seed, "twin", 0, 0)
     table, products = analyse_against_twins(
         image,
@@ -136,6 +157,7 @@ def analyse_command(args: argparse.Namespace) -> int:
         settings,
         chosen,
         progress=lambda items, n: progress(items, n, "twins"),
+        ignore_memory_limit=True,  # checked above, with the command line's remedy
     )
     import pandas as pd
 
@@ -235,6 +257,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--seed", type=int, default=0, help="seed of the twins' phases (default 0)"
     )
     analyse.add_argument("--out", help="also write the table: .csv (products beside it) or .h5")
+    analyse.add_argument(
+        "--ignore-memory-limit",
+        action="store_true",
+        help="go on when the estimated peak memory exceeds the machine's available memory",
+    )
     analyse.set_defaults(handler=analyse_command)
 
     sim = commands.add_parser(
@@ -253,12 +280,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``nongauss``; returns the exit status."""
+    from nongauss.limits import MemoryLimitError
     from nongauss.settings import ConfigError
 
     args = build_parser().parse_args(argv)
     try:
         return args.handler(args)
-    except (InputError, ConfigError, ValueError) as error:
+    except (InputError, ConfigError, ValueError, MemoryLimitError) as error:
         print(f"nongauss {args.command}: error: {error}", file=sys.stderr)
         return 2
 

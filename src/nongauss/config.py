@@ -255,7 +255,7 @@ def _check_transform_sections(config: dict[str, Any]) -> None:
 def numbers_from_command_line(
     config: dict[str, Any], command_line: Mapping[str, Any]
 ) -> dict[str, Any]:
-    """``config`` with the command line's numbers as numbers.
+    """``config`` with the command line's numbers as numbers (and true/false as booleans).
 
     ``snakemake --config 'alphas=[0.9]'`` hands the workflow the text "0.9": text that a
     number-typed key receives from the command line (``command_line``, the ``--config``
@@ -277,6 +277,8 @@ def numbers_from_command_line(
             if node.get("type") == "integer" and number.is_integer():
                 return int(number)
             return number
+        if isinstance(value, str) and node.get("type") == "boolean":
+            return {"true": True, "false": False}.get(value.lower(), value)
         return value
 
     def walk(target: dict[str, Any], given: Mapping[str, Any], node: dict[str, Any]) -> None:

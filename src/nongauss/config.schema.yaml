@@ -340,6 +340,10 @@ properties:
     items:
       type: string
       pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z_][A-Za-z0-9_]*)*$"
+  ignore_memory_limit:
+    description: Run even when the jobs' estimated peak memory (nongauss.limits) times the cores exceeds this machine's available memory, which is otherwise refused before any job. Changes no output.
+    type: boolean
+    default: false
   results_dir:
     description: Folder of every output (presets use their own, so that runs sit side by side).
     type: string

@@ -21,7 +21,9 @@ from nongauss.settings import Settings
 __all__ = [
     "component_statistics",
     "mixture_statistics",
+    "RERUN_VARIABLE",
     "read_sky_context",
+    "rerun_command",
     "stored_component",
 ]
 
@@ -118,6 +120,18 @@ def stored_component(
     return image, attributes
 
 
+#: Environment variable: the command that reruns the study (set by the workflow for its
+#: jobs, config files included), the remedy of a message about a corrupt intermediate.
+RERUN_VARIABLE = "NONGAUSS_RERUN"
+
+
+def rerun_command() -> str:
+    """The study's own command (``$NONGAUSS_RERUN``; plain ``snakemake --cores 2`` outside)."""
+    import os
+
+    return os.environ.get(RERUN_VARIABLE, "snakemake --cores 2")
+
+
 def read_sky_context(paths: Mapping[str, str], rerun: str | None = None) -> dict[str, object]:
     """The CMB spectrum and the cluster model a sky job was given (``paths`` by name).
 
@@ -125,9 +139,8 @@ def read_sky_context(paths: Mapping[str, str], rerun: str | None = None) -> dict
     is refused naming the command that regenerates it: ``rerun`` (the study's own
     command, config files included; by default the workflow's ``NONGAUSS_RERUN``).
     """
-    import os
 
-    rerun = rerun or os.environ.get("NONGAUSS_RERUN", "snakemake --cores 2")
+    rerun = rerun or rerun_command()
     from nongauss.io import read_cluster_model, read_spectrum
 
     readers = {

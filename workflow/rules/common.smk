@@ -3,6 +3,7 @@
 
 import os
 import re
+import sys
 
 from snakemake.exceptions import WorkflowError
 
@@ -13,8 +14,10 @@ from nongauss.config import (
     config_digest,
     numbers_from_command_line,
 )
+from nongauss.limits import MemoryLimitError, check_memory, study_estimate
 from nongauss.paper import PAPER_ALPHA
 from nongauss.registry import COMPONENTS
+from nongauss.study import RERUN_VARIABLE
 from nongauss.sims.mixtures import string_map_index
 
 try:
@@ -42,7 +45,7 @@ SNAKEMAKE_COMMAND = " ".join(
         *(f"--configfile {smk_relative(f)}" for f in workflow.overwrite_configfiles),
     ]
 )
-os.environ["NONGAUSS_RERUN"] = SNAKEMAKE_COMMAND  # read by the jobs
+os.environ[RERUN_VARIABLE] = SNAKEMAKE_COMMAND  # read by the jobs
 RESULTS = STUDY["results_dir"]
 
 
@@ -133,7 +136,9 @@ def smk_detection_table(folder):
 # this study or one already run (its config differs: another Snakemake run made it).
 COMPARISON = STUDY["comparison"]
 # The study's own digest (tables, summary): the comparison only adds outputs.
-STUDY_DIGEST = config_digest({k: v for k, v in STUDY.items() if k != "comparison"})
+STUDY_DIGEST = config_digest(
+    {k: v for k, v in STUDY.items() if k not in ("comparison", "ignore_memory_limit")}
+)
 for label, folder in COMPARISON.items():
     if os.path.normpath(folder) != os.path.normpath(RESULTS) and not os.path.exists(
         smk_detection_table(folder)
@@ -311,3 +316,40 @@ def smk_final_targets():
             else []
         )
     )
+
+
+def smk_cores():
+    """The --cores of this run (1 if not given)."""
+    cores = workflow.global_resources.get("_cores")
+    return max(1, int(getattr(cores, "value", cores) or 1))
+
+
+def smk_check_memory():
+    """Say what a large study costs, and refuse before any job one whose jobs at once
+    would exceed this machine's available memory (unless ignore_memory_limit)."""
+    side = STUDY["map"]["n_pixels"]
+    n_maps = STUDY["realisations"] * (3 + 2 * (1 + 2 * len(STUDY["alphas"])))
+    job, total = study_estimate((side, side), n_maps)
+    if side >= 1024 or STUDY["realisations"] >= 1000:
+        print(
+            f"nongauss: {n_maps} maps of {side}×{side}: about {total.seconds / 3600:.2g} "
+            f"CPU-hours, {job.bytes / 1e9:.2g} GB a job (estimated)",
+            file=sys.stderr,
+        )
+    if (
+        workflow.is_main_process
+        and workflow.local_exec
+        and not STUDY["ignore_memory_limit"]
+    ):
+        try:
+            check_memory(
+                job.bytes,
+                f"each job of the study on {side}×{side} maps",
+                "run with fewer --cores, or --config ignore_memory_limit=true to go on anyway",
+                in_parallel=smk_cores(),
+            )
+        except MemoryLimitError as error:
+            raise WorkflowError(str(error)) from None
+
+
+smk_check_memory()

@@ -1,6 +1,5 @@
 """Rule kurtosis_table: reduce the per-map statistics into kurtosis.h5 and products.h5."""
 
-import os
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
@@ -13,9 +12,10 @@ from nongauss.io import (
     write_products_table,
 )
 from nongauss.stats.reduce import add_group_column, study_tables
+from nongauss.study import rerun_command
 
 params = snakemake.params
-command = os.environ.get("NONGAUSS_RERUN", "snakemake --cores 2")
+command = rerun_command()
 remedy = f"{command} --force {{path}} && {command}"
 try:
     per_map = add_group_column(read_all_stats(snakemake.input.stats, remedy))

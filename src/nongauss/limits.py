@@ -1,0 +1,130 @@
+"""What a map's analysis will cost, said before it starts (docs/costs.md, "Limits").
+
+The transforms' peak memory and time grow with the number of pixels. The figures
+below were measured on the reference machine (2 cores, one job a core) with
+``tracemalloc`` and ``perf_counter`` over a 1000² map, each transform alone
+(docs/costs.md gives the measurement): they give an estimate, said
+before the work, and a refusal when the estimate exceeds the memory the machine has,
+rather than a MemoryError a minute into the work.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+__all__ = [
+    "BYTES_PER_PIXEL",
+    "MEMORY_VARIABLE",
+    "NANOSECONDS_PER_PIXEL",
+    "Estimate",
+    "MemoryLimitError",
+    "analysis_estimate",
+    "available_memory",
+    "check_memory",
+    "study_estimate",
+]
+
+#: Peak bytes a pixel of each transform alone (measured over a 1000² map). Their sum
+#: bounds the five together (measured: 980 B a pixel against the sum's 1,200).
+BYTES_PER_PIXEL: dict[str, float] = {
+    "owt": 30.0,
+    "atrous": 95.0,
+    "ridgelet": 180.0,
+    "curvelet": 730.0,
+}
+#: Time a pixel of each transform alone, one core, ns (1000² map; less on smaller maps).
+NANOSECONDS_PER_PIXEL: dict[str, float] = {
+    "owt": 80.0,
+    "atrous": 300.0,
+    "ridgelet": 400.0,
+    "curvelet": 3000.0,
+}
+#: For a transform of no measured cost (a plugin): the costliest measured one's.
+_UNKNOWN = "curvelet"
+
+
+class MemoryLimitError(MemoryError):
+    """An analysis would need more memory than the machine has available."""
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """Peak memory (bytes) and time (seconds, one core) of analysing maps."""
+
+    bytes: float
+    seconds: float
+
+    def describe(self) -> str:
+        return f"about {self.bytes / 1e9:.2g} GB and {self.seconds:.2g} s"
+
+
+def analysis_estimate(
+    shape: tuple[int, ...], transforms: Iterable[str], n_maps: int = 1
+) -> Estimate:
+    """Estimated peak memory and one-core time of the ``transforms`` (registry names:
+    "owt", "atrous", "ridgelet", "curvelet") of ``n_maps`` maps of ``shape``, one at a time.
+
+    >>> analysis_estimate((1000, 1000), ["owt"]).bytes
+    54000000.0
+    """
+    pixels = float(shape[0]) * float(shape[1])
+    names = list(transforms)
+    per_pixel = sum(BYTES_PER_PIXEL.get(n, BYTES_PER_PIXEL[_UNKNOWN]) for n in names)
+    per_pixel_ns = sum(NANOSECONDS_PER_PIXEL.get(n, NANOSECONDS_PER_PIXEL[_UNKNOWN]) for n in names)
+    # the map itself, its float64 copy and the twin (8 B each)
+    return Estimate(pixels * (per_pixel + 24.0), n_maps * pixels * per_pixel_ns * 1e-9)
+
+
+#: A study job's memory beside its maps' analysis: the interpreter, numpy, the libraries
+#: and the simulators' catalogues (measured: the 500² study's largest job, 627 MB).
+JOB_BASELINE_BYTES = 4e8
+
+
+def study_estimate(shape: tuple[int, int], n_maps: int) -> tuple[Estimate, Estimate]:
+    """(one job, the whole study) of a study analysing ``n_maps`` maps of ``shape`` with
+    the five transforms: a job's peak memory, and the study's CPU time."""
+    transforms = list(BYTES_PER_PIXEL)
+    one = analysis_estimate(shape, transforms + ["ridgelet"])  # two ridgelet block sizes
+    whole = analysis_estimate(shape, transforms + ["ridgelet"], n_maps)
+    return Estimate(one.bytes + JOB_BASELINE_BYTES, one.seconds), whole
+
+
+#: Environment variable: bytes to plan for at most (a share of a shared node, "8e9").
+MEMORY_VARIABLE = "NONGAUSS_MEMORY_LIMIT"
+
+
+def available_memory() -> float:
+    """Bytes of memory available to a new process (MemAvailable; else all the RAM), at
+    most ``$NONGAUSS_MEMORY_LIMIT`` when set."""
+    have = float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    try:
+        with open("/proc/meminfo") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    have = float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    limit = os.environ.get(MEMORY_VARIABLE)
+    if limit:
+        try:
+            have = min(have, float(limit))
+        except ValueError:
+            raise ValueError(
+                f"{MEMORY_VARIABLE}={limit!r}: expected a number of bytes, e.g. 8e9"
+            ) from None
+    return have
+
+
+def check_memory(needed: float, what: str, remedy: str, in_parallel: int = 1) -> None:
+    """Refuse, before the work, ``in_parallel`` jobs of ``needed`` bytes each when
+    together they exceed the available memory; the message gives both numbers."""
+    have = available_memory()
+    total = needed * in_parallel
+    if total > have:
+        jobs = f" × {in_parallel} jobs at once" if in_parallel > 1 else ""
+        raise MemoryLimitError(
+            f"{what} needs about {needed / 1e9:.2g} GB{jobs} but this machine has "
+            f"{have / 1e9:.2g} GB available: {remedy}"
+        )
