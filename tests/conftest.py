@@ -25,3 +25,11 @@ def cmb_spectrum(study_settings):
     from nongauss.sims.spectrum import compute_cmb_spectrum
 
     return compute_cmb_spectrum(study_settings.cosmology)
+
+
+@pytest.fixture(autouse=True)
+def _private_cache(tmp_path_factory, monkeypatch):
+    """The CAMB spectra the command line caches go to the session's folder, not ~/.cache."""
+    from nongauss.sims.spectrum import CACHE_VARIABLE
+
+    monkeypatch.setenv(CACHE_VARIABLE, str(tmp_path_factory.getbasetemp() / "cache"))

@@ -301,3 +301,30 @@ def test_a_map_too_small_for_some_transforms_names_those_that_fit(tmp_path, caps
     command = ["analyse", str(tmp_path / "small.npy"), "--twins", "0", "--transforms"]
     assert main([*command, "atrous", "ridgelet16", "ridgelet32"]) == 0
     capsys.readouterr()
+
+
+def test_simulate_cmb_caches_the_camb_spectrum_on_disk(tmp_path, monkeypatch, capsys):
+    from nongauss.sims import spectrum as spectrum_module
+
+    monkeypatch.setenv(spectrum_module.CACHE_VARIABLE, str(tmp_path / "cache"))
+    calls = []
+    real = spectrum_module.compute_cmb_spectrum
+    monkeypatch.setattr(
+        spectrum_module, "compute_cmb_spectrum", lambda c: calls.append(c) or real(c)
+    )
+    config = tmp_path / "small.yaml"
+    config.write_text("map: {n_pixels: 64}\n")
+    maps = []
+    for name in ("a.npy", "b.npy"):
+        args = ["simulate", "cmb", "--seed", "2", "--out", str(tmp_path / name)]
+        assert main([*args, "--config", str(config)]) == 0
+        maps.append(np.load(tmp_path / name))
+    said = capsys.readouterr().err
+    assert len(calls) == 1  # CAMB ran for the first map only
+    assert "computed by CAMB and cached in" in said and "read from" in said
+    np.testing.assert_array_equal(maps[0], maps[1])  # the cached C_ℓ are CAMB's, bit for bit
+    (cached,) = (tmp_path / "cache").glob("cmb-spectrum-*.npz")
+    cached.write_bytes(b"not a spectrum")  # a damaged cache is computed again
+    assert main([*args, "--config", str(config)]) == 0
+    assert len(calls) == 2
+    np.testing.assert_array_equal(np.load(tmp_path / "b.npy"), maps[0])

@@ -192,7 +192,14 @@ def simulate_command(args: argparse.Namespace) -> int:
     )
     check_output_path(out, (args.config,), size=8 * settings.map.n_pixels**2)
     started = time.perf_counter()
-    image = simulate(args.component, args.seed, settings)
+    spectrum = None
+    if args.component == "cmb":  # CAMB's C_ℓ: computed once per cosmology, then from disk
+        from nongauss.sims.spectrum import cached_cmb_spectrum
+
+        spectrum, cache, hit = cached_cmb_spectrum(settings.cosmology)
+        said = f"read from {cache}" if hit else f"computed by CAMB and cached in {cache}"
+        print(f"nongauss simulate: the CMB spectrum was {said}", file=sys.stderr)
+    image = simulate(args.component, args.seed, settings, spectrum=spectrum)
     write_user_map(out, image, _map_attributes(args.component, args.seed, settings))
     print(
         f"{args.component} map {image.shape[0]}x{image.shape[1]}, rms {image.std():.4g} uK, "

@@ -4,12 +4,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 
 from nongauss.settings import Cosmology
 
-__all__ = ["CMBSpectrum", "compute_cmb_spectrum"]
+__all__ = [
+    "CACHE_VARIABLE",
+    "CMBSpectrum",
+    "cache_folder",
+    "cached_cmb_spectrum",
+    "compute_cmb_spectrum",
+]
 
 #: A_s giving σ8 ≈ 0.9 for the WMAP-1 cosmology; the first CAMB run starts here
 #: and the amplitude is then rescaled exactly (σ8² ∝ A_s in linear theory).
@@ -77,3 +84,68 @@ def compute_cmb_spectrum(cosmology: Cosmology) -> CMBSpectrum:
         scalar_amplitude=float(amplitude),
         sigma8=float(results.get_sigma8_0()),
     )
+
+
+#: Environment variable: the folder of the CAMB spectra cached on disk.
+CACHE_VARIABLE = "NONGAUSS_CACHE"
+
+
+def cache_folder() -> Path:
+    """``$NONGAUSS_CACHE``, else the user's cache folder: ``$XDG_CACHE_HOME/nongauss``
+    or ``~/.cache/nongauss``."""
+    import os
+
+    if os.environ.get(CACHE_VARIABLE):
+        return Path(os.environ[CACHE_VARIABLE])
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "nongauss"
+
+
+def _cache_path(cosmology: Cosmology, folder: Path) -> Path:
+    import dataclasses
+    import hashlib
+    import json
+
+    import camb
+
+    key = json.dumps(
+        {"cosmology": dataclasses.asdict(cosmology), "camb": camb.__version__}, sort_keys=True
+    )
+    return folder / f"cmb-spectrum-{hashlib.sha256(key.encode()).hexdigest()[:16]}.npz"
+
+
+def cached_cmb_spectrum(
+    cosmology: Cosmology, folder: Path | None = None
+) -> tuple[CMBSpectrum, Path, bool]:
+    """(spectrum, its cache file, whether it was read from there) for ``cosmology``.
+
+    CAMB takes 6-16 s; the command line calls it once per cosmology and CAMB version
+    (the file's key: both) and reads the file afterwards. A file that does not read back
+    (truncated, another layout) is computed and written again; the write is atomic.
+    """
+    folder = cache_folder() if folder is None else Path(folder)
+    path = _cache_path(cosmology, folder)
+    try:
+        with np.load(path) as stored:
+            ell, cl_tt = np.array(stored["ell"]), np.array(stored["cl_tt"])
+            amplitude, sigma8 = float(stored["scalar_amplitude"]), float(stored["sigma8"])
+        ell.flags.writeable = cl_tt.flags.writeable = False
+        return CMBSpectrum(ell, cl_tt, amplitude, sigma8), path, True
+    except (OSError, KeyError, ValueError):
+        pass
+    spectrum = compute_cmb_spectrum(cosmology)
+    try:
+        from nongauss.io.atomic import atomic_path
+
+        folder.mkdir(parents=True, exist_ok=True)
+        with atomic_path(path, suffix=".npz") as temporary, open(temporary, "wb") as handle:
+            np.savez(
+                handle,
+                ell=spectrum.ell,
+                cl_tt=spectrum.cl_tt,
+                scalar_amplitude=spectrum.scalar_amplitude,
+                sigma8=spectrum.sigma8,
+            )
+    except OSError:  # a read-only home: no cache, the spectrum all the same
+        pass
+    return spectrum, path, False
