@@ -91,7 +91,6 @@ def test_fits_and_hdf5_maps_are_read(tmp_path, string_map):
         (lambda p: np.save(p, np.zeros((4, 4, 4))), "must be a 2-D array"),
         (lambda p: np.save(p, np.full((300, 300), np.nan)), "NaN or infinite"),
         (lambda p: np.save(p, np.where(np.eye(300) > 0, HEALPIX_UNSEEN, 0.0)), "HEALPix UNSEEN"),
-        (lambda p: np.save(p, np.full((300, 300), 3e12)), "beyond any temperature map"),
         (lambda p: np.save(p, np.zeros((300, 40))), "too small"),
     ],
 )
@@ -328,3 +327,70 @@ def test_simulate_cmb_caches_the_camb_spectrum_on_disk(tmp_path, monkeypatch, ca
     assert main([*args, "--config", str(config)]) == 0
     assert len(calls) == 2
     np.testing.assert_array_equal(np.load(tmp_path / "b.npy"), maps[0])
+
+
+def _bad_inputs(folder):
+    """(subcommand arguments, what the message must name) for every kind of bad input."""
+    good = folder / "good.npy"
+    np.save(good, np.random.default_rng(0).standard_normal((256, 256)))
+    text = folder / "text.npy"
+    text.write_text("not a map")
+    broken_yaml = folder / "broken.yaml"
+    broken_yaml.write_text("map: {n_pixels: [\n")
+    bad_value = folder / "bad_value.yaml"
+    bad_value.write_text("transforms: {owt: {n_scales: -1}}\n")
+    unknown_key = folder / "unknown_key.yaml"
+    unknown_key.write_text("mapp: {}\n")
+    h5 = folder / "two.h5"
+    with h5py.File(h5, "w") as handle:
+        handle["a"] = np.zeros((256, 256))
+        handle["b"] = np.zeros((256, 256))
+    single = folder / "single.h5"
+    with h5py.File(single, "w") as handle:
+        handle["map"] = np.load(good)
+    out = str(folder / "out.csv")
+    analyse = ["analyse", str(good)]
+    simulate = ["simulate", "ksz", "--seed", "1", "--out", str(folder / "sky.npy")]
+    return [
+        (["analyse", str(folder / "missing.npy")], "does not exist"),
+        (["analyse", str(text)], "cannot read map file"),
+        (["analyse", str(folder / "map.txt")], ".txt"),
+        (["analyse", str(h5)], "dataset"),
+        (["analyse", str(h5), "--dataset", "c"], "'c'"),
+        ([*analyse, "--twins", "-1"], "--twins"),
+        ([*analyse, "--twins", "many"], "--twins"),
+        ([*analyse, "--transforms", "wavelet"], "wavelet"),
+        ([*analyse, "--config", str(folder / "missing.yaml")], "missing.yaml"),
+        ([*analyse, "--config", str(broken_yaml)], "broken.yaml"),
+        ([*analyse, "--config", str(bad_value)], "n_scales"),
+        ([*analyse, "--config", str(unknown_key)], "mapp"),
+        ([*analyse, "--out", str(folder / "out.txt")], "out.txt"),
+        ([*analyse, "--out", str(folder / "nowhere" / "out.csv")], "does not exist"),
+        (["analyse", str(single), "--out", str(single)], "is the input"),
+        ([*analyse, "--out", out, "--hdu", "1"], "--hdu"),
+        ([*analyse, "--bogus"], "--bogus"),
+        (["simulate", "dust", "--seed", "1", "--out", out], "dust"),
+        (["simulate", "ksz", "--seed", "-1", "--out", str(folder / "s.npy")], "--seed"),
+        (["simulate", "ksz", "--seed", str(2**70), "--out", str(folder / "s.npy")], "2**63"),
+        (["simulate", "ksz", "--seed", "1", "--out", str(folder / "s.txt")], "s.txt"),
+        (["simulate", "ksz", "--seed", "1"], "--out"),
+        ([*simulate, "--config", str(broken_yaml)], "broken.yaml"),
+        ([*simulate, "--config", str(unknown_key)], "mapp"),
+        (["transform", str(good)], "transform"),
+        ([], "command"),
+    ]
+
+
+def test_every_subcommand_refuses_every_bad_input_in_one_line(tmp_path, capsys):
+    for argv, named in _bad_inputs(tmp_path):
+        try:
+            status = main(argv)
+        except SystemExit as stop:  # argparse's own usage errors
+            status = stop.code
+        err = capsys.readouterr().err
+        lines = err.strip().splitlines()
+        assert status == 2, (argv, err)
+        assert len(lines) == 1 and "error" in lines[0], (argv, err)
+        assert named in lines[0], (argv, named, err)
+        assert "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir() if p.suffix in {".csv", ".txt"}) == []

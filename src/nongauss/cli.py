@@ -222,8 +222,15 @@ def _map_attributes(component: str, seed: int, settings) -> dict:
     }
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser, its usage errors one line (exit status 2) as all the others."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="nongauss",
         description="Detect and tell apart non-Gaussian signatures in CMB maps "
         "(Starck, Aghanim & Forni 2004).",

@@ -26,8 +26,6 @@ __all__ = [
     "write_user_table",
 ]
 
-#: No temperature map holds values this large (μK, or K, or anything physical).
-ABSURD_MAGNITUDE = 1e10
 MAP_SUFFIXES = {
     ".npy": "npy",
     ".fits": "fits",
@@ -55,7 +53,8 @@ def read_user_map(
     """Read a 2-D map from ``.npy``, FITS (first image HDU) or HDF5, as float64.
 
     Refuses a missing or unreadable file, a non-2-D array, NaN or infinite pixels,
-    HEALPix UNSEEN placeholders and absurd magnitudes, with a message naming them.
+    HEALPix UNSEEN placeholders, and an ``hdu`` or ``dataset`` given for a format that
+    has none, with a message naming them.
     """
     path = Path(path)
     if not path.is_file():
@@ -66,6 +65,11 @@ def read_user_map(
             f"map file {str(path)!r}: unknown format {file_suffix(path)!r}; expected one of "
             f"{', '.join(sorted(MAP_SUFFIXES))}"
         )
+    for option, value, applies in (("--hdu", hdu, "fits"), ("--dataset", dataset, "hdf5")):
+        if value is not None and kind != applies:
+            raise InputError(
+                f"{option} {value!r} applies to {applies.upper()} maps, and {str(path)!r} is not one"
+            )
     try:
         if kind == "npy":
             data = np.load(path, allow_pickle=False)
@@ -142,21 +146,15 @@ def _read_hdf5(path: Path, dataset: str | None) -> np.ndarray:
 
 
 def check_user_map(data: Any, name: str = "map") -> np.ndarray:
-    """Validate a user's map and return it as float64: :func:`nongauss.flatsky.check_map`
-    (the library's own check), and no absurd magnitudes (a mask or a placeholder)."""
+    """Validate a user's map and return it as float64: :func:`nongauss.flatsky.check_map`,
+    the library's own check, its ValueError an :class:`InputError`. Any finite values are
+    analysed, in any units and with any offset (docs/transforms.md, "Numerics")."""
     from nongauss.flatsky import check_map
 
     try:
-        array = check_map(data, name)
+        return check_map(data, name)
     except ValueError as error:
         raise InputError(str(error)) from None
-    peak = float(np.abs(array).max()) if array.size else 0.0
-    if peak > ABSURD_MAGNITUDE:
-        raise InputError(
-            f"{name} has pixel values up to {peak:.3g}, beyond any temperature map "
-            f"(limit {ABSURD_MAGNITUDE:g}); is it a mask or a placeholder?"
-        )
-    return array
 
 
 def write_user_table(out: Path, table: Any, products: Any) -> None:
