@@ -68,7 +68,7 @@ def read_user_map(
     for option, value, applies in (("--hdu", hdu, "fits"), ("--dataset", dataset, "hdf5")):
         if value is not None and kind != applies:
             raise InputError(
-                f"{option} {value!r} applies to {applies.upper()} maps, and {str(path)!r} is not one"
+                f"{option} {value!r} applies to {applies.upper()} maps; {str(path)!r} is not one"
             )
     try:
         if kind == "npy":
