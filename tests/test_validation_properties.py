@@ -15,7 +15,7 @@ KEYS = {
     # A float is invalid unless it is a whole number in range (10.0 is the integer 10).
     "realisations": st.one_of(
         st.integers(-(10**6), 1),
-        st.floats().filter(lambda f: not (f.is_integer() and 2 <= f <= 100_000)),
+        st.floats().filter(lambda f: not (f.is_integer() and 3 <= f <= 10_000)),
         st.text(max_size=3),
     ),
     "root_seed": st.one_of(st.integers(max_value=-1), st.text(max_size=3), st.none()),
@@ -44,7 +44,7 @@ def test_invalid_configs_raise_config_error_only(config):
         complete_config(config)
 
 
-bad_values = st.sampled_from([np.nan, np.inf, -np.inf, -1.6375e30, 1e15, -3e11])
+bad_values = st.sampled_from([np.nan, np.inf, -np.inf, -1.6375e30])  # any finite value is a map
 
 
 @settings(max_examples=100, deadline=None)
