@@ -255,3 +255,109 @@ def test_a_sweep_with_alpha_1_is_judged_against_the_paired_null_too():
     owt = limits[limits["estimator"] == "owt"].iloc[0]
     assert owt["smallest_detected_fraction_paired"] == pytest.approx(0.1)  # D3(0.9) − D3(1)
     assert kurtosis["group"].isin(detection_groups(["0.9", "1"])).any()
+
+
+def _summary(values: dict[tuple[str, str], list[tuple[float, float]]], alphas) -> pd.DataFrame:
+    """A d2 sweep: {(transform, band): [(𝒦, error) at each α]}."""
+    rows = [
+        {
+            "group": f"d2/alpha_{alpha:g}",
+            "transform": transform,
+            "band": band,
+            "normalised_kurtosis": value,
+            "normalised_kurtosis_error": error,
+        }
+        for (transform, band), series in values.items()
+        for alpha, (value, error) in zip(alphas, series, strict=True)
+    ]
+    return pd.DataFrame(rows)
+
+
+NO_PRODUCTS = pd.DataFrame(columns=["group", "product", "band_a", "band_b", "value", "error"])
+
+
+def test_the_best_band_is_the_most_significant_at_the_strongest_fraction():
+    alphas = [0.8, 0.9, 0.99]
+    summary = _summary(
+        {
+            # the largest value everywhere, but the largest errors: 5σ at α = 0.8
+            ("atrous", "1"): [(50.0, 10.0), (30.0, 10.0), (20.0, 10.0)],
+            # the most significant at α = 0.8 (8σ), the least at the weaker fractions
+            ("atrous", "2"): [(8.0, 1.0), (0.5, 1.0), (0.1, 1.0)],
+            # the most significant at the weakest fractions only
+            ("atrous", "3"): [(6.0, 1.0), (5.0, 1.0), (4.0, 1.0)],
+        },
+        alphas,
+    )
+    curves = detection_curves(summary, NO_PRODUCTS, "d2")
+    assert set(curves["band"]) == {"2"}
+    assert list(curves["alpha"]) == sorted(alphas)  # the whole curve of that one band
+    assert list(curves["value"]) == [8.0, 0.5, 0.1]
+
+
+def test_the_weakest_fraction_does_not_pick_the_band():
+    # the strongest fraction is the smallest α, wherever it stands in the table
+    alphas = [0.99, 0.8, 0.9]
+    summary = _summary(
+        {
+            ("owt", "1,1"): [(9.0, 1.0), (2.0, 1.0), (5.0, 1.0)],
+            ("owt", "2,1"): [(1.0, 1.0), (7.0, 1.0), (3.0, 1.0)],
+        },
+        alphas,
+    )
+    curves = detection_curves(summary, NO_PRODUCTS, "d2")
+    assert set(curves["band"]) == {"2,1"}
+
+
+def test_without_errors_the_band_of_largest_value_is_chosen():
+    summary = _summary(
+        {
+            ("curvelet", "1,1"): [(3.0, 0.0), (1.0, 0.0)],
+            ("curvelet", "1,2"): [(4.0, 0.0), (0.5, 0.0)],
+            ("curvelet", "2,1"): [(-9.0, 0.0), (2.0, 0.0)],
+        },
+        [0.8, 0.9],
+    )
+    curves = detection_curves(summary, NO_PRODUCTS, "d2")
+    assert set(curves["band"]) == {"1,2"}
+
+
+def test_the_best_band_pair_of_a_product_is_chosen_the_same_way():
+    summary = _summary({("atrous", "1"): [(1.0, 1.0), (1.0, 1.0)]}, [0.8, 0.9])
+    products = pd.DataFrame(
+        [
+            {
+                "group": f"d2/alpha_{a:g}",
+                "product": "atrous_x_curvelet",
+                "band_a": ba,
+                "band_b": bb,
+                "value": v,
+                "error": e,
+            }
+            for a, ba, bb, v, e in [
+                (0.8, "1", "1,1", 20.0, 5.0),  # 4σ
+                (0.9, "1", "1,1", 10.0, 5.0),
+                (0.8, "2", "2,1", 12.0, 2.0),  # 6σ: the pair
+                (0.9, "2", "2,1", 1.0, 2.0),
+            ]
+        ]
+    )
+    curves = detection_curves(summary, products, "d2")
+    pair = curves[curves["estimator"] == "atrous_x_curvelet"]
+    assert set(pair["band"]) == {"2 - 2,1"}
+    assert list(pair["value"]) == [12.0, 1.0]
+
+
+def test_each_estimator_keeps_its_own_best_band():
+    summary = _summary(
+        {
+            ("atrous", "1"): [(9.0, 1.0), (1.0, 1.0)],
+            ("atrous", "2"): [(2.0, 1.0), (1.0, 1.0)],
+            ("owt", "1,1"): [(2.0, 1.0), (1.0, 1.0)],
+            ("owt", "3,3"): [(7.0, 1.0), (1.0, 1.0)],
+        },
+        [0.8, 0.9],
+    )
+    curves = detection_curves(summary, NO_PRODUCTS, "d2")
+    chosen = curves.groupby("estimator")["band"].unique().to_dict()
+    assert {k: list(v) for k, v in chosen.items()} == {"atrous": ["1"], "owt": ["3,3"]}
