@@ -30,9 +30,11 @@ __all__ = ["main"]
 T = TypeVar("T")
 
 
-def progress(items: Iterable[T], total: int, label: str, stream=sys.stderr) -> Iterator[T]:
-    """Yield ``items``, telling ``stream`` how far along: a redrawn bar on a terminal, and
-    elsewhere (a log file, a pipe) one line at every 10 %."""
+def progress(items: Iterable[T], total: int, label: str, stream=None) -> Iterator[T]:
+    """Yield ``items``, telling ``stream`` (default: the standard error of the moment)
+    how far along: a redrawn bar on a terminal, and elsewhere (a log file, a pipe) one
+    line at every 10 %."""
+    stream = sys.stderr if stream is None else stream
     start = time.perf_counter()
     show = hasattr(stream, "isatty") and stream.isatty()
     step = max(1, total // 10)
