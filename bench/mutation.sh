@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Mutation testing of one package against its own quick tests (docs/mutation.md).
+#
+#   bash bench/mutation.sh stats|transforms|sims [mutant pattern]
+#
+# mutmut (configured in pyproject.toml) runs in a temporary copy of the committed tree,
+# mutating src/nongauss/<package> and running, for each mutant, the tests of that
+# package that reach the mutated function (tests/<package>, and for transforms the
+# public defaults). It prints each surviving mutant, the counts and the score
+# (killed / all). MUTMUT_CHILDREN sets the parallel children (default: the cores).
+# Not in CI: a package takes hours.
+set -euo pipefail
+package=${1:?usage: bash bench/mutation.sh stats|transforms|sims [mutant pattern]}
+pattern=${2:-nongauss.$package.*}
+case $package in
+    stats) tests='"tests/stats"' ;;
+    transforms) tests='"tests/transforms", "tests/test_public_defaults.py"' ;;
+    sims) tests='"tests/sims"' ;;
+    *) echo "bench/mutation.sh: unknown package '$package': expected stats, transforms or sims" >&2; exit 2 ;;
+esac
+command -v mutmut >/dev/null || { echo "bench/mutation.sh: pip install mutmut first" >&2; exit 2; }
+repo=$(git rev-parse --show-toplevel)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+git -C "$repo" archive HEAD | tar -x -C "$work"
+cd "$work"
+sed -i \
+    -e "s|^only_mutate = .*|only_mutate = [\"src/nongauss/$package/*\"]|" \
+    -e "s|^pytest_add_cli_args_test_selection = .*|pytest_add_cli_args_test_selection = [$tests]|" \
+    pyproject.toml
+start=$(date +%s)
+mutmut run --max-children "${MUTMUT_CHILDREN:-$(nproc)}" "$pattern" > mutmut.log 2>&1 || {
+    tail -40 mutmut.log >&2
+    exit 1
+}
+seconds=$(( $(date +%s) - start ))
+mutmut results --all true > results.txt
+grep -v ": killed$" results.txt || true
+python - "$package" "$pattern" "$seconds" <<'PY'
+import collections, sys
+package, pattern, seconds = sys.argv[1:]
+counts = collections.Counter(line.rsplit(": ", 1)[1].strip() for line in open("results.txt") if ": " in line)
+total = sum(counts.values())
+killed = counts["killed"]
+print(f"{package} ({pattern}): {total} mutants, " + ", ".join(f"{k} {v}" for k, v in counts.most_common()))
+print(f"score {killed}/{total} = {100 * killed / max(total, 1):.1f} % killed, in {seconds} s")
+PY
