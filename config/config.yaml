@@ -55,4 +55,13 @@ statistics:
 instrument:            # beyond the paper: beam and white noise on D1-D3 (0 = off)
   beam_fwhm_arcmin: 0
   noise_uk_arcmin: 0
+mask:                  # beyond the paper: a mask on every map and twin (docs/masks.md)
+  enabled: false
+  holes: 200           # point-source holes, uniform positions
+  radius_arcmin: [3.0, 10.0]   # hole radii, uniform between
+  edge_arcmin: 30.0    # unobserved strip along the last columns
+  fill: diffusion      # masked pixels filled by harmonic inpainting (or: mean)
+  max_masked_weight: 0.0       # OWT/a trous: share of a filter's weight allowed on masked pixels
+  min_observed_fraction: 1.0   # ridgelet/curvelet: observed share a block needs
+ignore_memory_limit: false     # run even above the machine's memory (docs/costs.md)
 results_dir: results   # every output goes below this folder

@@ -15,14 +15,15 @@ from nongauss.config import default_config
 from nongauss.transforms import atrous, curvelet, owt, ridgelet
 
 PAPER_DEFAULTS = {
-    owt: {"n_scales": 5, "wavelet": "rbio4.4", "boundary": "mirror"},
-    atrous: {"n_scales": 5, "boundary": "mirror", "planes": None},
+    owt: {"n_scales": 5, "wavelet": "rbio4.4", "boundary": "mirror", "mask": None},
+    atrous: {"n_scales": 5, "boundary": "mirror", "planes": None, "mask": None},
     ridgelet: {
         "block_size": 16,
         "overlap": True,
         "boundary": "mirror",
         "normalise": True,
         "exclude_border": True,
+        "mask": None,
     },
     curvelet: {
         "n_scales": 5,
@@ -32,6 +33,7 @@ PAPER_DEFAULTS = {
         "normalise": True,
         "exclude_border": True,
         "planes": None,
+        "mask": None,
     },
 }
 

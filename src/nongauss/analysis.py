@@ -15,6 +15,7 @@ import numpy as np
 
 from nongauss.flatsky import check_map
 from nongauss.limits import Estimate, analysis_estimate, check_memory
+from nongauss.masks import MIN_COEFFICIENTS, MaskRule, fill_masked, observed_pixels
 from nongauss.settings import Settings, settings_from_config
 from nongauss.stats.moments import band_moments
 from nongauss.transforms import run_transforms
@@ -32,11 +33,31 @@ def _settings(settings: Settings | dict | None) -> Settings:
 
 
 def band_columns(
-    image: np.ndarray, settings: Settings, transforms: Sequence[str] | None = None
+    image: np.ndarray,
+    settings: Settings,
+    transforms: Sequence[str] | None = None,
+    observed: np.ndarray | None = None,
 ) -> dict[str, list]:
-    """The columns of :func:`analyse_map` as plain lists (no pandas: cheap for jobs)."""
-    bands = run_transforms(check_map(image), settings.transforms, settings.boundary, transforms)
-    return band_moments(bands)
+    """The columns of :func:`analyse_map` as plain lists (no pandas: cheap for jobs).
+
+    With ``observed`` (booleans, True where observed) the masked pixels are filled and
+    each band keeps its valid coefficients (:mod:`nongauss.masks`, ``settings.mask``).
+    """
+    image = check_map(image)
+    if observed is None:
+        return band_moments(
+            run_transforms(image, settings.transforms, settings.boundary, transforms)
+        )
+    rule = MaskRule(observed, settings.mask.max_masked_weight, settings.mask.min_observed_fraction)
+    filled = fill_masked(image, observed, settings.mask.fill)
+    bands = run_transforms(filled, settings.transforms, settings.boundary, transforms, rule)
+    columns = band_moments(bands)
+    lost = [band.masked_out for table in bands.values() for band in table]
+    for row, count in enumerate(columns["n_coefficients"]):
+        if lost[row] and count < MIN_COEFFICIENTS:  # a band the mask left too small
+            columns["kurtosis"][row] = columns["skewness"][row] = float("nan")
+            columns["note"][row] = f"fewer than {MIN_COEFFICIENTS} unmasked coefficients"
+    return columns
 
 
 def estimate_cost(
@@ -71,6 +92,7 @@ def analyse_map(
     settings: Settings | dict | None = None,
     transforms: Sequence[str] | None = None,
     ignore_memory_limit: bool = False,
+    mask: Any = None,
 ) -> pd.DataFrame:
     """Kurtosis and skewness of every band of every transform of one map.
 
@@ -83,6 +105,10 @@ def analyse_map(
     ignore_memory_limit : go on when the estimated peak memory (:func:`estimate_cost`)
         exceeds the machine's available memory, which is otherwise refused before any
         work (:class:`~nongauss.limits.MemoryLimitError`)
+    mask : 1 where observed, 0 where not (an array of the map's shape), or "unseen" (the
+        map's own NaN and HEALPix UNSEEN pixels); a numpy masked array's mask is used
+        too. The masked pixels are filled and each band keeps the coefficients the fill
+        cannot reach (:mod:`nongauss.masks`; the rules: ``settings.mask``)
 
     Returns
     -------
@@ -101,10 +127,11 @@ def analyse_map(
     """
     import pandas as pd
 
+    image, observed = observed_pixels(image, mask)
     image, settings = check_map(image), _settings(settings)
     if not ignore_memory_limit:
         check_cost(image.shape, settings, transforms)
-    return pd.DataFrame(band_columns(image, settings, transforms))
+    return pd.DataFrame(band_columns(image, settings, transforms, observed))
 
 
 def analyse_against_twins(
@@ -115,6 +142,7 @@ def analyse_against_twins(
     transforms: Sequence[str] | None = None,
     progress: Callable[[Iterable, int], Iterable] | None = None,
     ignore_memory_limit: bool = False,
+    mask: Any = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """One observed map against ``n_twins`` Gaussian twins of its own (paper §4.2 for one sky).
 
@@ -123,8 +151,9 @@ def analyse_against_twins(
     (K − mean of the twins)/scatter of the twins (NaN with fewer than 2 twins);
     ``products`` the paper's products of those normalised values (Table 7 / A4).
     Each twin has exactly the map's 2-D power spectrum
-    (:func:`nongauss.sims.mixtures.gaussian_twin`). ``ignore_memory_limit`` as in
-    :func:`analyse_map`.
+    (:func:`nongauss.sims.mixtures.gaussian_twin`). ``ignore_memory_limit`` and
+    ``mask`` as in :func:`analyse_map`: with a mask the twins have the 2-D spectrum of
+    the filled map, and each goes through the map's mask, fill and band validity.
     """
     import pandas as pd
 
@@ -132,17 +161,20 @@ def analyse_against_twins(
     from nongauss.stats.reduce import kurtosis_products
 
     settings = _settings(settings)
+    image, observed = observed_pixels(image, mask)
     image = check_map(image)
     if not ignore_memory_limit:
         check_cost(image.shape, settings, transforms)
-    table = pd.DataFrame(band_columns(image, settings, transforms))
+    table = pd.DataFrame(band_columns(image, settings, transforms, observed))
+    if observed is not None:  # the twins' spectrum: the observed sky's, through the fill
+        image = fill_masked(image, observed, settings.mask.fill)
     twins = []
     steps: Iterable[int] = range(n_twins)
     if progress is not None:
         steps = progress(steps, n_twins)
     for _ in steps:
         twin = gaussian_twin(image, rng)
-        twins.append(band_columns(twin, settings, transforms)["kurtosis"])
+        twins.append(band_columns(twin, settings, transforms, observed)["kurtosis"])
     kurtosis = np.array(twins, dtype=np.float64).reshape(n_twins, len(table))
     table["twin_kurtosis_mean"] = kurtosis.mean(axis=0) if n_twins else np.nan
     table["twin_kurtosis_std"] = kurtosis.std(axis=0, ddof=1) if n_twins > 1 else np.nan

@@ -19,7 +19,9 @@ from typing import TypeVar
 from nongauss.io.user_maps import (
     OUTPUT_SUFFIXES,
     InputError,
+    check_user_map,
     file_suffix,
+    read_user_array,
     read_user_map,
     write_user_map,
     write_user_table,
@@ -123,6 +125,30 @@ def check_analysis_cost(shape, settings, chosen, n_twins: int, ignore_limit: boo
         )
 
 
+def _map_and_mask(args: argparse.Namespace):
+    """The map (float64, its masked pixels 0) and its observed pixels (None: no mask)."""
+    from nongauss.masks import observed_pixels
+
+    if args.mask is None:
+        return read_user_map(args.map, args.dataset, args.hdu), None
+    raw = read_user_array(args.map, args.dataset, args.hdu)
+    mask = args.mask
+    if mask != "unseen":
+        if Path(mask).resolve() == Path(args.map).resolve():
+            raise InputError(f"--mask {mask!r} is the map itself: give the mask's own file")
+        mask = read_user_array(mask, hdu=args.mask_hdu, what="mask", any_image=True)
+    try:
+        image, observed = observed_pixels(raw, mask)
+    except ValueError as error:
+        raise InputError(f"--mask {args.mask!r}: {error}") from None
+    print(
+        f"nongauss analyse: {int(observed.sum())} of {observed.size} pixels observed "
+        f"({100 * observed.mean():.1f} %)",
+        file=sys.stderr,
+    )
+    return check_user_map(image, args.map), observed
+
+
 def analyse_command(args: argparse.Namespace) -> int:
     from nongauss.analysis import analyse_against_twins
     from nongauss.registry import transform_instances
@@ -135,7 +161,7 @@ def analyse_command(args: argparse.Namespace) -> int:
         check_output_path(out, (args.map, args.config), size=1_000_000)
     if args.twins < 0:
         raise InputError(f"--twins must be >= 0, got {args.twins}")
-    image = read_user_map(args.map, args.dataset, args.hdu)
+    image, observed = _map_and_mask(args)
     settings = _settings(args.config, image.shape)
     instances = transform_instances(settings.transforms)
     known = [instance.table_name for instance in instances]
@@ -160,6 +186,7 @@ def analyse_command(args: argparse.Namespace) -> int:
         chosen,
         progress=lambda items, n: progress(items, n, "twins"),
         ignore_memory_limit=True,  # checked above, with the command line's remedy
+        mask=observed,
     )
     import pandas as pd
 
@@ -268,7 +295,16 @@ def build_parser() -> argparse.ArgumentParser:
         help="table names of the transforms to run (default: all those of the config: "
         "owt atrous ridgelet16 ridgelet32 curvelet)",
     )
-    analyse.add_argument("--config", help="a YAML config whose transforms/boundary sections to use")
+    analyse.add_argument(
+        "--mask",
+        help="the map's mask, 1 observed and 0 not (a .npy, FITS or HDF5 file of the map's "
+        "shape), or 'unseen': the map's own NaN and HEALPix UNSEEN pixels. Masked pixels are "
+        "filled and every band keeps the coefficients they cannot reach (docs/masks.md)",
+    )
+    analyse.add_argument("--mask-hdu", help="FITS HDU of the mask (default: the first 2-D image)")
+    analyse.add_argument(
+        "--config", help="a YAML config whose transforms/boundary/mask sections to use"
+    )
     analyse.add_argument(
         "--seed", type=int, default=0, help="seed of the twins' phases (default 0)"
     )

@@ -340,6 +340,54 @@ properties:
     items:
       type: string
       pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z_][A-Za-z0-9_]*)*$"
+  mask:
+    description: A mask of point-source holes and a survey edge, drawn once from the root seed and applied to every map and twin of the study when enabled, and the rules by which masked maps are analysed (the study's, and nongauss analyse --mask's); docs/masks.md. Off by default.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Apply the study's mask to every map and twin.
+        type: boolean
+        default: false
+      holes:
+        description: Number of circular holes (point sources cut out), at uniform positions.
+        type: integer
+        minimum: 0
+        maximum: 100000
+        default: 200
+      radius_arcmin:
+        description: Smallest and largest hole radius, arcminutes (radii uniform between them).
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 600
+        minItems: 2
+        maxItems: 2
+        default: [3.0, 10.0]
+      edge_arcmin:
+        description: Width of the survey edge, the unobserved strip along the map's last columns, arcminutes (0, none).
+        type: number
+        minimum: 0
+        maximum: 600
+        default: 30.0
+      fill:
+        description: How masked pixels are filled before the transforms (diffusion, harmonic inpainting; or mean, the observed mean).
+        enum: [diffusion, mean]
+        default: diffusion
+      max_masked_weight:
+        description: Largest share of an OWT or à trous coefficient's filter weight allowed on masked pixels (0, its support may not touch one).
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.0
+      min_observed_fraction:
+        description: Smallest observed fraction of a ridgelet or curvelet block for the block to count (1, the default, keeps only fully observed blocks, which disturbs Gaussian maps least; docs/masks.md).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 1.0
   ignore_memory_limit:
     description: Run even when the jobs' estimated peak memory (nongauss.limits) times the cores exceeds this machine's available memory, which is otherwise refused before any job. Changes no output.
     type: boolean

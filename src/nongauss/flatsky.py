@@ -39,15 +39,17 @@ def check_map(image: object, name: str = "image", min_shape: int = 1) -> np.ndar
     """Return ``image`` as a float64 2-D array, or raise a ValueError naming the problem.
 
     The one check of a map for the library and the command line: refuses masked arrays
-    (masks are not supported yet: their pixels would be analysed as if observed), arrays
+    (their masked pixels would be analysed as if observed; :func:`nongauss.analyse_map`
+    takes them apart first, :mod:`nongauss.masks`), arrays
     that are not 2-D, NaN or infinite pixels, HEALPix UNSEEN placeholders, and maps
     smaller than ``min_shape`` pixels along either axis.
     """
     if isinstance(image, np.ma.MaskedArray):
         masked = int(np.ma.count_masked(image))
         raise ValueError(
-            f"{name} is a masked array ({masked} masked pixels): masks are not supported "
-            "yet; fill the masked pixels or cut the map to its observed part"
+            f"{name} is a masked array ({masked} masked pixels): a transform needs every "
+            "pixel; nongauss.analyse_map uses the mask (fills the masked pixels and keeps "
+            "the coefficients they cannot reach), or give a transform mask=MaskRule(...)"
         )
     array = np.asarray(image)
     if array.ndim != 2:

@@ -22,6 +22,7 @@ STREAM_CODES: dict[str, int] = {
     "twin": 100,
     "bootstrap": 200,
     "noise": 300,
+    "mask": 400,
 }
 
 

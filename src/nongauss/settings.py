@@ -26,6 +26,7 @@ STRING_NORMALISATIONS: tuple[str, ...] = ("cmb_variance", "g_mu")
 
 __all__ = [
     "ConfigError",  # re-exported from nongauss.config, where they live
+    "MaskSettings",
     "Settings",
     "complete_config",
     "config_digest",
@@ -113,6 +114,20 @@ class StringParameters:
 
 
 @dataclass(frozen=True)
+class MaskSettings:
+    """The ``mask`` section: the study's simulated mask and the rules of masked analysis
+    (:mod:`nongauss.masks`, docs/masks.md)."""
+
+    enabled: bool = False
+    holes: int = 200
+    radius_arcmin: tuple[float, float] = (3.0, 10.0)
+    edge_arcmin: float = 30.0
+    fill: str = "diffusion"
+    max_masked_weight: float = 0.0
+    min_observed_fraction: float = 1.0
+
+
+@dataclass(frozen=True)
 class Settings:
     """The whole study's settings, validated.
 
@@ -133,6 +148,7 @@ class Settings:
     #: Per transform, the keyword arguments of its function in nongauss.transforms.
     transforms: dict[str, dict[str, Any]]
     config: dict[str, Any]
+    mask: MaskSettings = MaskSettings()
 
 
 def settings_from_config(
@@ -158,4 +174,7 @@ def settings_from_config(
         string_normalisation=full["strings"]["normalisation"],
         transforms=copy.deepcopy(full["transforms"]),
         config=full,
+        mask=MaskSettings(
+            **{**full["mask"], "radius_arcmin": tuple(full["mask"]["radius_arcmin"])}
+        ),
     )

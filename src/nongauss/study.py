@@ -36,12 +36,17 @@ def _with_twin(
     rng: np.random.Generator,
     settings: Settings,
 ) -> dict[str, list]:
+    from nongauss.masks import fill_masked, study_mask
     from nongauss.sims.mixtures import gaussian_twin
 
-    twin = gaussian_twin(image, rng)
+    observed = study_mask(settings)
+    # with a mask, the twin has the spectrum of the map as observed (its fill), and goes
+    # through the same mask, fill and band validity
+    seen = image if observed is None else fill_masked(image, observed, settings.mask.fill)
+    twin = gaussian_twin(seen, rng)
     return concat_columns(
         *(
-            stats_rows(dataset, alpha, realisation, band_columns(map_, settings))
+            stats_rows(dataset, alpha, realisation, band_columns(map_, settings, None, observed))
             for dataset, map_ in zip(datasets, (image, twin), strict=True)
         )
     )
@@ -51,9 +56,13 @@ def component_statistics(
     component: str, image: np.ndarray, realisation: int, settings: Settings, twin: bool
 ) -> dict[str, list]:
     """Statistics of a component map as stored, and of its twin when ``twin`` (the
-    ``statistics.component_twins`` option, "twin" stream of the component)."""
+    ``statistics.component_twins`` option, "twin" stream of the component); through
+    the study's mask when it has one (``mask.enabled``)."""
     if not twin:
-        return stats_rows(component, None, realisation, band_columns(image, settings))
+        from nongauss.masks import study_mask
+
+        columns = band_columns(image, settings, None, study_mask(settings))
+        return stats_rows(component, None, realisation, columns)
     code = stream_codes()[component]
     rng = generator(settings.root_seed, "twin", code, realisation)
     return _with_twin((component, TWIN_OF[component]), image, None, realisation, rng, settings)

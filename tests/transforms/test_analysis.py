@@ -120,12 +120,18 @@ def test_shared_starlet_planes_give_the_bands_of_each_transform_alone(curvelet_s
 def test_analyse_map_refuses_what_the_command_line_refuses():
     # One check for both: a masked array's mask was ignored and UNSEEN placeholders
     # analysed as temperatures by the library, while the command line refused them.
+    # A masked array's mask is now used, as the command line's --mask.
     from nongauss.flatsky import HEALPIX_UNSEEN
 
     image = np.random.default_rng(2).standard_normal((256, 256))
     masked = np.ma.masked_array(image, mask=image > 2.5)
-    with pytest.raises(ValueError, match="masked array"):
-        nongauss.analyse_map(masked)
+    by_mask = nongauss.analyse_map(image, transforms=["atrous"], mask=~masked.mask)
+    by_array = nongauss.analyse_map(masked, transforms=["atrous"])
+    np.testing.assert_array_equal(by_array["kurtosis"], by_mask["kurtosis"])
+    assert (
+        by_array["n_coefficients"]
+        < nongauss.analyse_map(image, transforms=["atrous"])["n_coefficients"]
+    ).all()
     holes = image.copy()
     holes[10:20, 10:20] = HEALPIX_UNSEEN
     with pytest.raises(ValueError, match="100 HEALPix UNSEEN pixels"):

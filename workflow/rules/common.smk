@@ -179,9 +179,11 @@ SKY_SECTIONS = {
 }
 NORMALISATION_CONFIG = smk_section("map", "cosmology", "strings")
 CLUSTER_MODEL_CONFIG = smk_section("map", "cosmology", "ksz")
-ANALYSIS_CONFIG = smk_section("map", "root_seed", "boundary", "transforms")
+ANALYSIS_CONFIG = smk_section("map", "root_seed", "boundary", "transforms", "mask")
 # Mixtures also see the instrument (components are analysed as simulated).
-MIXTURE_CONFIG = smk_section("map", "root_seed", "boundary", "transforms", "instrument")
+MIXTURE_CONFIG = smk_section(
+    "map", "root_seed", "boundary", "transforms", "instrument", "mask"
+)
 COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
 
 

@@ -21,6 +21,7 @@ __all__ = [
     "InputError",
     "check_user_map",
     "file_suffix",
+    "read_user_array",
     "read_user_map",
     "write_user_map",
     "write_user_table",
@@ -50,19 +51,33 @@ def file_suffix(path: Path) -> str:
 def read_user_map(
     path: str | Path, dataset: str | None = None, hdu: str | None = None
 ) -> np.ndarray:
-    """Read a 2-D map from ``.npy``, FITS (first image HDU) or HDF5, as float64.
+    """Read a 2-D map from ``.npy``, FITS (first floating-point image HDU) or HDF5, as
+    float64.
 
     Refuses a missing or unreadable file, a non-2-D array, NaN or infinite pixels,
     HEALPix UNSEEN placeholders, and an ``hdu`` or ``dataset`` given for a format that
     has none, with a message naming them.
     """
+    return check_user_map(read_user_array(path, dataset, hdu), str(path))
+
+
+def read_user_array(
+    path: str | Path,
+    dataset: str | None = None,
+    hdu: str | None = None,
+    what: str = "map",
+    any_image: bool = False,
+) -> np.ndarray:
+    """The 2-D array of a ``.npy``, FITS or HDF5 file as stored, unchecked (a map with
+    masked pixels, or a mask: ``any_image`` takes a FITS file's first 2-D image whatever
+    its type, where a map's is the first floating-point one)."""
     path = Path(path)
     if not path.is_file():
-        raise InputError(f"map file {str(path)!r} does not exist")
+        raise InputError(f"{what} file {str(path)!r} does not exist")
     kind = MAP_SUFFIXES.get(file_suffix(path))
     if kind is None:
         raise InputError(
-            f"map file {str(path)!r}: unknown format {file_suffix(path)!r}; expected one of "
+            f"{what} file {str(path)!r}: unknown format {file_suffix(path)!r}; expected one of "
             f"{', '.join(sorted(MAP_SUFFIXES))}"
         )
     for option, value, applies in (("--hdu", hdu, "fits"), ("--dataset", dataset, "hdf5")):
@@ -72,19 +87,17 @@ def read_user_map(
             )
     try:
         if kind == "npy":
-            data = np.load(path, allow_pickle=False)
-        elif kind == "fits":
-            data = _read_fits(path, hdu)
-        else:
-            data = _read_hdf5(path, dataset)
+            return np.load(path, allow_pickle=False)
+        if kind == "fits":
+            return _read_fits(path, hdu, any_image)
+        return _read_hdf5(path, dataset)
     except InputError:
         raise
     except Exception as error:  # any reader's failure is the file's, say so plainly
-        raise InputError(f"cannot read map file {str(path)!r}: {error}") from None
-    return check_user_map(data, str(path))
+        raise InputError(f"cannot read {what} file {str(path)!r}: {error}") from None
 
 
-def _read_fits(path: Path, hdu: str | None = None) -> np.ndarray:
+def _read_fits(path: Path, hdu: str | None = None, any_image: bool = False) -> np.ndarray:
     """The map of a FITS file: HDU ``hdu`` (a number or a name), or by default the first
     2-D floating-point image. An integer or boolean image (a mask, counts) is never taken
     by default: it needs ``hdu``."""
@@ -112,7 +125,7 @@ def _read_fits(path: Path, hdu: str | None = None) -> np.ndarray:
             and h.data.dtype.kind in "iufb"
         ]
         for _, image in images:
-            if image.data.dtype.kind == "f":
+            if image.data.dtype.kind == "f" or any_image:
                 return np.asarray(image.data)
         if images:
             listed = ", ".join(f"{i} ({h.name}, {h.data.dtype})" for i, h in images)

@@ -36,13 +36,15 @@ def run_transforms(
     sections: Mapping[str, Mapping[str, Any]],
     boundary: str = "mirror",
     names: Sequence[str] | None = None,
+    mask: Any = None,
 ) -> dict[str, list[Band]]:
     """Every registered transform of ``image``: {table name: its bands}, tables' order.
 
     ``sections`` is the config's ``transforms`` mapping (each transform's keyword
     arguments); ``names`` picks some table names (default: all). The à trous planes
     are made once and shared by the transforms that start from them (à trous and
-    curvelets), when their numbers of scales agree.
+    curvelets), when their numbers of scales agree. ``mask``, a
+    :class:`~nongauss.masks.MaskRule`, goes to every transform (the map already filled).
     """
     from nongauss.flatsky import check_map
     from nongauss.geometry import min_pixels_atrous
@@ -59,6 +61,8 @@ def run_transforms(
     bands = {}
     for instance in instances:
         extra = {"planes": planes} if instance.transform.shares_planes else {}
+        if mask is not None:
+            extra["mask"] = mask
         bands[instance.table_name] = instance.transform.function(
             image, boundary=boundary, **instance.options, **extra
         )

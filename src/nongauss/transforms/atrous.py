@@ -12,9 +12,10 @@ import numpy as np
 
 from nongauss.flatsky import check_map
 from nongauss.geometry import min_pixels_atrous
-from nongauss.transforms.bands import Band, border_frame, centre, check_boundary, pad
+from nongauss.masks import MaskRule
+from nongauss.transforms.bands import Band, border_frame, centre, check_boundary, kept_band, pad
 
-__all__ = ["atrous", "starlet_planes"]
+__all__ = ["atrous", "starlet_planes", "valid_planes"]
 
 _KERNEL = np.array([1.0, 4.0, 6.0, 4.0, 1.0]) / 16.0
 
@@ -58,6 +59,7 @@ def atrous(
     n_scales: int = 5,
     boundary: str = "mirror",
     planes: list[np.ndarray] | None = None,
+    mask: MaskRule | None = None,
 ) -> list[Band]:
     """À trous wavelet bands "1".."J", each without its border frame of 2^j pixels.
 
@@ -68,11 +70,32 @@ def atrous(
     boundary : "mirror" (default), "edge" or "periodic"
     planes : ``starlet_planes(image, n_scales, boundary)`` if already at hand (the
         curvelet transform starts from the same planes)
+    mask : a :class:`~nongauss.masks.MaskRule` (the map already filled): scale j keeps
+        the coefficients whose smoothing kernel c_j puts at most ``max_masked_weight``
+        of its weight on masked pixels (w_j's support is c_j's)
     """
     image = centre(check_map(image, min_shape=min_pixels_atrous(n_scales)))
     if planes is None:
         planes = starlet_planes(image, n_scales, boundary)
+    if mask is None:
+        return [
+            Band(label=str(j), coefficients=border_frame(plane, 2**j))
+            for j, plane in enumerate(planes[:-1], start=1)
+        ]
+    valid = valid_planes(mask, n_scales, boundary)
     return [
-        Band(label=str(j), coefficients=border_frame(plane, 2**j))
+        kept_band(str(j), border_frame(plane, 2**j), border_frame(valid[j - 1], 2**j) > 0.5)
         for j, plane in enumerate(planes[:-1], start=1)
     ]
+
+
+def valid_planes(mask: MaskRule, n_scales: int, boundary: str = "mirror") -> list[np.ndarray]:
+    """Per starlet scale j, the pixels whose w_j the masked pixels cannot reach: the share
+    of c_j's smoothing kernel (w_j's support is c_j's) on masked pixels is at most
+    ``mask.max_masked_weight``; booleans of the map's shape."""
+    valid, reach = [], mask.masked
+    for j in range(n_scales):
+        step = 2**j
+        reach = _smooth_axis(_smooth_axis(reach, step, boundary, axis=1), step, boundary, axis=0)
+        valid.append(reach <= mask.max_masked_weight)  # exactly 0 where nothing reaches
+    return valid

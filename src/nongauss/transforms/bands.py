@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["BOUNDARY_MODES", "Band", "border_frame", "centre", "pad", "working_copy"]
+__all__ = ["BOUNDARY_MODES", "Band", "border_frame", "centre", "kept_band", "pad", "working_copy"]
 
 #: Boundary modes (docs/transforms.md) and the numpy ``pad`` mode of each.
 BOUNDARY_MODES: dict[str, str] = {
@@ -28,6 +28,8 @@ class Band:
 
     label: str
     coefficients: np.ndarray
+    #: Coefficients the border rule kept but a mask took away (:mod:`nongauss.masks`).
+    masked_out: int = 0
 
     def __post_init__(self) -> None:
         if self.coefficients.ndim != 1:
@@ -85,3 +87,8 @@ def working_copy(image: np.ndarray, dtype: type) -> tuple[np.ndarray, float]:
     if not np.isfinite(unit) or unit == 0:
         unit = 1.0
     return (array / unit).astype(dtype, copy=False), unit
+
+
+def kept_band(label: str, coefficients: np.ndarray, kept: np.ndarray) -> Band:
+    """The band of the ``coefficients`` a mask keeps (booleans ``kept``), counting the others."""
+    return Band(label, coefficients[kept], masked_out=int(kept.size - np.count_nonzero(kept)))

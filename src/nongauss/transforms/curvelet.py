@@ -14,17 +14,21 @@ the measured value. It is why the study normalises by Gaussian twins.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from nongauss.flatsky import check_map
 from nongauss.geometry import curvelet_block_sizes
-from nongauss.transforms.atrous import starlet_planes
+from nongauss.masks import MaskRule
+from nongauss.transforms.atrous import starlet_planes, valid_planes
 from nongauss.transforms.bands import Band, centre, working_copy
 from nongauss.transforms.ridgelet import (
     WORKING_DTYPE,
     block_grid,
-    interior_coefficients,
+    interior_band,
     local_ridgelet_scales,
+    observed_blocks,
 )
 
 __all__ = ["curvelet", "curvelet_block_sizes"]
@@ -39,12 +43,16 @@ def curvelet(
     normalise: bool = True,
     exclude_border: bool = True,
     planes: list[np.ndarray] | None = None,
+    mask: MaskRule | None = None,
 ) -> list[Band]:
     """Curvelet bands "j,r" in the paper's order (3, 4, 4, 4, 4 of them for J = 5).
 
     Parameters are those of :func:`nongauss.transforms.ridgelet`, with ``n_scales``
     starlet detail planes and ``min_block_size`` B_min; ``planes`` is
-    ``starlet_planes(image, n_scales, boundary)`` if already at hand.
+    ``starlet_planes(image, n_scales, boundary)`` if already at hand; ``mask`` as for
+    ridgelets, block by block at each scale's block size, a pixel of plane j counting as
+    observed when the masked pixels cannot reach it
+    (:func:`~nongauss.transforms.atrous.valid_planes`).
     """
     image = centre(check_map(image))
     sizes = curvelet_block_sizes(n_scales, min_block_size)
@@ -52,13 +60,18 @@ def curvelet(
         block_grid(image.shape, size, overlap)
     if planes is None:
         planes = starlet_planes(image, n_scales, boundary)
+    valid = None if mask is None else valid_planes(mask, n_scales, boundary)
     bands = []
     for j, (plane, size) in enumerate(zip(planes[:-1], sizes, strict=True), start=1):
+        keep = None
+        if mask is not None:  # a block counts when no pixel of its plane sees the mask
+            seen = replace(mask, observed=valid[j - 1])
+            keep = observed_blocks(seen, image.shape, size, overlap, boundary)
         working, unit = working_copy(plane, WORKING_DTYPE)
-        scales, _ = local_ridgelet_scales(working, size, overlap, boundary, normalise)
+        scales, _ = local_ridgelet_scales(working, size, overlap, boundary, normalise, keep=keep)
         unit = 1.0 if normalise else unit  # MAD-normalised coefficients have no unit
         bands += [
-            Band(f"{j},{r}", interior_coefficients(scale, exclude_border, unit))
+            interior_band(f"{j},{r}", scale, exclude_border, unit, keep)
             for r, scale in enumerate(scales, start=1)
         ]
     return bands

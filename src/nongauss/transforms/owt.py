@@ -18,9 +18,10 @@ import numpy as np
 
 from nongauss.flatsky import check_map
 from nongauss.geometry import OWT_BORDER, min_pixels_owt
-from nongauss.transforms.bands import Band, border_frame, centre, check_boundary
+from nongauss.masks import MaskRule
+from nongauss.transforms.bands import Band, border_frame, centre, check_boundary, kept_band
 
-__all__ = ["check_wavelet", "owt", "owt_bands"]
+__all__ = ["check_wavelet", "owt", "owt_bands", "owt_reach"]
 
 _PYWT_MODES = {"mirror": "reflect", "edge": "constant", "periodic": "periodization"}
 
@@ -60,12 +61,14 @@ def check_wavelet(name: str):
     return basis
 
 
-def _dwt_axis(data: np.ndarray, wavelet, mode: str, axis: int) -> tuple[np.ndarray, np.ndarray]:
+def _dwt_axis(
+    data: np.ndarray, wavelet, mode: str, axis: int, name: str | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     import pywt
 
     n = data.shape[axis]
     low, high = pywt.dwt(data, wavelet, mode=mode, axis=axis)
-    start = 0 if mode == "periodization" else _leading_extra(wavelet.name)
+    start = 0 if mode == "periodization" else _leading_extra(name or wavelet.name)
     low = np.take(low, np.arange(start, start + math.ceil(n / 2)), axis=axis)
     high = np.take(high, np.arange(start, start + n // 2), axis=axis)
     return low, high
@@ -78,21 +81,42 @@ def owt_bands(
 
     image = check_map(image)
     check_boundary(boundary)
-    basis = check_wavelet(wavelet)
-    mode = _PYWT_MODES[boundary]
+    return _cascade(image, check_wavelet(wavelet), _PYWT_MODES[boundary], n_scales, None)
+
+
+def _cascade(image, basis, mode: str, n_scales: int, name: str | None):
     levels = []
     approximation = image
     for _ in range(n_scales):  # one iteration per level
-        low_1, high_1 = _dwt_axis(approximation, basis, mode, axis=1)
-        low_low, low_high = _dwt_axis(low_1, basis, mode, axis=0)
-        high_low, high_high = _dwt_axis(high_1, basis, mode, axis=0)
+        low_1, high_1 = _dwt_axis(approximation, basis, mode, axis=1, name=name)
+        low_low, low_high = _dwt_axis(low_1, basis, mode, axis=0, name=name)
+        high_low, high_high = _dwt_axis(high_1, basis, mode, axis=0, name=name)
         levels.append({1: high_low, 2: low_high, 3: high_high})
         approximation = low_low
     return levels
 
 
+def owt_reach(
+    masked: np.ndarray, n_scales: int = 5, wavelet: str = "rbio4.4", boundary: str = "mirror"
+) -> list[dict[int, np.ndarray]]:
+    """Per level and direction, the share of each coefficient's filter weight that falls
+    on masked pixels (``masked``: 1 masked, 0 observed): the same cascade with each
+    filter's absolute values, normalised to unit sum."""
+    import pywt
+
+    basis = check_wavelet(wavelet)
+    bank = [np.abs(np.asarray(f, dtype=np.float64)) for f in basis.filter_bank]
+    bank = [f / f.sum() for f in bank]
+    weights = pywt.Wavelet(f"{basis.name}-weights", filter_bank=bank)
+    return _cascade(masked, weights, _PYWT_MODES[boundary], n_scales, basis.name)
+
+
 def owt(
-    image: np.ndarray, n_scales: int = 5, wavelet: str = "rbio4.4", boundary: str = "mirror"
+    image: np.ndarray,
+    n_scales: int = 5,
+    wavelet: str = "rbio4.4",
+    boundary: str = "mirror",
+    mask: MaskRule | None = None,
 ) -> list[Band]:
     """OWT bands "1,1" … "J,3" without the 3 coefficients nearest each band edge.
 
@@ -102,6 +126,9 @@ def owt(
     n_scales : number of levels J (paper: 5)
     wavelet : a PyWavelets discrete wavelet (default ``rbio4.4``, the reference 7/9)
     boundary : "mirror" (pywt 'reflect', default), "edge" ('constant') or "periodic"
+    mask : a :class:`~nongauss.masks.MaskRule` (the map already filled): each band keeps
+        the coefficients with at most ``max_masked_weight`` of their filters' weight on
+        masked pixels (:func:`owt_reach`)
     """
     image = centre(check_map(image))
     if n_scales < 1:
@@ -111,8 +138,20 @@ def owt(
             f"image of shape {image.shape} is too small for {n_scales} OWT levels: "
             f"expected at least {min_pixels_owt(n_scales)} pixels along each axis"
         )
+    levels = owt_bands(image, n_scales, wavelet, boundary)
+    if mask is None:
+        return [
+            Band(label=f"{j},{d}", coefficients=border_frame(plane, OWT_BORDER))
+            for j, level in enumerate(levels, start=1)
+            for d, plane in level.items()
+        ]
+    reach = owt_reach(mask.masked, n_scales, wavelet, boundary)
     return [
-        Band(label=f"{j},{d}", coefficients=border_frame(plane, OWT_BORDER))
-        for j, level in enumerate(owt_bands(image, n_scales, wavelet, boundary), start=1)
+        kept_band(
+            f"{j},{d}",
+            border_frame(plane, OWT_BORDER),
+            border_frame(reach[j - 1][d], OWT_BORDER) <= mask.max_masked_weight,
+        )
+        for j, level in enumerate(levels, start=1)
         for d, plane in level.items()
     ]

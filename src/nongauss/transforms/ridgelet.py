@@ -18,10 +18,20 @@ import numpy as np
 
 from nongauss.flatsky import check_map
 from nongauss.geometry import MIN_BLOCK_SIZE, block_step, min_pixels_blocks
+from nongauss.masks import MIN_OBSERVED_BLOCKS, MaskRule
 from nongauss.transforms.bands import Band, centre, check_boundary, working_copy
 from nongauss.transforms.radon import half_spectrum_matrices, n_ridgelet_scales, rectopolar_half
 
-__all__ = ["WORKING_DTYPE", "BlockGrid", "block_grid", "local_ridgelet_scales", "mad", "ridgelet"]
+__all__ = [
+    "WORKING_DTYPE",
+    "BlockGrid",
+    "block_grid",
+    "local_ridgelet_scales",
+    "mad",
+    "interior_band",
+    "observed_blocks",
+    "ridgelet",
+]
 
 _MAD_SCALE = 0.6745
 
@@ -146,6 +156,7 @@ def local_ridgelet_scales(
     boundary: str = "mirror",
     normalise: bool = True,
     dtype: type = WORKING_DTYPE,
+    keep: np.ndarray | None = None,
 ) -> tuple[list[np.ndarray], BlockGrid]:
     """Every 1-D scale (details, then coarse) of the local ridgelet transform.
 
@@ -155,7 +166,8 @@ def local_ridgelet_scales(
     values, so that the precision holds the fluctuations.
     All blocks go through one batched half-spectrum FFT, one gather, one matrix product for all
     scales; with ``normalise`` each coefficient is divided by the MAD of its
-    (scale, direction, position) over all blocks, in one call.
+    (scale, direction, position) over all blocks, in one call; over the blocks ``keep``
+    only (an (n_blocks_0, n_blocks_1) boolean array: a masked map's observed blocks) if given.
     """
     grid = block_grid(image.shape, block_size, overlap)
     blocks = extract_blocks(np.asarray(image, dtype=dtype), grid, boundary)
@@ -167,8 +179,8 @@ def local_ridgelet_scales(
     widths = transform.widths
     coefficients = transform.weights @ samples
     by_coefficient = coefficients.reshape(-1, n0 * n1)
-    if normalise:
-        scale = mad(by_coefficient)
+    if normalise and (keep is None or keep.any()):
+        scale = mad(by_coefficient if keep is None else by_coefficient[:, keep.ravel()])
         by_coefficient /= np.where(scale > 0, scale, 1.0)[:, None]
     cube = by_coefficient.reshape(2 * block_size, sum(widths), n0, n1)
     edges = np.cumsum((0, *widths))
@@ -176,11 +188,32 @@ def local_ridgelet_scales(
     return scales, grid
 
 
-def interior_coefficients(scale: np.ndarray, exclude_border: bool, unit: float = 1.0) -> np.ndarray:
-    """The coefficients of one scale's non-border blocks, flattened, float64, times ``unit``
-    (the working copy's, :func:`~nongauss.transforms.bands.working_copy`)."""
+def interior_band(
+    label: str,
+    scale: np.ndarray,
+    exclude_border: bool,
+    unit: float = 1.0,
+    keep: np.ndarray | None = None,
+) -> Band:
+    """The band of one scale: :func:`interior_coefficients`, counting those of the
+    interior blocks that ``keep`` leaves out (a mask's)."""
+    coefficients = interior_coefficients(scale, exclude_border, unit, keep)
+    per_block = scale.shape[0] * scale.shape[1]
+    interior = scale[0, 0, 1:-1, 1:-1] if exclude_border else scale[0, 0]
+    return Band(label, coefficients, masked_out=interior.size * per_block - coefficients.size)
+
+
+def interior_coefficients(
+    scale: np.ndarray, exclude_border: bool, unit: float = 1.0, keep: np.ndarray | None = None
+) -> np.ndarray:
+    """The coefficients of one scale's non-border blocks (and of the blocks ``keep``, if
+    given), flattened, float64, times ``unit`` (the working copy's,
+    :func:`~nongauss.transforms.bands.working_copy`)."""
     if exclude_border:
         scale = scale[..., 1:-1, 1:-1]
+        keep = None if keep is None else keep[1:-1, 1:-1]
+    if keep is not None:
+        scale = scale[..., keep]
     coefficients = np.ascontiguousarray(scale, dtype=np.float64).ravel()
     if unit != 1.0:
         coefficients *= unit
@@ -194,6 +227,7 @@ def ridgelet(
     boundary: str = "mirror",
     normalise: bool = True,
     exclude_border: bool = True,
+    mask: MaskRule | None = None,
 ) -> list[Band]:
     """Local ridgelet bands "1".."J−1" (detail scales only; r = 1 finest).
 
@@ -208,12 +242,33 @@ def ridgelet(
     boundary : "mirror" (default), "edge" or "periodic"
     normalise : divide each coefficient by the MAD of its (scale, direction, position)
     exclude_border : leave out the first and last block row and column
+    mask : a :class:`~nongauss.masks.MaskRule` (the map already filled): only the blocks
+        with at least ``min_observed`` of their pixels observed count, in the MAD too
     """
-    working, unit = working_copy(centre(check_map(image)), WORKING_DTYPE)
-    scales, _ = local_ridgelet_scales(working, block_size, overlap, boundary, normalise)
+    image = check_map(image)
+    keep = (
+        None if mask is None else observed_blocks(mask, image.shape, block_size, overlap, boundary)
+    )
+    working, unit = working_copy(centre(image), WORKING_DTYPE)
+    scales, _ = local_ridgelet_scales(working, block_size, overlap, boundary, normalise, keep=keep)
     unit = 1.0 if normalise else unit  # MAD-normalised coefficients have no unit
     n_details = n_ridgelet_scales(block_size) - 1
     return [
-        Band(str(r), interior_coefficients(scales[r - 1], exclude_border, unit))
+        interior_band(str(r), scales[r - 1], exclude_border, unit, keep)
         for r in range(1, n_details + 1)
     ]
+
+
+def observed_blocks(
+    mask: MaskRule, shape: tuple[int, int], block_size: int, overlap: bool, boundary: str
+) -> np.ndarray:
+    """(n_blocks_0, n_blocks_1) booleans: the blocks with at least ``mask.min_observed``
+    of their pixels observed, the mask extended beyond the map as the map is; when fewer
+    than :data:`~nongauss.masks.MIN_OBSERVED_BLOCKS` interior ones are, none (the band
+    is then empty: NaN)."""
+    grid = block_grid(shape, block_size, overlap)
+    fraction = extract_blocks(mask.observed.astype(np.float32), grid, boundary).mean(axis=(2, 3))
+    keep = fraction >= mask.min_observed
+    if keep[1:-1, 1:-1].sum() < MIN_OBSERVED_BLOCKS:  # too few for the MAD: none counts
+        keep[:] = False
+    return keep
