@@ -16,6 +16,8 @@ from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import TypeVar
 
+import numpy as np
+
 from nongauss.io.user_maps import (
     OUTPUT_SUFFIXES,
     InputError,
@@ -149,6 +151,86 @@ def _map_and_mask(args: argparse.Namespace):
     return check_user_map(image, args.map), observed
 
 
+def _sky_patches(args: argparse.Namespace) -> list:
+    """The flat patches of a HEALPix (--healpix) or CAR/WCS (--car) sky map."""
+    from nongauss import sky
+
+    n, pixel = args.patch_pixels, args.pixel_arcmin
+    if pixel is not None and not 0 < pixel <= 60 or n < 64:
+        raise InputError(
+            f"--patch-pixels {n} / --pixel-arcmin {pixel}: expected >= 64 pixels of (0, 60]′"
+        )
+    centres = [tuple(args.centre)] if args.centre else None
+    try:
+        if args.healpix:
+            import healpy
+
+            values = healpy.read_map(args.map, field=0, dtype=np.float64)
+            if pixel is None:  # docs/masks.md: finer is not Gaussian
+                nside = healpy.npix2nside(values.size)
+                pixel = sky.default_pixel_arcmin(healpy.nside2resol(nside, arcmin=True))
+            mask = None
+            if args.mask not in (None, "unseen"):
+                mask = healpy.read_map(args.mask, field=0, dtype=np.float64)
+            patches = list(
+                sky.patches_of_healpix(values, n, pixel, mask, args.min_observed, centres)
+            )
+        else:
+            from astropy.io import fits
+            from astropy.wcs import WCS
+
+            with fits.open(args.map) as hdus:
+                hdu = (
+                    hdus[int(args.hdu)] if args.hdu else next(h for h in hdus if h.data is not None)
+                )
+                image, wcs = np.asarray(hdu.data, dtype=np.float64), WCS(hdu.header)
+            mask = None
+            if args.mask not in (None, "unseen"):
+                mask = read_user_array(args.mask, hdu=args.mask_hdu, what="mask", any_image=True)
+            if centres is None:
+                centres = [tuple(float(v) for v in wcs.celestial.wcs.crval)]
+            if pixel is None:  # as for HEALPix
+                scale = 60 * float(np.abs(wcs.celestial.pixel_scale_matrix).max())
+                pixel = sky.default_pixel_arcmin(scale)
+            patches = [sky.car_patch(image, wcs, lon, lat, n, pixel, mask) for lon, lat in centres]
+            patches = [p for p in patches if p.observed_fraction >= args.min_observed]
+    except ImportError as error:
+        raise InputError(str(error)) from None
+    except (OSError, ValueError, StopIteration) as error:
+        raise InputError(f"cannot read sky map {args.map!r}: {error}") from None
+    said = f"{len(patches)} patches of {n}×{n} pixels of {pixel:.3g}′"
+    print(f"nongauss analyse: {said}", file=sys.stderr)
+    if not patches:
+        raise InputError(
+            f"no patch of {args.map!r} has {args.min_observed:.0%} of its pixels observed"
+        )
+    return patches
+
+
+def sky_command(args: argparse.Namespace, out: Path | None) -> int:
+    """``nongauss analyse SKY --healpix|--car``: every patch, and the patches combined."""
+    from nongauss.seeds import generator
+    from nongauss.sky import analyse_patches
+
+    patches = _sky_patches(args)
+    settings = _settings(args.config, (args.patch_pixels, args.patch_pixels))
+    per_patch, combined = analyse_patches(
+        patches,
+        args.twins,
+        generator(args.seed, "twin", 0, 0),
+        settings,
+        args.transforms,
+        progress=lambda items, n: progress(items, n, "patches"),
+    )
+    import pandas as pd
+
+    with pd.option_context("display.max_rows", None, "display.width", 120):
+        print(combined.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    if out is not None:
+        write_user_table(out, per_patch, per_patch.iloc[0:0], {"combined": combined})
+    return 0
+
+
 def analyse_command(args: argparse.Namespace) -> int:
     from nongauss.analysis import analyse_against_twins
     from nongauss.registry import transform_instances
@@ -161,6 +243,10 @@ def analyse_command(args: argparse.Namespace) -> int:
         check_output_path(out, (args.map, args.config), size=1_000_000)
     if args.twins < 0:
         raise InputError(f"--twins must be >= 0, got {args.twins}")
+    if args.healpix and args.car:
+        raise InputError("--healpix and --car: give one (the sky map's pixelisation)")
+    if args.healpix or args.car:
+        return sky_command(args, out)
     image, observed = _map_and_mask(args)
     settings = _settings(args.config, image.shape)
     instances = transform_instances(settings.transforms)
@@ -302,6 +388,31 @@ def build_parser() -> argparse.ArgumentParser:
         "filled and every band keeps the coefficients they cannot reach (docs/masks.md)",
     )
     analyse.add_argument("--mask-hdu", help="FITS HDU of the mask (default: the first 2-D image)")
+    sky = analyse.add_argument_group(
+        "sky maps", "cut a curved sky into gnomonic patches, each analysed with its mask"
+    )
+    sky.add_argument("--healpix", action="store_true", help="MAP is a HEALPix map (FITS)")
+    sky.add_argument("--car", action="store_true", help="MAP is a FITS image with a WCS (CAR)")
+    sky.add_argument(
+        "--centre",
+        nargs=2,
+        type=float,
+        metavar=("LON", "LAT"),
+        help="one patch at this centre, degrees (default: tile the sky; --car: the WCS centre)",
+    )
+    sky.add_argument("--patch-pixels", type=int, default=500, help="patch side (default 500)")
+    sky.add_argument(
+        "--pixel-arcmin",
+        type=float,
+        help="patch pixel, arcmin (default: three of the sky map's pixels; finer sampling of "
+        "a pixelised sky is not Gaussian at the finest scales, docs/masks.md)",
+    )
+    sky.add_argument(
+        "--min-observed",
+        type=float,
+        default=0.5,
+        help="smallest observed fraction of a patch to analyse it (default 0.5)",
+    )
     analyse.add_argument(
         "--config", help="a YAML config whose transforms/boundary/mask sections to use"
     )

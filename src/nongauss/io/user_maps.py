@@ -170,20 +170,25 @@ def check_user_map(data: Any, name: str = "map") -> np.ndarray:
         raise InputError(str(error)) from None
 
 
-def write_user_table(out: Path, table: Any, products: Any) -> None:
-    """The CLI's table (and products): CSV (products beside it) or HDF5, atomically."""
+def write_user_table(
+    out: Path, table: Any, products: Any, others: dict[str, Any] | None = None
+) -> None:
+    """The CLI's table (and products, and ``others`` by name): CSV (each companion beside
+    it, ``<out>_<name>.csv``) or HDF5 (a group each), atomically."""
+    companions = {"products": products, **(others or {})}
     if file_suffix(out) == ".csv":
-        companion = out.with_name(out.stem + "_products.csv")
         with atomic_path(out) as temporary:
             table.to_csv(temporary, index=False)
-        if products.empty:  # a companion left by an earlier run would belong to another table
-            companion.unlink(missing_ok=True)
-        else:
-            with atomic_path(companion) as temporary:
-                products.to_csv(temporary, index=False)
+        for name, frame in companions.items():
+            companion = out.with_name(f"{out.stem}_{name}.csv")
+            if frame.empty:  # a companion left by an earlier run would belong to another table
+                companion.unlink(missing_ok=True)
+            else:
+                with atomic_path(companion) as temporary:
+                    frame.to_csv(temporary, index=False)
         return
     with atomic_h5(out) as handle:
-        for name, frame in (("bands", table), ("products", products)):
+        for name, frame in (("bands", table), *companions.items()):
             group = handle.create_group(name)
             for column in frame.columns:
                 values = frame[column].to_numpy()
