@@ -54,3 +54,37 @@ def test_chunked_sums_equal_the_one_pass_moments_of_scipy():
     skew, kurt = moments(x)
     assert skew == pytest.approx(stats.skew(x, bias=True), rel=1e-10)
     assert kurt == pytest.approx(stats.kurtosis(x, fisher=True, bias=True), rel=1e-10)
+
+
+@pytest.mark.parametrize("scale", [1e-160, 1e-100, 1e100, 1e160])
+def test_moments_of_tiny_and_huge_samples(scale):
+    # m2² of 10⁻¹⁶⁰ values underflows and m4 of 10¹⁶⁰ overflows unless the deviations
+    # are scaled first (issue 21: ZeroDivisionError at 10⁻¹⁰⁰, OverflowError at 10⁸⁰)
+    values = np.random.default_rng(0).standard_normal(10_000) ** 3
+    np.testing.assert_allclose(moments(scale * values), moments(values), rtol=1e-12)
+
+
+def test_band_moments_rows_and_the_notes_of_undefined_bands():
+    from nongauss.stats.moments import (
+        CONSTANT_BAND,
+        STATISTICS_COLUMNS,
+        TOO_FEW_COEFFICIENTS,
+        band_moments,
+    )
+    from nongauss.transforms.bands import Band
+
+    x = np.array([0.0, 0.0, 0.0, 4.0])
+    bands = {
+        "a": [Band("1", x), Band("2", np.full(5, 3.0))],
+        "b": [Band("1,1", np.array([1.0])), Band("1,2", -x)],
+    }
+    columns = band_moments(bands)
+    assert tuple(columns) == STATISTICS_COLUMNS
+    assert columns["transform"] == ["a", "a", "b", "b"]
+    assert columns["band"] == ["1", "2", "1,1", "1,2"]
+    assert columns["n_coefficients"] == [4, 5, 1, 4]
+    assert columns["note"] == ["", CONSTANT_BAND, TOO_FEW_COEFFICIENTS, ""]
+    assert columns["kurtosis"][0] == pytest.approx(21 / 9 - 3)
+    assert columns["skewness"][0] == pytest.approx(6 / 3**1.5)
+    assert columns["skewness"][3] == pytest.approx(-6 / 3**1.5)
+    assert np.isnan(columns["kurtosis"][1:3]).all() and np.isnan(columns["skewness"][1:3]).all()

@@ -13,7 +13,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import nongauss
-from nongauss.stats.moments import moments
 
 TRANSFORMS = ["owt", "atrous", "ridgelet16", "ridgelet32", "curvelet"]
 TOLERANCE = 1e-6  # float32 working copies; a float32 copy before centring gives 10² at 10⁹
@@ -78,9 +77,3 @@ def test_a_constant_map_has_nan_bands_with_the_reason():
     table = nongauss.analyse_map(np.full((256, 256), 2.725))
     assert table["kurtosis"].isna().all() and table["skewness"].isna().all()
     assert set(table["note"]) == {"constant band: zero variance"}
-
-
-@pytest.mark.parametrize("scale", [1e-160, 1e-100, 1e100, 1e160])
-def test_moments_of_tiny_and_huge_samples(scale):
-    values = np.random.default_rng(0).standard_normal(10_000) ** 3
-    np.testing.assert_allclose(moments(scale * values), moments(values), rtol=1e-12)
