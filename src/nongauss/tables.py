@@ -9,12 +9,15 @@ twins' shows a negative 𝒦.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import pandas as pd
 
 from nongauss.datasets import split_group
 
 __all__ = [
+    "mask_comparison",
     "full_table",
     "maxima_table",
     "paper_tables",
@@ -229,3 +232,44 @@ def paper_tables(
         else:
             tables[name] = (f"Table {kind[5:]}: maxima, {label}", maxima_table(summary, group))
     return tables
+
+
+def mask_comparison(
+    unmasked: pd.DataFrame, masked: pd.DataFrame, groups: Sequence[str]
+) -> pd.DataFrame:
+    """The same study without and with a mask, per group and transform (docs/masks.md).
+
+    For each transform, the unmasked study's best band (largest normalised kurtosis 𝒦)
+    with its 𝒦 ± error in both studies, the masked study's own best band and 𝒦, and the
+    share of the unmasked best 𝒦 that the mask keeps.
+    """
+    rows = []
+    for group in groups:
+        plain = unmasked[unmasked["group"] == group]
+        seen = masked[masked["group"] == group]
+        for transform in dict.fromkeys(plain["transform"]):
+            mine = plain[plain["transform"] == transform]
+            theirs = seen[seen["transform"] == transform]
+            best = mine.loc[mine["normalised_kurtosis"].idxmax()]
+            same = theirs[theirs["band"] == best["band"]]
+            value = float(same["normalised_kurtosis"].iloc[0]) if len(same) else float("nan")
+            error = float(same["normalised_kurtosis_error"].iloc[0]) if len(same) else float("nan")
+            defined = theirs.dropna(subset=["normalised_kurtosis"])
+            top = defined.loc[defined["normalised_kurtosis"].idxmax()] if len(defined) else None
+            rows.append(
+                {
+                    "group": group,
+                    "transform": transform,
+                    "band": best["band"],
+                    "unmasked": float(best["normalised_kurtosis"]),
+                    "unmasked_error": float(best["normalised_kurtosis_error"]),
+                    "masked": value,
+                    "masked_error": error,
+                    "masked_best_band": None if top is None else top["band"],
+                    "masked_best": float("nan")
+                    if top is None
+                    else float(top["normalised_kurtosis"]),
+                    "kept": value / float(best["normalised_kurtosis"]),
+                }
+            )
+    return pd.DataFrame(rows)
