@@ -394,3 +394,30 @@ def test_every_subcommand_refuses_every_bad_input_in_one_line(tmp_path, capsys):
         assert named in lines[0], (argv, named, err)
         assert "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir() if p.suffix in {".csv", ".txt"}) == []
+
+
+def test_analyse_with_a_mask_file_or_the_maps_unseen_pixels(tmp_path, capsys):
+    from nongauss.masks import point_source_mask
+
+    observed = point_source_mask((256, 256), np.random.default_rng(0), 30, (2.0, 5.0), 10)
+    image = np.random.default_rng(1).standard_normal((256, 256))
+    np.save(tmp_path / "mask.npy", observed.astype(np.uint8))
+    np.save(tmp_path / "map.npy", image)
+    np.save(tmp_path / "holes.npy", np.where(observed, image, HEALPIX_UNSEEN))
+    tables = []
+    for name, mask in (("map.npy", str(tmp_path / "mask.npy")), ("holes.npy", "unseen")):
+        out = tmp_path / f"{name}.csv"
+        argv = ["analyse", str(tmp_path / name), "--mask", mask, "--twins", "2"]
+        assert main([*argv, "--transforms", "atrous", "--out", str(out)]) == 0
+        assert f"{int(observed.sum())} of 65536 pixels observed" in capsys.readouterr().err
+        tables.append(pd.read_csv(out))
+    pd.testing.assert_frame_equal(tables[0], tables[1])
+    full = main(["analyse", str(tmp_path / "map.npy"), "--twins", "0", "--transforms", "atrous"])
+    assert full == 0
+    # without its mask the map with holes is refused, naming them
+    assert main(["analyse", str(tmp_path / "holes.npy"), "--twins", "0"]) == 2
+    assert "UNSEEN" in capsys.readouterr().err
+    bad = tmp_path / "bad_mask.npy"
+    np.save(bad, np.full((256, 256), 0.5))
+    assert main(["analyse", str(tmp_path / "map.npy"), "--mask", str(bad)]) == 2
+    assert "only 0 (masked) and 1 (observed)" in capsys.readouterr().err
