@@ -7,7 +7,8 @@
 # mutating src/nongauss/<package> and running, for each mutant, the tests of that
 # package that reach the mutated function (tests/<package>, and for transforms the
 # public defaults). It prints each surviving mutant, the counts and the score
-# (killed / all). MUTMUT_CHILDREN sets the parallel children (default: the cores).
+# (killed / all). MUTMUT_CHILDREN sets the parallel children (default: the cores);
+# MUTMUT_KEEP=folder keeps the run (its mutants and results) in that folder.
 # Not in CI: a package takes hours.
 set -euo pipefail
 package=${1:?usage: bash bench/mutation.sh stats|transforms|sims [mutant pattern]}
@@ -20,8 +21,10 @@ case $package in
 esac
 command -v mutmut >/dev/null || { echo "bench/mutation.sh: pip install mutmut first" >&2; exit 2; }
 repo=$(git rev-parse --show-toplevel)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work=${MUTMUT_KEEP:-$(mktemp -d)}
+mkdir -p "$work"
+# MUTMUT_KEEP=folder keeps the run there, for `cd folder && mutmut show <mutant>`
+[ -n "${MUTMUT_KEEP:-}" ] || trap 'rm -rf "$work"' EXIT
 git -C "$repo" archive HEAD | tar -x -C "$work"
 cd "$work"
 sed -i \
