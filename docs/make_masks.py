@@ -41,7 +41,7 @@ def section(unmasked: str, masked: str) -> str:
             row.band,
             _value(row.unmasked, row.unmasked_error),
             _value(row.masked, row.masked_error),
-            f"{row.kept:.0%}" if row.kept == row.kept else "—",
+            f"{row.kept:.0%}" if row.unmasked > 3 * row.unmasked_error else "—",
             f"{row.masked_best_band}: {row.masked_best:.3g}" if row.masked_best_band else "—",
         )
         for row in table.itertuples()
@@ -51,8 +51,8 @@ def section(unmasked: str, masked: str) -> str:
         START,
         f"Made by `python docs/make_masks.py` from `{unmasked}` and `{masked}` at commit "
         f"{git_commit()}: per mixture and transform, the unmasked study's best band, its 𝒦 "
-        "(± bootstrap error) without and with the mask, the share the mask keeps, and the "
-        "masked study's own best band.",
+        "(± bootstrap error) without and with the mask, the share the mask keeps (of a "
+        "detection, > 3 errors), and the masked study's own best band.",
         "",
         *markdown_table(headers, rows),
         END,
