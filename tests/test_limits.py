@@ -68,15 +68,17 @@ def test_the_cli_refuses_with_the_numbers_and_goes_on_with_the_flag(monkeypatch,
     assert cli.main(args) == 0
 
 
-def test_the_cli_announces_a_long_analysis(tmp_path, capsys):
+def test_the_cli_announces_a_long_analysis(tmp_path, capsys, monkeypatch):
     path = tmp_path / "map.npy"
     np.save(path, _map())
-    assert cli.main(["analyse", str(path), "--twins", "60", "--transforms", "owt"]) == 0
-    assert "estimated" not in capsys.readouterr().err  # 61 maps of OWT: well under 10 s
-    estimate = estimate_cost((256, 256), n_maps=61)
-    assert estimate.seconds > cli.ANNOUNCE_SECONDS
-    assert cli.main(["analyse", str(path), "--twins", "60"]) == 0
-    assert "256×256 map and 60 twins: about" in capsys.readouterr().err
+    argv = ["analyse", str(path), "--twins", "2", "--transforms", "owt"]
+    assert cli.main(argv) == 0
+    assert "estimated" not in capsys.readouterr().err  # 3 maps of OWT: well under 10 s
+    # 61 maps of the five transforms are estimated above the announcing threshold
+    assert estimate_cost((256, 256), n_maps=61).seconds > cli.ANNOUNCE_SECONDS
+    monkeypatch.setattr(cli, "ANNOUNCE_SECONDS", 0.0)  # announce even this small one
+    assert cli.main(argv) == 0
+    assert "256×256 map and 2 twins: about" in capsys.readouterr().err
 
 
 @pytest.mark.slow
