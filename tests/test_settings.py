@@ -171,3 +171,13 @@ def test_numbers_given_on_the_command_line_are_numbers():
     untouched = numbers_from_command_line({"alphas": ["0.9"]}, {})
     with pytest.raises(ConfigError, match="is text"):
         complete_config(untouched)
+
+
+def test_realisations_stop_at_the_most_a_dry_run_plans_in_a_minute():
+    # 100 000 realisations could not even be dry-run (unfinished after 180 s); 10 000
+    # plan in 32 s and 0.5 GB (docs/costs.md): the schema's maximum is 10 000.
+    from nongauss.settings import ConfigError, complete_config
+
+    assert complete_config({"realisations": 10_000})["realisations"] == 10_000
+    with pytest.raises(ConfigError, match="realisations.*10000"):
+        complete_config({"realisations": 10_001})
