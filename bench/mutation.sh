@@ -43,6 +43,7 @@ python - "$package" "$pattern" "$seconds" <<'PY'
 import collections, sys
 package, pattern, seconds = sys.argv[1:]
 counts = collections.Counter(line.rsplit(": ", 1)[1].strip() for line in open("results.txt") if ": " in line)
+counts.pop("not checked", None)  # outside the pattern
 total = sum(counts.values())
 killed = counts["killed"]
 print(f"{package} ({pattern}): {total} mutants, " + ", ".join(f"{k} {v}" for k, v in counts.most_common()))
