@@ -7,21 +7,13 @@ their wording is seen. When a change is intended, rerun the maker and say so.
 """
 
 import difflib
-import importlib.util
 from pathlib import Path
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 
 
-def _maker():
-    spec = importlib.util.spec_from_file_location("golden", DATA / "make_golden_summary.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_the_summary_of_the_synthetic_study_is_the_pinned_one():
-    got = _maker().golden_text()
+def test_the_summary_of_the_synthetic_study_is_the_pinned_one(data_module):
+    got = data_module("make_golden_summary").golden_text()
     pinned = (DATA / "golden_summary.md").read_text()
     if got != pinned:
         diff = difflib.unified_diff(

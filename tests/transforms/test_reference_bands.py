@@ -6,7 +6,6 @@ eight coefficients for a fixed 256² map (noise, a line, a blob). The tolerance 
 float32 kernels on another CPU (≈1e-6 relative), not a change of algorithm.
 """
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -15,16 +14,9 @@ import pytest
 DATA = Path(__file__).resolve().parent.parent / "data"
 
 
-def _maker():
-    spec = importlib.util.spec_from_file_location("maker", DATA / "make_reference_bands.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.fixture(scope="module")
-def numbers():
-    return _maker().reference_numbers()
+def numbers(data_module):
+    return data_module("make_reference_bands").reference_numbers()
 
 
 REFERENCE = dict(np.load(DATA / "reference_bands.npz"))
