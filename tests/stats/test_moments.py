@@ -88,3 +88,10 @@ def test_band_moments_rows_and_the_notes_of_undefined_bands():
     assert columns["skewness"][0] == pytest.approx(6 / 3**1.5)
     assert columns["skewness"][3] == pytest.approx(-6 / 3**1.5)
     assert np.isnan(columns["kurtosis"][1:3]).all() and np.isnan(columns["skewness"][1:3]).all()
+
+
+def test_two_values_are_the_smallest_sample_and_one_is_refused():
+    # two values ±d: m3 = 0 and m4 = m2², so skewness 0 and excess kurtosis −2
+    assert moments(np.array([3.0, 5.0])) == pytest.approx((0.0, -2.0))
+    with pytest.raises(ValueError, match="at least 2 values, got 1"):
+        moments(np.array([1.0]))

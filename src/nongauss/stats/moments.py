@@ -70,9 +70,8 @@ def moments(values: np.ndarray) -> tuple[float, float]:
         m2 += float(d2.sum())
         m3 += float(np.dot(d2, d))
         m4 += float(np.dot(d2, d2))
+    # one scaled deviation is ±1, so m2 >= 1/n: never 0 here
     m2, m3, m4 = m2 / x.size, m3 / x.size, m4 / x.size
-    if m2 == 0:
-        raise ConstantSampleError("moments of a constant sample are undefined (zero variance)")
     return float(m3 / m2**1.5), float(m4 / m2**2 - 3.0)
 
 
