@@ -146,7 +146,10 @@ def car_patch(
     image = np.asarray(image, dtype=np.float64)
     bad = _unobserved(image)
     if mask is not None:
-        bad |= np.asarray(mask) < 0.5
+        mask = np.asarray(mask)
+        if mask.shape != image.shape:
+            raise ValueError(f"mask has shape {mask.shape}, the map {image.shape}")
+        bad |= mask < 0.5
     coordinates = np.stack([row, column])
     values = map_coordinates(np.where(bad, 0.0, image), coordinates, order=1, cval=np.nan)
     # a patch pixel is observed when none of its four neighbours in the map is masked
