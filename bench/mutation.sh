@@ -15,7 +15,7 @@ package=${1:?usage: bash bench/mutation.sh stats|transforms|sims [mutant pattern
 pattern=${2:-nongauss.$package.*}
 case $package in
     stats) tests='"tests/stats"' ;;
-    transforms) tests='"tests/transforms", "tests/test_public_defaults.py"' ;;
+    transforms) tests='"tests/transforms", "tests/test_public_defaults.py", "tests/test_masks.py"' ;;
     sims) tests='"tests/sims"' ;;
     *) echo "bench/mutation.sh: unknown package '$package': expected stats, transforms or sims" >&2; exit 2 ;;
 esac
@@ -31,6 +31,8 @@ sed -i \
     -e "s|^only_mutate = .*|only_mutate = [\"src/nongauss/$package/*\"]|" \
     -e "s|^pytest_add_cli_args_test_selection = .*|pytest_add_cli_args_test_selection = [$tests]|" \
     pyproject.toml
+# CAMB's spectrum once for the whole run, not once per mutant (tests/conftest.py)
+export NONGAUSS_TEST_SPECTRUM_CACHE="$work/.spectrum-cache"
 start=$(date +%s)
 mutmut run --max-children "${MUTMUT_CHILDREN:-$(nproc)}" "$pattern" > mutmut.log 2>&1 || {
     tail -40 mutmut.log >&2

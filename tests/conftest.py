@@ -20,10 +20,20 @@ def study_settings():
     return settings_from_config()
 
 
+#: A folder where the session's CAMB spectrum is kept between test runs (bench/mutation.sh
+#: sets it: each mutant's run would otherwise call CAMB again, 5 s). Unset: computed.
+SPECTRUM_CACHE_VARIABLE = "NONGAUSS_TEST_SPECTRUM_CACHE"
+
+
 @pytest.fixture(scope="session")
 def cmb_spectrum(study_settings):
-    from nongauss.sims.spectrum import compute_cmb_spectrum
+    import os
 
+    from nongauss.sims.spectrum import cached_cmb_spectrum, compute_cmb_spectrum
+
+    folder = os.environ.get(SPECTRUM_CACHE_VARIABLE)
+    if folder:
+        return cached_cmb_spectrum(study_settings.cosmology, Path(folder))[0]
     return compute_cmb_spectrum(study_settings.cosmology)
 
 
