@@ -359,6 +359,7 @@ def _bad_inputs(folder):
         (["analyse", str(h5), "--dataset", "c"], "'c'"),
         ([*analyse, "--twins", "-1"], "--twins"),
         ([*analyse, "--twins", "many"], "--twins"),
+        ([*analyse, "--jobs", "0"], "--jobs"),
         ([*analyse, "--transforms", "wavelet"], "wavelet"),
         ([*analyse, "--config", str(folder / "missing.yaml")], "missing.yaml"),
         ([*analyse, "--config", str(broken_yaml)], "broken.yaml"),

@@ -9,6 +9,7 @@ in :mod:`nongauss.study`.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -79,12 +80,38 @@ def check_cost(
     settings: Settings,
     transforms: Sequence[str] | None,
     remedy: str = "pass ignore_memory_limit=True to go on anyway",
+    n_jobs: int = 1,
 ) -> Estimate:
-    """The cost of analysing a map of ``shape``, refused above the available memory."""
+    """The cost of analysing a map of ``shape`` (in each of ``n_jobs`` processes at once),
+    refused above the available memory."""
     estimate = estimate_cost(shape, settings, transforms)
     what = f"analysing a {shape[0]}×{shape[1]} map"
-    check_memory(estimate.bytes, what, f"cut it into patches, run fewer transforms, or {remedy}")
+    remedy = f"cut it into patches, run fewer transforms, or {remedy}"
+    check_memory(estimate.bytes, what, remedy, in_parallel=n_jobs)
     return estimate
+
+
+def twin_kurtosis(rng: np.random.Generator, work: tuple) -> list[float]:
+    """The kurtosis column of one Gaussian twin of the map of ``work`` = (filled map,
+    settings, transforms, observed pixels or None)."""
+    from nongauss.sims.mixtures import gaussian_twin
+
+    image, settings, transforms, observed = work
+    twin = gaussian_twin(image, rng)
+    return band_columns(twin, settings, transforms, observed)["kurtosis"]
+
+
+@contextmanager
+def _twin_runner(work: tuple, jobs: int):
+    """A function from the twins' generators to their kurtosis columns, in order: in
+    this process, or over ``jobs`` worker processes (:mod:`nongauss.workers`)."""
+    if jobs <= 1:
+        yield lambda generators: (twin_kurtosis(g, work) for g in generators)
+        return
+    from nongauss.workers import WorkerPool
+
+    with WorkerPool(jobs) as pool:
+        yield lambda generators: pool.map("nongauss.analysis:twin_kurtosis", generators, work)
 
 
 def analyse_map(
@@ -143,6 +170,7 @@ def analyse_against_twins(
     progress: Callable[[Iterable, int], Iterable] | None = None,
     ignore_memory_limit: bool = False,
     mask: Any = None,
+    jobs: int = 1,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """One observed map against ``n_twins`` Gaussian twins of its own (paper §4.2 for one sky).
 
@@ -154,27 +182,32 @@ def analyse_against_twins(
     (:func:`nongauss.sims.mixtures.gaussian_twin`). ``ignore_memory_limit`` and
     ``mask`` as in :func:`analyse_map`: with a mask the twins have the 2-D spectrum of
     the filled map, and each goes through the map's mask, fill and band validity.
+
+    Twin i is drawn from the i-th of ``rng.spawn(n_twins)``, so the result is the same
+    whatever ``jobs``: the number of processes that analyse the twins (each with one
+    BLAS thread, :mod:`nongauss.runtime`).
     """
     import pandas as pd
 
-    from nongauss.sims.mixtures import gaussian_twin
     from nongauss.stats.reduce import kurtosis_products
 
     settings = _settings(settings)
+    if int(jobs) != jobs or jobs < 1:
+        raise ValueError(f"jobs must be a whole number >= 1, got {jobs!r}")
     image, observed = observed_pixels(image, mask)
     image = check_map(image)
     if not ignore_memory_limit:
-        check_cost(image.shape, settings, transforms)
+        check_cost(image.shape, settings, transforms, n_jobs=min(int(jobs), max(n_twins, 1)))
     table = pd.DataFrame(band_columns(image, settings, transforms, observed))
     if observed is not None:  # the twins' spectrum: the observed sky's, through the fill
         image = fill_masked(image, observed, settings.mask.fill)
-    twins = []
-    steps: Iterable[int] = range(n_twins)
-    if progress is not None:
-        steps = progress(steps, n_twins)
-    for _ in steps:
-        twin = gaussian_twin(image, rng)
-        twins.append(band_columns(twin, settings, transforms, observed)["kurtosis"])
+    twin_generators = rng.spawn(n_twins) if n_twins else []
+    work = (image, settings, transforms, observed)
+    with _twin_runner(work, min(int(jobs), n_twins)) as run:
+        results: Iterable[list[float]] = run(twin_generators)
+        if progress is not None:
+            results = progress(results, n_twins)
+        twins = list(results)
     kurtosis = np.array(twins, dtype=np.float64).reshape(n_twins, len(table))
     table["twin_kurtosis_mean"] = kurtosis.mean(axis=0) if n_twins else np.nan
     table["twin_kurtosis_std"] = kurtosis.std(axis=0, ddof=1) if n_twins > 1 else np.nan

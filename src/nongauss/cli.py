@@ -111,13 +111,16 @@ def check_output_path(out: Path, inputs: Sequence[str | None] = (), size: int = 
 ANNOUNCE_SECONDS, ANNOUNCE_BYTES = 10.0, 1e9
 
 
-def check_analysis_cost(shape, settings, chosen, n_twins: int, ignore_limit: bool) -> None:
+def check_analysis_cost(
+    shape, settings, chosen, n_twins: int, ignore_limit: bool, jobs: int = 1
+) -> None:
     """Say what a large analysis will cost before it starts; refuse it above the
     machine's available memory unless --ignore-memory-limit."""
     from nongauss.analysis import check_cost, estimate_cost
 
     if not ignore_limit:
-        check_cost(shape, settings, chosen, remedy="pass --ignore-memory-limit to go on anyway")
+        remedy = "pass --ignore-memory-limit to go on anyway"
+        check_cost(shape, settings, chosen, remedy, n_jobs=max(1, min(jobs, n_twins)))
     cost = estimate_cost(shape, settings, chosen, n_maps=1 + n_twins)
     if cost.seconds > ANNOUNCE_SECONDS or cost.bytes > ANNOUNCE_BYTES:
         print(
@@ -221,6 +224,7 @@ def sky_command(args: argparse.Namespace, out: Path | None) -> int:
         settings,
         args.transforms,
         progress=lambda items, n: progress(items, n, "patches"),
+        jobs=args.jobs,
     )
     import pandas as pd
 
@@ -243,6 +247,8 @@ def analyse_command(args: argparse.Namespace) -> int:
         check_output_path(out, (args.map, args.config), size=1_000_000)
     if args.twins < 0:
         raise InputError(f"--twins must be >= 0, got {args.twins}")
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be >= 1, got {args.jobs}")
     if args.healpix and args.car:
         raise InputError("--healpix and --car: give one (the sky map's pixelisation)")
     if args.healpix or args.car:
@@ -262,7 +268,9 @@ def analyse_command(args: argparse.Namespace) -> int:
         needs = ", ".join(f"{i.table_name} needs {i.min_pixels}" for i in too_big)
         hint = f"run those that fit with --transforms {' '.join(fit)}" if fit else "none fits"
         raise InputError(f"map of shape {image.shape} is too small ({needs} pixels a side): {hint}")
-    check_analysis_cost(image.shape, settings, chosen, args.twins, args.ignore_memory_limit)
+    check_analysis_cost(
+        image.shape, settings, chosen, args.twins, args.ignore_memory_limit, args.jobs
+    )
     rng = generator(args.seed, "twin", 0, 0)
     table, products = analyse_against_twins(
         image,
@@ -273,6 +281,7 @@ def analyse_command(args: argparse.Namespace) -> int:
         progress=lambda items, n: progress(items, n, "twins"),
         ignore_memory_limit=True,  # checked above, with the command line's remedy
         mask=observed,
+        jobs=args.jobs,
     )
     import pandas as pd
 
@@ -373,6 +382,13 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         default=20,
         help="number of Gaussian twins for the normalised kurtosis (default 20; 0: none)",
+    )
+    analyse.add_argument(
+        "--jobs",
+        type=int,
+        default=1,
+        help="processes that analyse the twins at once (default 1; the same numbers "
+        "whatever N); as many as the machine's cores is fastest",
     )
     analyse.add_argument(
         "--transforms",

@@ -9,8 +9,15 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 
-__all__ = ["JOB_ENVIRONMENT", "missing_job_environment", "reexec_with_job_environment"]
+__all__ = [
+    "JOB_ENVIRONMENT",
+    "job_environment",
+    "missing_job_environment",
+    "reexec_with_job_environment",
+]
 
 #: - One BLAS/OpenMP thread per process: the jobs already fill the cores, and threaded
 #:   BLAS oversubscribed them (measured: 1.6 s against 1.0 s per analysis).
@@ -39,3 +46,16 @@ def reexec_with_job_environment() -> None:
     missing = missing_job_environment()
     if missing:
         os.execve(sys.executable, [sys.executable, *sys.argv], {**os.environ, **missing})
+
+
+@contextmanager
+def job_environment() -> Iterator[None]:
+    """:data:`JOB_ENVIRONMENT` (where unset) for the processes started inside the block;
+    this process's environment is restored after it (its own BLAS is already loaded)."""
+    missing = missing_job_environment()
+    os.environ.update(missing)
+    try:
+        yield
+    finally:
+        for key in missing:
+            os.environ.pop(key, None)

@@ -194,12 +194,14 @@ def analyse_patches(
     settings: Any = None,
     transforms: Any = None,
     progress: Any = None,
+    jobs: int = 1,
 ) -> tuple[Any, Any]:
     """Every patch against its own twins (through its mask), and the patches combined.
 
     Returns ``(per_patch, combined)``: the rows of
     :func:`nongauss.analysis.analyse_against_twins` with the patch's number, centre and
-    observed fraction; and per band the patches' mean kurtosis, its error (scatter/√n),
+    observed fraction (``jobs``: processes for each patch's twins); and per band the
+    patches' mean kurtosis, its error (scatter/√n),
     and, with twins, Stouffer's combination Σ𝒦/√n of the normalised kurtosis (a
     standard normal for a Gaussian sky).
     """
@@ -215,7 +217,9 @@ def analyse_patches(
     for index in steps:
         patch = patches[index]
         mask = None if patch.observed.all() else patch.observed
-        table, _ = analyse_against_twins(patch.image, n_twins, rng, settings, transforms, mask=mask)
+        table, _ = analyse_against_twins(
+            patch.image, n_twins, rng, settings, transforms, mask=mask, jobs=jobs
+        )
         table.insert(0, "observed_fraction", patch.observed_fraction)
         table.insert(0, "lat", patch.lat)
         table.insert(0, "lon", patch.lon)

@@ -43,8 +43,10 @@ class ConstantSampleError(ValueError):
 
 
 #: Values per pass of the central moments: three float64 temporaries of this
-#: length stay in the L2 cache (whole-band temporaries of millions do not: 1.7x slower).
-_CHUNK = 16384
+#: length stay in the L2 cache (whole-band temporaries of millions do not: 1.7x slower),
+#: and OpenBLAS computes a dot product of at most 10,000 values in one thread: so the
+#: moments are the same bits with any number of BLAS threads, and wake none.
+_CHUNK = 8192
 
 
 def moments(values: np.ndarray) -> tuple[float, float]:
