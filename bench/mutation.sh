@@ -31,8 +31,11 @@ sed -i \
     -e "s|^only_mutate = .*|only_mutate = [\"src/nongauss/$package/*\"]|" \
     -e "s|^pytest_add_cli_args_test_selection = .*|pytest_add_cli_args_test_selection = [$tests]|" \
     pyproject.toml
-# CAMB's spectrum once for the whole run, not once per mutant (tests/conftest.py)
+# CAMB's spectrum once for the whole run, not once per mutant; failing property tests
+# unshrunk (tests/conftest.py); one BLAS thread per child, as the workflow's jobs.
 export NONGAUSS_TEST_SPECTRUM_CACHE="$work/.spectrum-cache"
+export NONGAUSS_HYPOTHESIS_PROFILE=mutation
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 start=$(date +%s)
 mutmut run --max-children "${MUTMUT_CHILDREN:-$(nproc)}" "$pattern" > mutmut.log 2>&1 || {
     tail -40 mutmut.log >&2

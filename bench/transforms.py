@@ -1,37 +1,45 @@
-"""Median time of each transform and of analyse_map on one map (default 500 x 500).
+"""Median time of each transform, of the statistics and of analyse_map on one map.
 
-    python bench/transforms.py [--size 500] [--repeats 7]
+    taskset -c 0 python bench/transforms.py [--size 500] [--repeats 7] [--job-environment]
 
-Prints one line per transform and, last, the same figures as one JSON object.
-One core and the allocator settings of a workflow job (nongauss.runtime), as a job runs.
+A plain Python process, as a library user runs it: no environment variables (give
+``--job-environment`` to restart with those of a workflow job, nongauss.runtime).
+Pin it to one core with ``taskset -c 0``: OpenBLAS then starts one thread, as it does
+in a job. Prints one line per case, then the split of analyse_map (the five
+transforms, the moments of their bands, the rest), every figure also as a multiple of
+a numpy ``rfft2`` of the same map (to compare machines), and, last, the same figures
+as one JSON object.
 """
 
 from __future__ import annotations
 
-from nongauss.runtime import reexec_with_job_environment
-
-# Set before numpy loads its BLAS and the allocator starts handing out memory.
-reexec_with_job_environment()
-
-import argparse  # noqa: E402
+import argparse
 import json
+import os
 import statistics
 import time
 
-import numpy as np
+# Parsed before numpy loads: --job-environment restarts the process with the variables.
+_ARGUMENTS = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+_ARGUMENTS.add_argument("--size", type=int, default=500, help="map side (default 500)")
+_ARGUMENTS.add_argument("--repeats", type=int, default=7, help="timed runs (default 7)")
+_ARGUMENTS.add_argument(
+    "--job-environment",
+    action="store_true",
+    help="run with the environment of a workflow job (one BLAS thread, allocator settings)",
+)
+ARGS = _ARGUMENTS.parse_args()
+if ARGS.job_environment:
+    from nongauss.runtime import reexec_with_job_environment
 
-import nongauss
-from nongauss.settings import ConfigError, settings_from_config
-from nongauss.transforms import atrous, curvelet, owt, ridgelet
+    reexec_with_job_environment()
 
-BUDGET_MS = {
-    "owt": 20,
-    "atrous": 40,
-    "ridgelet16": 200,
-    "ridgelet32": 200,
-    "curvelet": 600,
-    "analyse_map": 1000,
-}
+import numpy as np  # noqa: E402
+
+import nongauss  # noqa: E402
+from nongauss.settings import ConfigError, settings_from_config  # noqa: E402
+from nongauss.stats.moments import band_moments  # noqa: E402
+from nongauss.transforms import atrous, curvelet, owt, ridgelet, run_transforms  # noqa: E402
 
 
 def median_ms(function, repeats: int) -> float:
@@ -45,30 +53,51 @@ def median_ms(function, repeats: int) -> float:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--size", type=int, default=500)
-    parser.add_argument("--repeats", type=int, default=7)
-    args = parser.parse_args()
-    if args.repeats < 1:
-        parser.error(f"--repeats must be >= 1, got {args.repeats}")
+    if ARGS.repeats < 3:
+        _ARGUMENTS.error(f"--repeats must be >= 3 (a median of at least three), got {ARGS.repeats}")
     try:
-        settings = settings_from_config({"map": {"n_pixels": args.size}})
+        settings = settings_from_config({"map": {"n_pixels": ARGS.size}})
     except ConfigError as error:
-        parser.error(f"--size {args.size}: {error}")
-    image = np.random.default_rng(0).standard_normal((args.size, args.size))
+        _ARGUMENTS.error(f"--size {ARGS.size}: {error}")
+    image = np.random.default_rng(0).standard_normal((ARGS.size, ARGS.size))
+    bands = run_transforms(image, settings.transforms, settings.boundary)
     cases = {
+        "rfft2": lambda: np.fft.rfft2(image),
         "owt": lambda: owt(image),
         "atrous": lambda: atrous(image),
         "ridgelet16": lambda: ridgelet(image, 16),
         "ridgelet32": lambda: ridgelet(image, 32),
         "curvelet": lambda: curvelet(image),
+        "all_transforms": lambda: run_transforms(image, settings.transforms, settings.boundary),
+        "moments": lambda: band_moments(bands),
         "analyse_map": lambda: nongauss.analyse_map(image, settings),
     }
-    results = {}
-    for name, function in cases.items():
-        results[name] = round(median_ms(function, args.repeats), 1)
-        print(f"{name:12s} {results[name]:8.1f} ms   (budget {BUDGET_MS[name]} ms)")
-    print(json.dumps({"size": args.size, "median_ms": results}))
+    results = {name: round(median_ms(case, ARGS.repeats), 2) for name, case in cases.items()}
+    reference = results["rfft2"]
+    environment = "job environment" if ARGS.job_environment else "plain process"
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    print(f"{ARGS.size}² map, {environment}, {cores} core(s) allowed, median of {ARGS.repeats}")
+    for name, value in results.items():
+        print(f"{name:15s} {value:9.2f} ms  {value / reference:8.1f} × rfft2")
+    rest = results["analyse_map"] - results["all_transforms"] - results["moments"]
+    print(
+        f"analyse_map = transforms {results['all_transforms']:.1f} + moments "
+        f"{results['moments']:.1f} + the rest (checks, masks, table) {rest:.1f} ms"
+    )
+    n_coefficients = sum(b.coefficients.size for table in bands.values() for b in table)
+    print(f"coefficients: {n_coefficients:,} in {sum(map(len, bands.values()))} bands")
+    print(
+        json.dumps(
+            {
+                "size": ARGS.size,
+                "environment": environment,
+                "cores": cores,
+                "median_ms": results,
+                "rfft2_multiples": {k: round(v / reference, 1) for k, v in results.items()},
+                "n_coefficients": n_coefficients,
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

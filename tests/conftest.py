@@ -1,10 +1,17 @@
 """Shared fixtures: the study's CAMB spectrum, computed once per test session."""
 
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import Phase, settings
 
 REPO = Path(__file__).resolve().parents[1]
+
+# bench/mutation.sh: a failing property test reports its first example, unshrunk
+# (shrinking a mutant's failure costs minutes and kills it no better).
+settings.register_profile("mutation", phases=[Phase.explicit, Phase.reuse, Phase.generate])
+settings.load_profile(os.environ.get("NONGAUSS_HYPOTHESIS_PROFILE", "default"))
 
 
 @pytest.fixture(scope="session")
@@ -27,8 +34,6 @@ SPECTRUM_CACHE_VARIABLE = "NONGAUSS_TEST_SPECTRUM_CACHE"
 
 @pytest.fixture(scope="session")
 def cmb_spectrum(study_settings):
-    import os
-
     from nongauss.sims.spectrum import cached_cmb_spectrum, compute_cmb_spectrum
 
     folder = os.environ.get(SPECTRUM_CACHE_VARIABLE)

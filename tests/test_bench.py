@@ -13,7 +13,7 @@ import pytest
         ("study.py", ["--cores", "0"], "--cores must be >= 1"),
         ("scaling.py", ["--sizes", "100"], "--sizes 100: config key 'map.n_pixels' = 100"),
         ("transforms.py", ["--size", "50"], "--size 50: config key 'map.n_pixels' = 50"),
-        ("transforms.py", ["--repeats", "0"], "--repeats must be >= 1"),
+        ("transforms.py", ["--repeats", "2"], "--repeats must be >= 3"),
     ],
 )
 def test_bad_arguments_name_themselves(repo, script, arguments, message):

@@ -19,6 +19,8 @@ from nongauss.seeds import generator, stream_codes
 from nongauss.settings import Settings
 
 __all__ = [
+    "MAX_BATCHES",
+    "batch_digits",
     "component_statistics",
     "mixture_statistics",
     "RERUN_VARIABLE",
@@ -127,6 +129,27 @@ def stored_component(
         "pixel_arcmin": settings.map.pixel_arcmin,
     }
     return image, attributes
+
+
+#: Most batches of realisations a study's per-map rules get (docs/outputs.md, "Jobs").
+MAX_BATCHES = 100
+
+
+def batch_digits(n_realisations: int) -> int:
+    """How many last digits of a realisation's label its batch leaves out: batches of
+    10**k realisations, k the smallest (at least 1) that makes at most
+    :data:`MAX_BATCHES` batches, so that the jobs grow no faster than ~4·MAX_BATCHES
+    (10 to 1,000 realisations: batches of ten; up to 10,000: of a hundred).
+
+    >>> [batch_digits(n) for n in (3, 100, 1000, 1001, 10000)]
+    [1, 1, 1, 2, 2]
+    """
+    if int(n_realisations) != n_realisations or n_realisations < 1:
+        raise ValueError(f"n_realisations must be a whole number >= 1, got {n_realisations!r}")
+    digits = 1
+    while -(-n_realisations // 10**digits) > MAX_BATCHES:
+        digits += 1
+    return digits
 
 
 #: Environment variable: the command that reruns the study (set by the workflow for its

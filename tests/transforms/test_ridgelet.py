@@ -25,7 +25,9 @@ def test_band_counts_and_labels():
     assert [b.label for b in bands] == ["1", "2", "3"]
     n_interior = (13 - 2) ** 2  # ceil(200/16) = 13 blocks per axis
     assert [b.coefficients.size for b in bands] == [n_interior * 64 * n for n in (32, 16, 8)]
-    assert bands[0].coefficients.dtype == np.float64
+    # MAD-normalised: the float32 working precision; unnormalised: float64 in the map's unit
+    assert bands[0].coefficients.dtype == np.float32
+    assert ridgelet(image, 32, normalise=False)[0].coefficients.dtype == np.float64
 
 
 def test_mad_renormalised_white_noise_has_median_0_6745_everywhere():
@@ -123,3 +125,15 @@ def test_mad_is_the_median_absolute_deviation_of_numpy(length):
     centre = np.median(values, axis=-1, keepdims=True)
     expected = np.median(np.abs(values - centre), axis=-1) / 0.6745
     np.testing.assert_array_equal(mad(values), expected.astype(np.float32))
+
+
+def test_threads_analysing_at_once_get_each_their_own_bands():
+    # the MAD's sort buffer is kept between calls: one per thread, never shared
+    from concurrent.futures import ThreadPoolExecutor
+
+    images = [np.random.default_rng(seed).standard_normal((200, 200)) ** 3 for seed in range(4)]
+    alone = [ridgelet(image, 16)[0].coefficients for image in images]
+    with ThreadPoolExecutor(4) as pool:
+        together = list(pool.map(lambda image: ridgelet(image, 16)[0].coefficients, images * 3))
+    for index, coefficients in enumerate(together):
+        np.testing.assert_array_equal(coefficients, alone[index % 4])

@@ -17,7 +17,7 @@ from nongauss.config import (
 from nongauss.limits import MemoryLimitError, check_memory, study_estimate
 from nongauss.paper import PAPER_ALPHA
 from nongauss.registry import COMPONENTS
-from nongauss.study import RERUN_VARIABLE
+from nongauss.study import RERUN_VARIABLE, batch_digits
 from nongauss.sims.mixtures import string_map_index
 
 try:
@@ -56,20 +56,22 @@ def smk_realisations(count):
 
 REALISATIONS = smk_realisations(STUDY["realisations"])
 
-# Sky and mixture jobs take their realisations ten at a time, by the labels' last digit:
-# batch "000" is 0000-0009, so a job's outputs are {batch}0 ... {batch}9, a pattern
-# Snakemake can match. Ten maps a job make the interpreter's start-up (~0.5 s) and the
-# benchmark's last, unsampled half second small beside the job's work (docs/outputs.md).
-# A last, shorter batch has rules of its own (sky_last, analyse_d1_last,
-# analyse_mixtures_last).
-BATCH_SIZE = 10
+# Sky and mixture jobs take their realisations ten (or, above 1,000 realisations, a
+# hundred) at a time, by the labels' last digits (nongauss.study.batch_digits): batch
+# "000" is 0000-0009, so a job's outputs are {batch}0 ... {batch}9, a pattern Snakemake
+# can match. Ten maps a job make the interpreter's start-up (~0.5 s) and the benchmark's
+# last, unsampled half second small beside the job's work; a hundred keep a 10^4 study
+# at ~400 jobs (docs/outputs.md). A last, shorter batch has rules of its own (sky_last,
+# analyse_d1_last, analyse_mixtures_last).
+BATCH_DIGITS = batch_digits(STUDY["realisations"])
+BATCH_SIZE = 10**BATCH_DIGITS
 
 
 def smk_batches(labels):
-    """{batch: its realisation labels}, the batch being a label without its last digit."""
+    """{batch: its realisation labels}, the batch being a label without its last digits."""
     batches = {}
     for label in labels:
-        batches.setdefault(label[:-1], []).append(label)
+        batches.setdefault(label[:-BATCH_DIGITS], []).append(label)
     return batches
 
 
@@ -93,7 +95,8 @@ def smk_batch_realisations(wildcards):
 def smk_batch_files(pattern, size):
     """pattern's files of realisations {batch}0 ... {batch}<size - 1>."""
     return [
-        pattern.replace("{realisation}", f"{{batch}}{unit}") for unit in range(size)
+        pattern.replace("{realisation}", f"{{batch}}{unit:0{BATCH_DIGITS}d}")
+        for unit in range(size)
     ]
 
 
@@ -262,7 +265,7 @@ wildcard_constraints:
     component="|".join(COMPONENTS),
     mixture="d2|d3",
     realisation=r"\d\d\d\d+",
-    batch=r"\d\d\d+",
+    batch=r"\d+",
     # The study's own α labels, exactly: "5e-05" is one (a character class was not).
     alpha="|".join(re.escape(alpha) for alpha in ALPHAS),
     name=r"[A-Za-z0-9_]+?",

@@ -49,30 +49,53 @@ class ConstantSampleError(ValueError):
 _CHUNK = 8192
 
 
+#: The moments are summed unscaled while the mean squared deviation m2 lies in this
+#: range: then no d⁴ of a finite sample overflows and none that matters underflows.
+#: Outside it (maps of 10⁻¹⁵⁰ or 10¹⁵⁰) the deviations are divided by the largest first.
+_UNSCALED_M2 = (1e-100, 1e100)
+
+
+def _central_sums(x: np.ndarray, mean: float, scale: float) -> tuple[float, float, float]:
+    """Σd², Σd³, Σd⁴ of d = (x − mean)/scale, chunk by chunk in float64 work buffers."""
+    length = min(_CHUNK, x.size)
+    deviation, square = np.empty(length), np.empty(length)
+    m2 = m3 = m4 = 0.0
+    mean = np.float64(mean)  # a float64 operand: a float32 chunk is subtracted in float64
+    for start in range(0, x.size, _CHUNK):
+        chunk = x[start : start + _CHUNK]
+        d, d2 = deviation[: chunk.size], square[: chunk.size]
+        np.subtract(chunk, mean, out=d)
+        if scale != 1.0:
+            d /= scale
+        np.multiply(d, d, out=d2)
+        m2 += float(np.add.reduce(d2))
+        m3 += float(np.dot(d2, d))
+        m4 += float(np.dot(d2, d2))
+    return m2, m3, m4
+
+
 def moments(values: np.ndarray) -> tuple[float, float]:
     """(skewness, excess kurtosis) of ``values`` with population moments, float64.
 
     The mean first, then the central sums chunk by chunk, in float64 whatever the
-    input's precision, of the deviations divided by the largest one: both moments are
-    scale-free, and so no finite sample under- or overflows (values of 10⁻¹⁵⁰ or 10¹⁵⁰).
+    input's precision. Where the squared deviations are too small or too large for
+    their squares to be summed (values of 10⁻¹⁵⁰ or 10¹⁵⁰) the deviations are divided
+    by the largest one first: both moments are scale-free, so no finite sample under-
+    or overflows.
     """
     x = np.asarray(values).ravel()
     if x.size < 2:
         raise ValueError(f"moments need at least 2 values, got {x.size}")
-    mean = np.add.reduce(x, dtype=np.float64) / x.size
-    largest = max(abs(float(x.max()) - mean), abs(float(x.min()) - mean))
-    if largest == 0:
-        raise ConstantSampleError("moments of a constant sample are undefined (zero variance)")
-    m2 = m3 = m4 = 0.0
-    for start in range(0, x.size, _CHUNK):
-        d = x[start : start + _CHUNK].astype(np.float64)
-        d -= mean
-        d /= largest
-        d2 = d * d
-        m2 += float(d2.sum())
-        m3 += float(np.dot(d2, d))
-        m4 += float(np.dot(d2, d2))
-    # one scaled deviation is ±1, so m2 >= 1/n: never 0 here
+    mean = float(np.add.reduce(x, dtype=np.float64)) / x.size
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):  # checked next
+        m2, m3, m4 = _central_sums(x, mean, 1.0)
+    if not _UNSCALED_M2[0] < m2 / x.size < _UNSCALED_M2[1] or not np.isfinite(m4):
+        # a constant sample has deviations of 0 (or of the mean's rounding): no spread
+        if x.max() == x.min():
+            raise ConstantSampleError("moments of a constant sample are undefined (zero variance)")
+        largest = max(abs(float(x.max()) - mean), abs(float(x.min()) - mean))
+        m2, m3, m4 = _central_sums(x, mean, largest)
+        # one scaled deviation is ±1, so m2 >= 1/n: never 0 here
     m2, m3, m4 = m2 / x.size, m3 / x.size, m4 / x.size
     return float(m3 / m2**1.5), float(m4 / m2**2 - 3.0)
 

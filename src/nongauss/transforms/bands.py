@@ -2,8 +2,10 @@
 
 A :class:`Band` is one named band of a multi-scale transform: its ``label``
 as the paper prints it ("3" for an à trous scale, "1,3" for an OWT band) and
-the 1-D float64 array of exactly the coefficients that enter the statistics,
-after the border rule (paper §2.6, docs/transforms.md).
+the 1-D array of exactly the coefficients that enter the statistics, after the
+border rule (paper §2.6, docs/transforms.md): float64, or float32 for the
+MAD-normalised ridgelet and curvelet bands (their working precision; the statistics
+are summed in float64).
 """
 
 from __future__ import annotations

@@ -12,6 +12,7 @@ first and last block row and column are left out of the statistics.
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -130,6 +131,20 @@ def _deviation_order_statistics(
     return last, following
 
 
+_SORT_BUFFERS = threading.local()  # one per thread: threads never share a work array
+
+
+def _sort_buffer(size: int, dtype: np.dtype) -> np.ndarray:
+    """A work array of ``size`` values for :func:`mad`'s sort, kept between calls (per
+    thread): a fresh one of tens of MB a call is mapped and faulted in by the kernel each
+    time in a process with glibc's default settings (a sixth of the sort's time)."""
+    buffers = _SORT_BUFFERS.__dict__
+    buffer = buffers.get(np.dtype(dtype))
+    if buffer is None or buffer.size < size:
+        buffer = buffers[np.dtype(dtype)] = np.empty(size, dtype)
+    return buffer[:size]
+
+
 def mad(values: np.ndarray) -> np.ndarray:
     """median(|x − median(x)|)/0.6745 along the last axis (docs/transforms.md).
 
@@ -138,7 +153,9 @@ def mad(values: np.ndarray) -> np.ndarray:
     """
     n = values.shape[-1]
     k = n // 2
-    ordered = np.sort(values.reshape(-1, n), axis=-1)
+    ordered = _sort_buffer(values.size, values.dtype).reshape(-1, n)
+    np.copyto(ordered, values.reshape(-1, n))
+    ordered.sort(axis=-1)
     if n % 2:
         centre = ordered[:, k]
         spread, _ = _deviation_order_statistics(ordered, centre, k)
@@ -207,17 +224,18 @@ def interior_coefficients(
     scale: np.ndarray, exclude_border: bool, unit: float = 1.0, keep: np.ndarray | None = None
 ) -> np.ndarray:
     """The coefficients of one scale's non-border blocks (and of the blocks ``keep``, if
-    given), flattened, float64, times ``unit`` (the working copy's,
-    :func:`~nongauss.transforms.bands.working_copy`)."""
+    given), flattened: in the scale's precision (the statistics are summed in float64
+    all the same, :mod:`nongauss.stats.moments`; a float64 copy of ~20 million
+    coefficients would cost a fifth of an analysis), or float64 times ``unit`` (the
+    working copy's, :func:`~nongauss.transforms.bands.working_copy`) when it is not 1."""
     if exclude_border:
         scale = scale[..., 1:-1, 1:-1]
         keep = None if keep is None else keep[1:-1, 1:-1]
     if keep is not None:
         scale = scale[..., keep]
-    coefficients = np.ascontiguousarray(scale, dtype=np.float64).ravel()
-    if unit != 1.0:
-        coefficients *= unit
-    return coefficients
+    if unit == 1.0:
+        return np.ascontiguousarray(scale).ravel()
+    return np.multiply(scale, unit, dtype=np.float64).ravel()
 
 
 def ridgelet(
