@@ -1,6 +1,13 @@
-"""Time analyse_map and each simulator for growing maps, and the growth per doubling.
+"""Time analyse_map and each simulator for growing maps, and the growth per doubling;
+or plan the workflow for growing numbers of realisations, and the growth per ×10.
 
     python bench/scaling.py [--sizes 250 500 1000 2000] [--repeats 3] [--min-seconds 2] [--rounds 3]
+    python bench/scaling.py --realisations 100 1000 10000 [--profile profiles/slurm]
+
+With ``--realisations`` each count is a dry run (``snakemake -n``) of the study in a
+temporary copy of the workflow: its wall time, its peak memory, and the jobs it plans
+(with ``--profile``, through that profile: its executor, its groups), then the growth
+of each per ×10 realisations (10 for a DAG linear in them).
 
 For an N² log N algorithm a doubling of N costs about 4.2-4.5 times more. Each time
 is the fastest of at least 3 runs that fill at least 2 s (single-core, job environment),
@@ -21,8 +28,14 @@ reexec_with_job_environment()
 
 import argparse  # noqa: E402
 import json
+import re
+import resource
+import shutil
+import subprocess
+import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import scipy.fft
@@ -75,8 +88,60 @@ def size_cases(size: int, spectrum) -> dict[str, Callable[[], object]]:
     }
 
 
+REPO = Path(__file__).resolve().parents[1]
+
+
+def dry_run(folder: Path, realisations: int, profile: str | None) -> dict[str, float]:
+    """Wall seconds, peak MB and planned jobs of ``snakemake -n`` for ``realisations``."""
+    command = ["snakemake", "-n", "--config", f"realisations={realisations}"]
+    if profile:
+        command += ["--profile", str(REPO / profile)]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    start = time.perf_counter()
+    run = subprocess.run(command, cwd=folder, capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    if run.returncode:
+        raise SystemExit(f"snakemake -n of {realisations} realisations failed:\n{run.stderr}")
+    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss  # KB, the largest child
+    totals = re.findall(r"^total\s+(\d+)", run.stdout + run.stderr, flags=re.MULTILINE)
+    return {
+        "seconds": round(seconds, 2),
+        "peak_mb": round(max(peak, before) / 1024, 1),
+        "jobs": int(totals[-1]) if totals else 0,
+    }
+
+
+def realisation_sweep(counts: list[int], profile: str | None) -> None:
+    """Dry runs of the study for each number of realisations, and the growth per ×10."""
+    with tempfile.TemporaryDirectory() as temporary:
+        folder = Path(temporary)
+        for name in ("Snakefile", "config", "workflow", "profiles"):
+            source = REPO / name
+            copy = shutil.copytree if source.is_dir() else shutil.copy  # symlinks followed
+            copy(source, folder / name)
+        runs = {n: dry_run(folder, n, profile) for n in counts}
+    for n, run in runs.items():
+        print(
+            f"{n:6d} realisations: {run['seconds']:7.2f} s, {run['peak_mb']:7.1f} MB, "
+            f"{run['jobs']} jobs" + (f" ({profile})" if profile else "")
+        )
+    for key in ("seconds", "jobs"):
+        values = [runs[n][key] for n in counts]
+        steps = [round(b / a, 2) for a, b in zip(values, values[1:], strict=False)]
+        ratios = [round(b / a, 1) for a, b in zip(counts, counts[1:], strict=False)]
+        print(f"growth of the {key} per step of {ratios} realisations: {steps}")
+    print(json.dumps({"realisations": runs, "profile": profile}))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--realisations",
+        type=int,
+        nargs="+",
+        help="plan the study for these numbers of realisations (dry runs) instead",
+    )
+    parser.add_argument("--profile", help="with --realisations: plan through this profile")
     parser.add_argument("--sizes", type=int, nargs="+", default=[250, 500, 1000, 2000])
     parser.add_argument("--repeats", type=int, default=3, help="at least this many runs in all")
     parser.add_argument(
@@ -86,6 +151,10 @@ def main() -> None:
         "--rounds", type=int, default=3, help="sweeps over every size; the fastest counts"
     )
     args = parser.parse_args()
+    if args.realisations:
+        if min(args.realisations) < 3:
+            parser.error(f"--realisations must be >= 3, got {min(args.realisations)}")
+        return realisation_sweep(args.realisations, args.profile)
     if min(args.repeats, args.rounds) < 1:
         parser.error("--repeats and --rounds must be >= 1")
     for size in args.sizes:

@@ -14,6 +14,34 @@ settings.register_profile("mutation", phases=[Phase.explicit, Phase.reuse, Phase
 settings.load_profile(os.environ.get("NONGAUSS_HYPOTHESIS_PROFILE", "default"))
 
 
+def _clear_caches() -> None:
+    import functools
+    import sys
+
+    for name, module in list(sys.modules.items()):
+        if name.startswith("nongauss") and module is not None:
+            for value in list(vars(module).values()):
+                if isinstance(value, functools._lru_cache_wrapper):
+                    value.cache_clear()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _fresh_caches():
+    """Empty the library's functools caches (the Radon tables, the ridgelet matrices, ...)
+    as a test session starts: a session forked from one that filled them (mutmut forks a
+    process per mutant) would otherwise test the tables of the unmutated code."""
+    _clear_caches()
+
+
+@pytest.fixture(autouse=True)
+def _fresh_caches_per_test_under_mutmut():
+    """Under mutmut, before every test: its coverage run then records every test that
+    needs the cached tables as one that reaches the functions building them (filled
+    once, only the session's first test would), and runs them all for those mutants."""
+    if os.environ.get("MUTANT_UNDER_TEST"):
+        _clear_caches()
+
+
 @pytest.fixture(scope="session")
 def repo() -> Path:
     """The repository's top folder."""

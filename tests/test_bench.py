@@ -26,3 +26,20 @@ def test_bad_arguments_name_themselves(repo, script, arguments, message):
     assert result.returncode == 2
     assert message in result.stderr
     assert "Traceback" not in result.stderr
+
+
+@pytest.mark.slow
+def test_the_realisations_sweep_plans_the_study_and_prints_its_growth(repo):
+    import json
+
+    result = subprocess.run(
+        [sys.executable, str(repo / "bench" / "scaling.py"), "--realisations", "3", "30"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    )
+    figures = json.loads(result.stdout.strip().splitlines()[-1])["realisations"]
+    # 3 realisations: one short batch; 30: three full ones, each sky and mixture rule x3
+    assert figures["30"]["jobs"] > figures["3"]["jobs"] > 10
+    assert "growth of the seconds per step of [10.0] realisations" in result.stdout

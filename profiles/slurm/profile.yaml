@@ -13,8 +13,9 @@ slurm-keep-successful-logs: true
 slurm-init-seconds-before-status-checks: 5
 
 # Sized from the benchmark files of a full default run (results/benchmarks/*/*.tsv):
-# a batch job (ten realisations) peaks at ~0.4 GB and ~8 s; the reduction reads every
-# per-map table.
+# a batch job (ten realisations) peaks at ~0.4 GB and ~8 s; above 1,000 realisations a
+# batch is a hundred (~70 s, four to an allocation: within the 10 minutes); the
+# reduction reads every per-map table.
 default-resources:
   slurm_partition: main        # placeholder: your partition
   runtime: 10                  # minutes
