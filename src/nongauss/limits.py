@@ -18,6 +18,7 @@ __all__ = [
     "BYTES_PER_PIXEL",
     "MEMORY_VARIABLE",
     "NANOSECONDS_PER_PIXEL",
+    "RETAINED_BYTES_PER_PIXEL",
     "Estimate",
     "MemoryLimitError",
     "analysis_estimate",
@@ -26,13 +27,21 @@ __all__ = [
     "study_estimate",
 ]
 
-#: Peak bytes a pixel of each transform alone (measured over a 1000² map). Their sum
-#: bounds the five together (measured: 980 B a pixel against the sum's 1,200).
+#: Peak bytes a pixel of each transform alone (measured over a 1000² map, tracemalloc).
 BYTES_PER_PIXEL: dict[str, float] = {
     "owt": 30.0,
     "atrous": 95.0,
     "ridgelet": 180.0,
-    "curvelet": 730.0,
+    "curvelet": 520.0,
+}
+#: Bytes a pixel of the bands each transform leaves behind (kept until their moments):
+#: the transforms run one after the other, so the peak of several is that of one of them
+#: with the others' bands beside it (the five measured: 603 B a pixel, estimated 680).
+RETAINED_BYTES_PER_PIXEL: dict[str, float] = {
+    "owt": 8.0,
+    "atrous": 40.0,
+    "ridgelet": 62.0,
+    "curvelet": 256.0,
 }
 #: Time a pixel of each transform alone, one core, ns (1000² map; less on smaller maps).
 NANOSECONDS_PER_PIXEL: dict[str, float] = {
@@ -71,7 +80,9 @@ def analysis_estimate(
     """
     pixels = float(shape[0]) * float(shape[1])
     names = list(transforms)
-    per_pixel = sum(BYTES_PER_PIXEL.get(n, BYTES_PER_PIXEL[_UNKNOWN]) for n in names)
+    peaks = [BYTES_PER_PIXEL.get(n, BYTES_PER_PIXEL[_UNKNOWN]) for n in names]
+    kept = [RETAINED_BYTES_PER_PIXEL.get(n, RETAINED_BYTES_PER_PIXEL[_UNKNOWN]) for n in names]
+    per_pixel = max((p + sum(kept) - k for p, k in zip(peaks, kept, strict=True)), default=0.0)
     per_pixel_ns = sum(NANOSECONDS_PER_PIXEL.get(n, NANOSECONDS_PER_PIXEL[_UNKNOWN]) for n in names)
     # the map itself, its float64 copy and the twin (8 B each)
     return Estimate(pixels * (per_pixel + 24.0), n_maps * pixels * per_pixel_ns * 1e-9)

@@ -6,6 +6,7 @@ eight coefficients for a fixed 256² map (noise, a line, a blob). The tolerance 
 float32 kernels on another CPU (≈1e-6 relative), not a change of algorithm.
 """
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,13 @@ import pytest
 DATA = Path(__file__).resolve().parent.parent / "data"
 
 
-@pytest.fixture(scope="module")
+def _scope(fixture_name: str, config) -> str:
+    # Under mutmut, per test: its coverage run then sees every pinned band's test reach
+    # the code that computes the bands (computed once, only the first test would).
+    return "function" if os.environ.get("MUTANT_UNDER_TEST") else "module"
+
+
+@pytest.fixture(scope=_scope)
 def numbers(data_module):
     return data_module("make_reference_bands").reference_numbers()
 
