@@ -76,3 +76,29 @@ def test_a_straight_line_peaks_at_its_direction(line, normal_deg):
     direction = np.unravel_index(np.abs(finest).argmax(), finest.shape)[0]
     step = 180 / (2 * block_size) * 2
     assert abs(np.degrees(tables.theta[direction]) - normal_deg) <= step
+
+
+def test_the_cubic_b_spline_has_its_textbook_values():
+    from nongauss.transforms.radon import _b3_spline
+
+    # B3(0) = 2/3, B3(±1) = 1/6, B3(±2) = 0, B3(±1/2) = 23/48, and unit area
+    x = np.array([0.0, 1.0, -1.0, 2.0, -2.0, 0.5, -0.5, 3.0])
+    expected = [2 / 3, 1 / 6, 1 / 6, 0.0, 0.0, 23 / 48, 23 / 48, 0.0]
+    np.testing.assert_allclose(_b3_spline(x), expected, atol=1e-15)
+    grid = np.linspace(-2, 2, 40001)
+    assert np.trapezoid(_b3_spline(grid), grid) == pytest.approx(1.0, abs=1e-8)
+
+
+@pytest.mark.parametrize("block_size", [16, 33])
+def test_a_constant_slice_lands_in_the_coarse_band_at_one_over_b(block_size):
+    # Only the zero frequency: every detail filter G(0) = 1 - H(0) = 0 removes it, every
+    # low-pass H(0) = 1 keeps it, and the centred inverse FFT of a unit delta over N_s
+    # samples, times N_s/B, is 1/B at every position of the coarse band.
+    line = np.zeros((1, block_size), dtype=complex)
+    line[0, block_size // 2] = 1.0
+    *details, coarse = ridgelet_1d_reference(line)
+    for band in details:
+        np.testing.assert_allclose(band, 0.0, atol=1e-15)
+    np.testing.assert_allclose(coarse, 1.0 / block_size, atol=1e-15)
+    *fast_details, fast_coarse = ridgelet_1d(line)
+    np.testing.assert_allclose(fast_coarse, 1.0 / block_size, atol=1e-15)
