@@ -33,9 +33,13 @@ def test_population_moments_by_hand():
     assert kurt == pytest.approx(21 / 9 - 3)
 
 
-def test_float32_input_is_accumulated_in_float64():
+def test_float32_input_agrees_with_float64_to_float32_precision():
+    # float32 work within chunks, float64 across them and for the mean: an offset of 10⁴
+    # (the mean's float32 rounding, corrected through the first power sum) costs nothing
     x = (np.random.default_rng(8).standard_normal(N) + 1e4).astype(np.float32)
-    assert moments(x) == pytest.approx(moments(x.astype(np.float64)), abs=1e-9)
+    assert moments(x) == pytest.approx(moments(x.astype(np.float64)), abs=1e-6)
+    heavy = (np.random.default_rng(9).standard_normal(N) ** 3).astype(np.float32)
+    assert moments(heavy) == pytest.approx(moments(heavy.astype(np.float64)), rel=1e-5)
 
 
 def test_constant_sample_is_refused():
