@@ -18,8 +18,10 @@ def _clear_caches() -> None:
     import functools
     import sys
 
+    # the packages mutmut mutates (config's schema and the paper's tables stay cached)
+    packages = ("nongauss.transforms", "nongauss.stats", "nongauss.sims")
     for name, module in list(sys.modules.items()):
-        if name.startswith("nongauss") and module is not None:
+        if name.startswith(packages) and module is not None:
             for value in list(vars(module).values()):
                 if isinstance(value, functools._lru_cache_wrapper):
                     value.cache_clear()
