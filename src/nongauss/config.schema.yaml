@@ -26,7 +26,7 @@ properties:
         maximum: 60
         default: 1.5
   realisations:
-    description: Number of CMB (and KSZ) realisations, and hence of each mixture. At least 3, so that the twins' scatter and the bootstrap errors can be estimated (with 2 every resample of two distinct realisations is the sample itself and every error is 0). At most 10 000, the most whose workflow is planned in well under a minute (its dry run takes 32 s and 0.5 GB, about 3 ms a realisation; docs/costs.md); more realisations are more studies with other root seeds.
+    description: Number of CMB (and KSZ) realisations, and hence of each mixture. At least 3, so that the twins' scatter and the bootstrap errors can be estimated (with 2 every resample of two distinct realisations is the sample itself and every error is 0). At most 10 000, the most whose workflow is planned in well under a minute (its dry run takes 26 s and 0.46 GB, 414 jobs in batches of a hundred; docs/costs.md); more realisations are more studies with other root seeds.
     type: integer
     minimum: 3
     maximum: 10000
