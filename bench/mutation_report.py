@@ -36,10 +36,10 @@ def outcomes(folder: Path) -> dict[str, str]:
 
 def _functions(source_file: Path) -> dict[str, str]:
     text = source_file.read_text()
-    tree = ast.parse(text)
+    lines = text.splitlines()
     return {
-        node.name: ast.get_source_segment(text, node) or ""
-        for node in ast.walk(tree)
+        node.name: "\n".join(lines[node.lineno - 1 : node.end_lineno])
+        for node in ast.walk(ast.parse(text))
         if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)
     }
 
@@ -50,7 +50,9 @@ def changed_lines(folder: Path, mutant: str, cache: dict) -> tuple[str, str]:
     path = folder / "mutants" / "src" / (module.replace(".", "/") + ".py")
     if not path.exists():
         path = path.with_suffix("") / "__init__.py"
-    functions = cache.setdefault(path, _functions(path))
+    if path not in cache:
+        cache[path] = _functions(path)
+    functions = cache[path]
     original = re.sub(r"__mutmut_\d+$", "__mutmut_orig", function)
     before = functions.get(original, "").splitlines()
     after = functions.get(function, "").splitlines()
@@ -86,7 +88,13 @@ def main() -> None:
     if not (args.folder / "mutants").is_dir():
         parser.error(f"{args.folder}: no mutants/ folder (keep a run with MUTMUT_KEEP=folder)")
     found = outcomes(args.folder)
-    equivalent = read_equivalent(args.equivalent)
+    # the listed mutants of the package(s) of this run
+    packages = {name.split(".")[1] for name in found}
+    equivalent = {
+        name: reason
+        for name, reason in read_equivalent(args.equivalent).items()
+        if name.split(".")[1] in packages
+    }
     wrong = [name for name in equivalent if found.get(name) != "survived"]
     if wrong:
         parser.error(f"listed as equivalent but not survivors of this run: {wrong}")

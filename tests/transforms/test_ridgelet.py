@@ -137,3 +137,20 @@ def test_threads_analysing_at_once_get_each_their_own_bands():
         together = list(pool.map(lambda image: ridgelet(image, 16)[0].coefficients, images * 3))
     for index, coefficients in enumerate(together):
         np.testing.assert_array_equal(coefficients, alone[index % 4])
+
+
+def test_masked_out_counts_exactly_the_coefficients_a_mask_takes_away():
+    from nongauss.masks import MaskRule
+    from nongauss.transforms import curvelet
+
+    image = np.random.default_rng(5).standard_normal((256, 256))
+    for band in ridgelet(image, 16) + ridgelet(image, 32) + curvelet(image):
+        assert band.masked_out == 0, band.label  # no mask: nothing taken away
+    observed = np.ones(image.shape, dtype=bool)
+    observed[100:140, 60:90] = False
+    rule = MaskRule(observed, 0.0, 1.0)
+    for block_size in (16, 32):
+        full, masked = ridgelet(image, block_size), ridgelet(image, block_size, mask=rule)
+        for whole, kept in zip(full, masked, strict=True):
+            assert kept.masked_out > 0
+            assert kept.masked_out + kept.coefficients.size == whole.coefficients.size
