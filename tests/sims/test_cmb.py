@@ -93,8 +93,12 @@ def test_camb_runs_once_per_cosmology_and_its_spectrum_stays_intact(cmb_spectrum
     # simulate("cmb", i) without a spectrum used to run CAMB (seconds) for every map.
     from nongauss.sims import compute_cmb_spectrum
 
-    assert compute_cmb_spectrum(study_settings.cosmology) is cmb_spectrum
+    # (the same object twice, not the fixture's: under bench/mutation.sh that one is read
+    # from a file kept between runs)
+    computed = compute_cmb_spectrum(study_settings.cosmology)
+    assert compute_cmb_spectrum(study_settings.cosmology) is computed
+    np.testing.assert_array_equal(computed.cl_tt, cmb_spectrum.cl_tt)
     with pytest.raises(ValueError, match="read-only"):
-        cmb_spectrum.cl_tt[100] = 0.0  # shared by every later caller
+        computed.cl_tt[100] = 0.0  # shared by every later caller
     first = simulate("cmb", 5, {"map": {"n_pixels": 64}}, spectrum=cmb_spectrum)
     np.testing.assert_array_equal(simulate("cmb", 5, {"map": {"n_pixels": 64}}), first)
