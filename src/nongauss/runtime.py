@@ -9,12 +9,9 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Iterator
-from contextlib import contextmanager
 
 __all__ = [
     "JOB_ENVIRONMENT",
-    "job_environment",
     "missing_job_environment",
     "reexec_with_job_environment",
 ]
@@ -46,16 +43,3 @@ def reexec_with_job_environment() -> None:
     missing = missing_job_environment()
     if missing:
         os.execve(sys.executable, [sys.executable, *sys.argv], {**os.environ, **missing})
-
-
-@contextmanager
-def job_environment() -> Iterator[None]:
-    """:data:`JOB_ENVIRONMENT` (where unset) for the processes started inside the block;
-    this process's environment is restored after it (its own BLAS is already loaded)."""
-    missing = missing_job_environment()
-    os.environ.update(missing)
-    try:
-        yield
-    finally:
-        for key in missing:
-            os.environ.pop(key, None)
