@@ -99,3 +99,45 @@ def test_two_values_are_the_smallest_sample_and_one_is_refused():
     assert moments(np.array([3.0, 5.0])) == pytest.approx((0.0, -2.0))
     with pytest.raises(ValueError, match="at least 2 values, got 1"):
         moments(np.array([1.0]))
+
+
+def test_pieces_cover_a_strided_view_once_in_c_order():
+    # a ridgelet band is a strided view of its cube: every value once, in C order
+    import importlib
+
+    moments_module = importlib.import_module("nongauss.stats.moments")
+    cube = np.arange(2 * 5 * 40 * 60, dtype=np.float32).reshape(2, 5, 40, 60)
+    for view in (cube[:, 1:4, 1:-1, 1:-1], cube[:, :, 1:-1, 2:-3], cube[0, 0, 1:-1, 1:-1]):
+        pieces = moments_module._pieces(view)
+        assert max(piece.size for piece in pieces) <= moments_module._CHUNK
+        np.testing.assert_array_equal(np.concatenate([p.ravel() for p in pieces]), view.ravel())
+
+
+def test_a_strided_band_has_the_moments_of_its_flat_copy():
+    from nongauss.stats.moments import band_moments
+    from nongauss.transforms.bands import Band
+
+    cube = np.random.default_rng(3).standard_normal((6, 9, 30, 30)) ** 3
+    view = cube[:, 2:7, 1:-1, 1:-1]
+    band = Band("1", view)
+    assert band.size == view.size and band.coefficients.ndim == 1
+    np.testing.assert_array_equal(band.coefficients, view.ravel())
+    columns = band_moments({"t": [band]})
+    skew, kurt = moments(view.ravel())
+    assert columns["kurtosis"][0] == pytest.approx(kurt, rel=1e-12)
+    assert columns["skewness"][0] == pytest.approx(skew, rel=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_first_piece_far_from_the_mean_is_not_the_centre(seed):
+    # The power sums start about the first piece's mean; here it lies ~7 standard
+    # deviations off (a map with a strong gradient), which in float32 work costs the
+    # kurtosis ~1e-5 (measured without the second pass: 0.8-8.5e-5 for these seeds):
+    # they are taken again about the mean, and then agree with float64 work to ~1e-6.
+    from nongauss.stats.moments import _CHUNK
+
+    rng = np.random.default_rng(seed)
+    x = np.concatenate([rng.normal(8.0, 0.1, _CHUNK), rng.standard_normal(300 * _CHUNK)]) + 1
+    skew, kurt = moments(x)
+    skew32, kurt32 = moments(x.astype(np.float32))
+    assert abs(kurt32 - kurt) < 3e-6 and abs(skew32 - skew) < 1e-6

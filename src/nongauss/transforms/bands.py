@@ -2,15 +2,13 @@
 
 A :class:`Band` is one named band of a multi-scale transform: its ``label``
 as the paper prints it ("3" for an à trous scale, "1,3" for an OWT band) and
-the 1-D array of exactly the coefficients that enter the statistics, after the
-border rule (paper §2.6, docs/transforms.md): float64, or float32 for the
-MAD-normalised ridgelet and curvelet bands (their working precision; the statistics
-are summed in float64).
+exactly the coefficients that enter the statistics, after the border rule (paper
+§2.6, docs/transforms.md): float64, or float32 for the MAD-normalised ridgelet and
+curvelet bands (their working precision; the statistics are summed in float64),
+1-D as ``coefficients``.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -24,18 +22,46 @@ BOUNDARY_MODES: dict[str, str] = {
 }
 
 
-@dataclass(frozen=True)
 class Band:
-    """One band of a transform: its paper label and the coefficients used in statistics."""
+    """One band of a transform: its paper label and the coefficients used in statistics.
 
-    label: str
-    coefficients: np.ndarray
-    #: Coefficients the border rule kept but a mask took away (:mod:`nongauss.masks`).
-    masked_out: int = 0
+    ``coefficients`` may come in any shape: the band's coefficients are its values in C
+    order. The ridgelet and curvelet bands are strided views of their transform's
+    coefficient cube (the interior blocks of one 1-D scale), ~20 million values in all:
+    the statistics read :attr:`values` piece by piece (:mod:`nongauss.stats.moments`),
+    and the flat copy :attr:`coefficients` is made only when asked for (then kept).
+    ``masked_out``: coefficients the border rule kept but a mask took away
+    (:mod:`nongauss.masks`).
+    """
 
-    def __post_init__(self) -> None:
-        if self.coefficients.ndim != 1:
-            raise ValueError(f"band {self.label!r}: coefficients must be 1-D")
+    __slots__ = ("label", "values", "masked_out", "_flat")
+
+    def __init__(self, label: str, coefficients: np.ndarray, masked_out: int = 0) -> None:
+        values = np.asarray(coefficients)
+        if values.ndim == 0:
+            raise ValueError(f"band {label!r}: coefficients must be an array, not a scalar")
+        for name, value in (("label", label), ("values", values), ("masked_out", masked_out)):
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "_flat", None)
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"Band is immutable: cannot set {name!r}")
+
+    def __repr__(self) -> str:
+        return f"Band(label={self.label!r}, size={self.size}, masked_out={self.masked_out})"
+
+    @property
+    def size(self) -> int:
+        """Number of coefficients."""
+        return int(self.values.size)
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        """The coefficients, 1-D (a view when :attr:`values` is contiguous, else a copy
+        made once)."""
+        if self._flat is None:
+            object.__setattr__(self, "_flat", np.ascontiguousarray(self.values).reshape(-1))
+        return self._flat
 
 
 def check_boundary(boundary: str) -> str:

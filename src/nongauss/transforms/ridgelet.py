@@ -224,18 +224,19 @@ def interior_coefficients(
     scale: np.ndarray, exclude_border: bool, unit: float = 1.0, keep: np.ndarray | None = None
 ) -> np.ndarray:
     """The coefficients of one scale's non-border blocks (and of the blocks ``keep``, if
-    given), flattened: in the scale's precision (the statistics are summed in float64
-    all the same, :mod:`nongauss.stats.moments`; a float64 copy of ~20 million
-    coefficients would cost a fifth of an analysis), or float64 times ``unit`` (the
-    working copy's, :func:`~nongauss.transforms.bands.working_copy`) when it is not 1."""
+    given), (directions, positions, blocks...) in the scale's precision: a view into the
+    scale when no mask selects blocks (the statistics read it in pieces,
+    :mod:`nongauss.stats.moments`; a flat copy of ~20 million coefficients would cost a
+    twelfth of an analysis), or float64 times ``unit`` (the working copy's,
+    :func:`~nongauss.transforms.bands.working_copy`) when it is not 1."""
     if exclude_border:
         scale = scale[..., 1:-1, 1:-1]
         keep = None if keep is None else keep[1:-1, 1:-1]
     if keep is not None:
         scale = scale[..., keep]
     if unit == 1.0:
-        return np.ascontiguousarray(scale).ravel()
-    return np.multiply(scale, unit, dtype=np.float64).ravel()
+        return scale
+    return np.multiply(scale, unit, dtype=np.float64)
 
 
 def ridgelet(
