@@ -13,23 +13,41 @@ import numpy as np
 from nongauss.flatsky import check_map
 from nongauss.geometry import min_pixels_atrous
 from nongauss.masks import MaskRule
-from nongauss.transforms.bands import Band, border_frame, centre, check_boundary, kept_band, pad
+from nongauss.transforms.bands import Band, border_frame, centre, check_boundary, kept_band
 
 __all__ = ["atrous", "starlet_planes", "valid_planes"]
 
-_KERNEL = np.array([1.0, 4.0, 6.0, 4.0, 1.0]) / 16.0
 
+def _taps(padded: np.ndarray, step: int, axis: int) -> np.ndarray:
+    """h = [1, 4, 6, 4, 1]/16 with taps ``step`` apart along ``axis`` of an array padded
+    by 2·step there: symmetric, so the outer and the inner pairs are added first (three
+    products, not five, and no zero-filled accumulator)."""
+    length = padded.shape[axis] - 4 * step
 
-def _smooth_axis(plane: np.ndarray, step: int, boundary: str, axis: int) -> np.ndarray:
-    padded = pad(plane, 2 * step, boundary, axis)
-    length = plane.shape[axis]
-    out = np.zeros_like(plane)
-    for tap, weight in enumerate(_KERNEL):  # five taps, each a whole-array shift
-        start = tap * step
-        window = [slice(None)] * plane.ndim
-        window[axis] = slice(start, start + length)
-        out += weight * padded[tuple(window)]
+    def tap(k: int) -> np.ndarray:
+        window = [slice(None)] * padded.ndim
+        window[axis] = slice(k * step, k * step + length)
+        return padded[tuple(window)]
+
+    out = np.add(tap(0), tap(4))
+    pair = np.add(tap(1), tap(3))
+    pair *= 4.0
+    out += pair
+    np.multiply(tap(2), 6.0, out=pair)
+    out += pair
+    out *= 1.0 / 16.0  # exact: a power of two
     return out
+
+
+def _smooth(plane: np.ndarray, step: int, boundary: str) -> np.ndarray:
+    """c_{j+1} from c_j: the separable kernel along axis 1, then axis 0 (step 2^j).
+
+    One pad of both axes: padding commutes with filtering the other axis (each padded
+    row is a copy of a row, for every boundary mode), so the rows padded along axis 0
+    are smoothed along axis 1 with the others.
+    """
+    padded = np.pad(plane, 2 * step, mode=check_boundary(boundary))
+    return _taps(_taps(padded, step, axis=1), step, axis=0)
 
 
 def starlet_planes(
@@ -47,7 +65,7 @@ def starlet_planes(
     smooth = image
     for j in range(n_scales):
         step = 2**j
-        coarser = _smooth_axis(_smooth_axis(smooth, step, boundary, axis=1), step, boundary, axis=0)
+        coarser = _smooth(smooth, step, boundary)
         planes.append(smooth - coarser)
         smooth = coarser
     planes.append(smooth)
@@ -96,6 +114,6 @@ def valid_planes(mask: MaskRule, n_scales: int, boundary: str = "mirror") -> lis
     valid, reach = [], mask.masked
     for j in range(n_scales):
         step = 2**j
-        reach = _smooth_axis(_smooth_axis(reach, step, boundary, axis=1), step, boundary, axis=0)
+        reach = _smooth(reach, step, boundary)
         valid.append(reach <= mask.max_masked_weight)  # exactly 0 where nothing reaches
     return valid

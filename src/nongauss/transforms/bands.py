@@ -82,13 +82,14 @@ def pad(array: np.ndarray, width: int, boundary: str, axis: int) -> np.ndarray:
 
 
 def border_frame(plane: np.ndarray, width: int) -> np.ndarray:
-    """The coefficients of ``plane`` at distance >= ``width`` from every edge, flattened."""
+    """The coefficients of ``plane`` at distance >= ``width`` from every edge (a view, in
+    float64)."""
     if 2 * width >= min(plane.shape):
         raise ValueError(
             f"a border frame of {width} pixels leaves nothing of a band of shape {plane.shape}"
         )
     inner = plane[width : plane.shape[0] - width, width : plane.shape[1] - width]
-    return np.ascontiguousarray(inner, dtype=np.float64).ravel()
+    return np.asarray(inner, dtype=np.float64)
 
 
 def centre(image: np.ndarray) -> np.ndarray:
@@ -111,10 +112,12 @@ def working_copy(image: np.ndarray, dtype: type) -> tuple[np.ndarray, float]:
     back. (A plane is not centred: its mean enters the curvelets' coarse ridgelet band.)
     """
     array = np.asarray(image, dtype=np.float64)
-    unit = float(np.max(np.abs(array))) if array.size else 0.0
+    # the largest |x| without a temporary |x| (two reductions, one pass each)
+    unit = max(float(array.max()), -float(array.min())) if array.size else 0.0
     if not np.isfinite(unit) or unit == 0:
         unit = 1.0
-    return (array / unit).astype(dtype, copy=False), unit
+    # divided in float64 and rounded once into the working precision, no float64 copy
+    return np.divide(array, unit, out=np.empty(array.shape, dtype), casting="same_kind"), unit
 
 
 def kept_band(label: str, coefficients: np.ndarray, kept: np.ndarray) -> Band:
