@@ -24,6 +24,7 @@ PAPER_DEFAULTS = {
         "normalise": True,
         "exclude_border": True,
         "mask": None,
+        "workspace": None,
     },
     curvelet: {
         "n_scales": 5,
@@ -34,6 +35,7 @@ PAPER_DEFAULTS = {
         "exclude_border": True,
         "planes": None,
         "mask": None,
+        "workspace": None,
     },
 }
 

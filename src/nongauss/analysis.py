@@ -20,6 +20,7 @@ from nongauss.masks import MIN_COEFFICIENTS, MaskRule, fill_masked, observed_pix
 from nongauss.settings import Settings, settings_from_config
 from nongauss.stats.moments import band_moments
 from nongauss.transforms import run_transforms
+from nongauss.transforms.workspace import thread_workspace
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -45,13 +46,20 @@ def band_columns(
     each band keeps its valid coefficients (:mod:`nongauss.masks`, ``settings.mask``).
     """
     image = check_map(image)
+    # The bands live only until their moments are taken: their coefficients can be this
+    # thread's work arrays, reused map after map (no fresh ~100 MB a map to fault in).
+    workspace = thread_workspace()
     if observed is None:
         return band_moments(
-            run_transforms(image, settings.transforms, settings.boundary, transforms)
+            run_transforms(
+                image, settings.transforms, settings.boundary, transforms, workspace=workspace
+            )
         )
     rule = MaskRule(observed, settings.mask.max_masked_weight, settings.mask.min_observed_fraction)
     filled = fill_masked(image, observed, settings.mask.fill)
-    bands = run_transforms(filled, settings.transforms, settings.boundary, transforms, rule)
+    bands = run_transforms(
+        filled, settings.transforms, settings.boundary, transforms, rule, workspace=workspace
+    )
     columns = band_moments(bands)
     lost = [band.masked_out for table in bands.values() for band in table]
     for row, count in enumerate(columns["n_coefficients"]):

@@ -72,6 +72,9 @@ class Transform:
     product_role: str | None = None
     #: Takes the à trous planes as ``planes=`` (shared, made once per map).
     shares_planes: bool = False
+    #: Takes ``workspace=`` (:mod:`nongauss.transforms.workspace`) for its work arrays
+    #: and returns bands that are views of them, valid until the workspace's next use.
+    takes_workspace: bool = False
     #: JSON schema of the config section, for transforms added by a plugin (the
     #: built-in ones are described in config.schema.yaml).
     schema: Mapping[str, Any] | None = None
@@ -243,16 +246,16 @@ def _atrous(image, boundary="mirror", planes=None, **options):
     return atrous(image, boundary=boundary, planes=planes, **options)
 
 
-def _ridgelet(image, boundary="mirror", **options):
+def _ridgelet(image, boundary="mirror", workspace=None, **options):
     from nongauss.transforms import ridgelet
 
-    return ridgelet(image, boundary=boundary, **options)
+    return ridgelet(image, boundary=boundary, workspace=workspace, **options)
 
 
-def _curvelet(image, boundary="mirror", planes=None, **options):
+def _curvelet(image, boundary="mirror", planes=None, workspace=None, **options):
     from nongauss.transforms import curvelet
 
-    return curvelet(image, boundary=boundary, planes=planes, **options)
+    return curvelet(image, boundary=boundary, planes=planes, workspace=workspace, **options)
 
 
 def _ridgelet_instances(name: str, options: Options) -> list[tuple[str, dict]]:
@@ -318,6 +321,7 @@ register_transform(
         short=lambda name: name.replace("ridgelet", "R"),
         expand=_ridgelet_instances,
         product_role="directional",
+        takes_workspace=True,
         instance_min_pixels=lambda o: geometry.min_pixels_blocks(o["block_size"], o["overlap"]),
     )
 )
@@ -331,6 +335,7 @@ register_transform(
         short=lambda name: "CUR",
         product_role="directional",
         shares_planes=True,
+        takes_workspace=True,
     )
 )
 

@@ -43,7 +43,7 @@ def test_fast_paths_equal_the_spec_steps(block_size):
     # The workflow's path: the rfft2 half-spectrum, blocks last, the phase and the
     # mirror half of each line folded into the matrices.
     transform = half_spectrum_matrices(block_size)
-    samples = rectopolar_half(blocks)
+    samples = rectopolar_half(np.moveaxis(blocks, 0, -1))
     folded = transform.weights @ samples  # (2B, ΣN_s, n)
     direct = np.concatenate(ridgelet_1d(fast), axis=-1)  # (n, 2B, ΣN_s)
     np.testing.assert_allclose(np.moveaxis(folded, -1, 0), direct, atol=1e-10)

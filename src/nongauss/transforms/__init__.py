@@ -37,6 +37,7 @@ def run_transforms(
     boundary: str = "mirror",
     names: Sequence[str] | None = None,
     mask: Any = None,
+    workspace: Any = None,
 ) -> dict[str, list[Band]]:
     """Every registered transform of ``image``: {table name: its bands}, tables' order.
 
@@ -45,6 +46,8 @@ def run_transforms(
     are made once and shared by the transforms that start from them (à trous and
     curvelets), when their numbers of scales agree. ``mask``, a
     :class:`~nongauss.masks.MaskRule`, goes to every transform (the map already filled).
+    ``workspace`` (:mod:`nongauss.transforms.workspace`) goes to the transforms that take
+    one: their bands are then views of its arrays, valid until its next use.
     """
     from nongauss.flatsky import check_map
     from nongauss.geometry import min_pixels_atrous
@@ -63,6 +66,8 @@ def run_transforms(
         extra = {"planes": planes} if instance.transform.shares_planes else {}
         if mask is not None:
             extra["mask"] = mask
+        if workspace is not None and instance.transform.takes_workspace:
+            extra["workspace"] = workspace
         bands[instance.table_name] = instance.transform.function(
             image, boundary=boundary, **instance.options, **extra
         )

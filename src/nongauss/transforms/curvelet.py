@@ -30,6 +30,7 @@ from nongauss.transforms.ridgelet import (
     local_ridgelet_scales,
     observed_blocks,
 )
+from nongauss.transforms.workspace import Workspace
 
 __all__ = ["curvelet", "curvelet_block_sizes"]
 
@@ -44,6 +45,7 @@ def curvelet(
     exclude_border: bool = True,
     planes: list[np.ndarray] | None = None,
     mask: MaskRule | None = None,
+    workspace: Workspace | None = None,
 ) -> list[Band]:
     """Curvelet bands "j,r" in the paper's order (3, 4, 4, 4, 4 of them for J = 5).
 
@@ -52,7 +54,8 @@ def curvelet(
     ``starlet_planes(image, n_scales, boundary)`` if already at hand; ``mask`` as for
     ridgelets, block by block at each scale's block size, a pixel of plane j counting as
     observed when the masked pixels cannot reach it
-    (:func:`~nongauss.transforms.atrous.valid_planes`).
+    (:func:`~nongauss.transforms.atrous.valid_planes`); ``workspace`` as for ridgelets
+    (the bands are views of its arrays, valid until its next use).
     """
     image = centre(check_map(image))
     sizes = curvelet_block_sizes(n_scales, min_block_size)
@@ -68,7 +71,16 @@ def curvelet(
             seen = replace(mask, observed=valid[j - 1])
             keep = observed_blocks(seen, image.shape, size, overlap, boundary)
         working, unit = working_copy(plane, WORKING_DTYPE)
-        scales, _ = local_ridgelet_scales(working, size, overlap, boundary, normalise, keep=keep)
+        scales, _ = local_ridgelet_scales(
+            working,
+            size,
+            overlap,
+            boundary,
+            normalise,
+            keep=keep,
+            workspace=workspace,
+            name=f"curvelet plane {j} coefficients",
+        )
         unit = 1.0 if normalise else unit  # MAD-normalised coefficients have no unit
         bands += [
             interior_band(f"{j},{r}", scale, exclude_border, unit, keep)

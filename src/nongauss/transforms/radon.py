@@ -16,6 +16,8 @@ from functools import cache
 import numpy as np
 import scipy.fft
 
+from nongauss.transforms.workspace import Workspace, work_array
+
 __all__ = [
     "RadonTables",
     "n_ridgelet_scales",
@@ -25,6 +27,7 @@ __all__ = [
     "direction_matrices",
     "half_spectrum_matrices",
     "HalfSpectrumTransform",
+    "half_spectrum_planes",
     "rectopolar_half",
     "ridgelet_1d",
     "ridgelet_1d_reference",
@@ -270,21 +273,72 @@ def half_spectrum_matrices(block_size: int, dtype: type = np.float64) -> HalfSpe
     )
 
 
-def rectopolar_half(blocks: np.ndarray) -> np.ndarray:
+#: Blocks up to this side get their half-spectrum from two matrix products (the DFT of
+#: the columns, then of the rows), which write it blocks last as the gather reads it:
+#: measured 1.3-2.6x faster than pocketfft's rfft2 and its transposition at B = 16, 17,
+#: 32, 33 (B = 17, a prime, is pocketfft's slowest), 1.1x slower at 65 (O(B³), not
+#: O(B² log B)).
+DFT_BY_PRODUCTS_MAX = 33
+
+
+@cache
+def _real_dft_matrices(block_size: int, dtype: type) -> tuple[np.ndarray, np.ndarray]:
+    """The half-spectrum H[q, w] = Σ_r Σ_c X[r, c]·e^{−2πi(qr + wc)/B} as real products.
+
+    ``columns`` (2W, B), W = B//2 + 1: [cos; −sin](2πwc/B), so that columns @ X[r] is
+    [Re; Im] of the columns' DFT Y[r, w]. ``rows`` (2B, 2B) takes (Y[r] re, Y[r] im)
+    pairs, r major, to [Re H; Im H]: e^{−iθ}(a + ib) = (a cos θ + b sin θ) + i(b cos θ
+    − a sin θ), θ = 2πqr/B.
+    """
+    size = block_size
+    width = size // 2 + 1
+    angle = 2 * np.pi * np.outer(np.arange(size), np.arange(size)) / size  # θ[q, r]
+    column_angle = angle[:width]  # 2πwc/B, w < W
+    columns = np.concatenate([np.cos(column_angle), -np.sin(column_angle)])
+    rows = np.empty((2, size, size, 2))  # (part out, q, r, part in)
+    rows[0, :, :, 0], rows[0, :, :, 1] = np.cos(angle), np.sin(angle)
+    rows[1, :, :, 0], rows[1, :, :, 1] = -np.sin(angle), np.cos(angle)
+    return columns.astype(dtype), rows.reshape(2 * size, 2 * size).astype(dtype)
+
+
+def half_spectrum_planes(blocks: np.ndarray, workspace: Workspace | None = None) -> np.ndarray:
+    """[Re; Im] of the ``rfft2`` of each block, blocks last: (2, B·(B//2 + 1), n).
+
+    ``blocks`` is (B, B, n), blocks last, real, in the working precision. Up to
+    :data:`DFT_BY_PRODUCTS_MAX` two matrix products, else one batched ``rfft2`` over the
+    first two axes and its real and imaginary parts copied apart. With a ``workspace``
+    the result is one of its arrays (:mod:`nongauss.transforms.workspace`).
+    """
+    size, n = blocks.shape[0], blocks.shape[-1]
+    width = size // 2 + 1
+    dtype = blocks.dtype.type
+    planes = work_array(workspace, "half-spectrum", (2, size * width, n), dtype)
+    if size <= DFT_BY_PRODUCTS_MAX:
+        columns, rows = _real_dft_matrices(size, dtype)
+        transformed = work_array(workspace, "column DFT", (size, 2 * width, n), dtype)
+        np.matmul(columns, blocks, out=transformed)  # (B rows r, 2W, n): Re, Im of Y[r, w]
+        np.matmul(rows, transformed.reshape(2 * size, width * n), out=planes.reshape(2 * size, -1))
+        return planes
+    spectrum = scipy.fft.rfft2(blocks, axes=(0, 1)).reshape(size * width, n)
+    planes[0], planes[1] = spectrum.real, spectrum.imag
+    return planes
+
+
+def rectopolar_half(blocks: np.ndarray, workspace: Workspace | None = None) -> np.ndarray:
     """The samples that :class:`HalfSpectrumTransform` reads: (2B, 2U, n) for n blocks.
 
-    One batched ``rfft2`` of the (n, B, B) real blocks, in their precision; its real
-    and imaginary planes are laid out blocks last (one transposing copy), so that
-    every sample is a contiguous run of n values to gather.
+    ``blocks`` is (B, B, n), blocks last, real; its half-spectrum
+    (:func:`half_spectrum_planes`) in its precision, laid out so that every sample is a
+    contiguous run of n values to gather. With a ``workspace`` the result is one of its
+    arrays, and so are the half-spectrum's.
     """
-    n, size = blocks.shape[0], blocks.shape[-1]
-    spectrum = scipy.fft.rfft2(blocks, axes=(-2, -1)).reshape(n, -1)
+    planes = half_spectrum_planes(blocks, workspace)
     # The index alone is needed: take the cache entry of the caller's precision.
-    transform = half_spectrum_matrices(size, spectrum.real.dtype.type)
-    planes = np.empty((2, spectrum.shape[1], n), dtype=spectrum.real.dtype)
-    planes[0] = spectrum.real.T
-    planes[1] = spectrum.imag.T
-    return planes.reshape(-1, n)[transform.index]
+    transform = half_spectrum_matrices(blocks.shape[0], planes.dtype.type)
+    n = blocks.shape[-1]
+    samples = work_array(workspace, "radon samples", (*transform.index.shape, n), planes.dtype)
+    # mode "clip" (the indices are valid) spares take the buffered copy of `out`
+    return np.take(planes.reshape(-1, n), transform.index, axis=0, out=samples, mode="clip")
 
 
 def ridgelet_1d(slices: np.ndarray) -> list[np.ndarray]:

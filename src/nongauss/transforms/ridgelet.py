@@ -12,7 +12,6 @@ first and last block row and column are left out of the statistics.
 from __future__ import annotations
 
 import math
-import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +21,7 @@ from nongauss.geometry import MIN_BLOCK_SIZE, block_step, min_pixels_blocks
 from nongauss.masks import MIN_OBSERVED_BLOCKS, MaskRule
 from nongauss.transforms.bands import Band, centre, check_boundary, working_copy
 from nongauss.transforms.radon import half_spectrum_matrices, n_ridgelet_scales, rectopolar_half
+from nongauss.transforms.workspace import Workspace, thread_workspace, work_array
 
 __all__ = [
     "WORKING_DTYPE",
@@ -75,8 +75,8 @@ def block_grid(shape: tuple[int, int], block_size: int, overlap: bool = True) ->
     return BlockGrid(int(block_size), step, offset, n_blocks)
 
 
-def extract_blocks(image: np.ndarray, grid: BlockGrid, boundary: str) -> np.ndarray:
-    """All blocks as one (n_blocks_0, n_blocks_1, B, B) array (a strided view, copied)."""
+def _block_windows(image: np.ndarray, grid: BlockGrid, boundary: str) -> np.ndarray:
+    """All blocks as a strided (n_blocks_0, n_blocks_1, B, B) view of the padded image."""
     mode = check_boundary(boundary)
     size, step, offset = grid.block_size, grid.step, grid.offset
     pads = []
@@ -85,7 +85,25 @@ def extract_blocks(image: np.ndarray, grid: BlockGrid, boundary: str) -> np.ndar
         pads.append((offset, max(after, 0)))
     padded = np.pad(image, pads, mode=mode)
     windows = np.lib.stride_tricks.sliding_window_view(padded, (size, size))
-    return np.ascontiguousarray(windows[::step, ::step][: grid.n_blocks[0], : grid.n_blocks[1]])
+    return windows[::step, ::step][: grid.n_blocks[0], : grid.n_blocks[1]]
+
+
+def extract_blocks(image: np.ndarray, grid: BlockGrid, boundary: str) -> np.ndarray:
+    """All blocks as one (n_blocks_0, n_blocks_1, B, B) array (a copy)."""
+    return np.ascontiguousarray(_block_windows(image, grid, boundary))
+
+
+def blocks_last(
+    image: np.ndarray, grid: BlockGrid, boundary: str, workspace: Workspace | None = None
+) -> np.ndarray:
+    """All blocks as one (B, B, n_blocks_0·n_blocks_1) array, blocks last (a copy, or an
+    array of ``workspace``): the layout in which their half-spectrum comes out as the
+    Radon gather reads it."""
+    windows = _block_windows(image, grid, boundary)
+    size, (n0, n1) = grid.block_size, grid.n_blocks
+    blocks = work_array(workspace, "blocks", (size, size, n0, n1), image.dtype)
+    np.copyto(blocks, windows.transpose(2, 3, 0, 1))
+    return blocks.reshape(size, size, n0 * n1)
 
 
 def _deviation_order_statistics(
@@ -131,20 +149,6 @@ def _deviation_order_statistics(
     return last, following
 
 
-_SORT_BUFFERS = threading.local()  # one per thread: threads never share a work array
-
-
-def _sort_buffer(size: int, dtype: np.dtype) -> np.ndarray:
-    """A work array of ``size`` values for :func:`mad`'s sort, kept between calls (per
-    thread): a fresh one of tens of MB a call is mapped and faulted in by the kernel each
-    time in a process with glibc's default settings (a sixth of the sort's time)."""
-    buffers = _SORT_BUFFERS.__dict__
-    buffer = buffers.get(np.dtype(dtype))
-    if buffer is None or buffer.size < size:
-        buffer = buffers[np.dtype(dtype)] = np.empty(size, dtype)
-    return buffer[:size]
-
-
 def mad(values: np.ndarray) -> np.ndarray:
     """median(|x − median(x)|)/0.6745 along the last axis (docs/transforms.md).
 
@@ -153,7 +157,8 @@ def mad(values: np.ndarray) -> np.ndarray:
     """
     n = values.shape[-1]
     k = n // 2
-    ordered = _sort_buffer(values.size, values.dtype).reshape(-1, n)
+    # a work array: a fresh one of tens of MB a call is faulted in page by page
+    ordered = thread_workspace().array("mad sort", (values.size // n, n), values.dtype)
     np.copyto(ordered, values.reshape(-1, n))
     ordered.sort(axis=-1)
     if n % 2:
@@ -174,8 +179,13 @@ def local_ridgelet_scales(
     normalise: bool = True,
     dtype: type = WORKING_DTYPE,
     keep: np.ndarray | None = None,
+    n_scales: int | None = None,
+    workspace: Workspace | None = None,
+    name: str = "coefficients",
 ) -> tuple[list[np.ndarray], BlockGrid]:
-    """Every 1-D scale (details, then coarse) of the local ridgelet transform.
+    """Every 1-D scale (details, then coarse) of the local ridgelet transform, or the
+    first ``n_scales`` of them (the ridgelet bands leave the coarse one out: it is not
+    computed; the MAD of each coefficient is its own, so the others do not change).
 
     Scale s is an array (2B directions, ceil(B/2^s) positions, n_blocks_0, n_blocks_1)
     of ``dtype`` (the working precision, :data:`WORKING_DTYPE` unless asked); give it
@@ -185,16 +195,22 @@ def local_ridgelet_scales(
     scales; with ``normalise`` each coefficient is divided by the MAD of its
     (scale, direction, position) over all blocks, in one call; over the blocks ``keep``
     only (an (n_blocks_0, n_blocks_1) boolean array: a masked map's observed blocks) if given.
+    With a ``workspace`` the coefficients are its array ``name``
+    (:mod:`nongauss.transforms.workspace`): the scales are valid until its next use.
     """
     grid = block_grid(image.shape, block_size, overlap)
-    blocks = extract_blocks(np.asarray(image, dtype=dtype), grid, boundary)
     n0, n1 = grid.n_blocks
     # Blocks on the last axis throughout: (2B, 2U, n) samples, (2B, ΣN_s, n) coefficients,
     # so that the MAD runs along contiguous memory in one call.
-    samples = rectopolar_half(blocks.reshape(n0 * n1, block_size, block_size))
+    # The blocks, their half-spectrum and samples are work arrays, kept for the next call.
+    workspace = thread_workspace()
+    blocks = blocks_last(np.asarray(image, dtype=dtype), grid, boundary, workspace)
+    samples = rectopolar_half(blocks, workspace)
     transform = half_spectrum_matrices(block_size, dtype)
-    widths = transform.widths
-    coefficients = transform.weights @ samples
+    widths = transform.widths[:n_scales]
+    weights = transform.weights[:, : sum(widths)]
+    coefficients = work_array(workspace, name, (weights.shape[0], weights.shape[1], n0 * n1), dtype)
+    np.matmul(weights, samples, out=coefficients)
     by_coefficient = coefficients.reshape(-1, n0 * n1)
     if normalise and (keep is None or keep.any()):
         scale = mad(by_coefficient if keep is None else by_coefficient[:, keep.ravel()])
@@ -247,6 +263,7 @@ def ridgelet(
     normalise: bool = True,
     exclude_border: bool = True,
     mask: MaskRule | None = None,
+    workspace: Workspace | None = None,
 ) -> list[Band]:
     """Local ridgelet bands "1".."J−1" (detail scales only; r = 1 finest).
 
@@ -263,15 +280,28 @@ def ridgelet(
     exclude_border : leave out the first and last block row and column
     mask : a :class:`~nongauss.masks.MaskRule` (the map already filled): only the blocks
         with at least ``min_observed`` of their pixels observed count, in the MAD too
+    workspace : a :class:`~nongauss.transforms.workspace.Workspace` to hold the
+        coefficients: the bands are views of its arrays, valid until the next transform
+        with it (``analyse_map`` reuses them map after map; default fresh arrays)
     """
     image = check_map(image)
     keep = (
         None if mask is None else observed_blocks(mask, image.shape, block_size, overlap, boundary)
     )
     working, unit = working_copy(centre(image), WORKING_DTYPE)
-    scales, _ = local_ridgelet_scales(working, block_size, overlap, boundary, normalise, keep=keep)
-    unit = 1.0 if normalise else unit  # MAD-normalised coefficients have no unit
     n_details = n_ridgelet_scales(block_size) - 1
+    scales, _ = local_ridgelet_scales(
+        working,
+        block_size,
+        overlap,
+        boundary,
+        normalise,
+        keep=keep,
+        n_scales=n_details,
+        workspace=workspace,
+        name=f"ridgelet {block_size} coefficients",
+    )
+    unit = 1.0 if normalise else unit  # MAD-normalised coefficients have no unit
     return [
         interior_band(str(r), scales[r - 1], exclude_border, unit, keep)
         for r in range(1, n_details + 1)
