@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.fft
 
 from nongauss.flatsky import ell_modulus
 
@@ -39,7 +38,7 @@ def observe(
         sigma = math.radians(beam_fwhm_arcmin / 60) / math.sqrt(8 * math.log(2))
         ell = ell_modulus(image.shape, pixel_arcmin)
         transfer = np.exp(-0.5 * (ell * sigma) ** 2)
-        observed = scipy.fft.irfft2(scipy.fft.rfft2(image) * transfer, s=image.shape)
+        observed = np.fft.irfft2(np.fft.rfft2(image) * transfer, s=image.shape)
     if noise_uk_arcmin > 0:
         if rng is None:
             raise ValueError("noise needs a random generator (rng)")

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.fft
 
 __all__ = [
     "gaussian_twin",
@@ -112,10 +111,10 @@ def gaussian_twin(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     The whole 2-D periodogram is kept, anisotropy included (docs/simulations.md).
     """
     image = np.asarray(image, dtype=np.float64)
-    spectrum = scipy.fft.rfft2(image)
-    noise = scipy.fft.rfft2(rng.standard_normal(image.shape))
+    spectrum = np.fft.rfft2(image)
+    noise = np.fft.rfft2(rng.standard_normal(image.shape))
     modulus = np.abs(noise)
     phases = np.divide(noise, modulus, out=np.ones_like(noise), where=modulus > 0)
     twin = np.abs(spectrum) * phases
     twin[0, 0] = spectrum[0, 0]
-    return scipy.fft.irfft2(twin, s=image.shape)
+    return np.fft.irfft2(twin, s=image.shape)

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
-import scipy.fft
 
 from nongauss.transforms.workspace import Workspace, work_array
 
@@ -116,7 +115,7 @@ def rectopolar(blocks: np.ndarray) -> np.ndarray:
     gathered from one batched ``fft2`` with the cached tables.
     """
     tables = radon_tables(blocks.shape[-1])
-    spectrum = scipy.fft.fft2(blocks, axes=(-2, -1))
+    spectrum = np.fft.fft2(blocks, axes=(-2, -1))
     return spectrum[..., tables.plain_rows, tables.plain_cols] * tables.phase
 
 
@@ -276,9 +275,9 @@ def half_spectrum_matrices(block_size: int, dtype: type = np.float64) -> HalfSpe
 #: Blocks up to this side get their half-spectrum from two matrix products (the DFT of
 #: the columns, then of the rows), which write it blocks last as the gather reads it:
 #: measured 1.3-2.6x faster than pocketfft's rfft2 and its transposition at B = 16, 17,
-#: 32, 33 (B = 17, a prime, is pocketfft's slowest), 1.1x slower at 65 (O(B³), not
-#: O(B² log B)).
-DFT_BY_PRODUCTS_MAX = 33
+#: 32, 33 (B = 17, a prime, is pocketfft's slowest), as fast at 65; beyond, the
+#: products' O(B³) a block loses to the FFT's O(B² log B).
+DFT_BY_PRODUCTS_MAX = 65
 
 
 @cache
@@ -319,6 +318,8 @@ def half_spectrum_planes(blocks: np.ndarray, workspace: Workspace | None = None)
         np.matmul(columns, blocks, out=transformed)  # (B rows r, 2W, n): Re, Im of Y[r, w]
         np.matmul(rows, transformed.reshape(2 * size, width * n), out=planes.reshape(2 * size, -1))
         return planes
+    import scipy.fft  # here only: its import costs a job 0.17 s, and blocks this large are rare
+
     spectrum = scipy.fft.rfft2(blocks, axes=(0, 1)).reshape(size * width, n)
     planes[0], planes[1] = spectrum.real, spectrum.imag
     return planes
