@@ -56,12 +56,13 @@ def _attribute_bytes(value: Any) -> bytes:
     return array.dtype.str.encode() + array.tobytes()
 
 
-def content_checksum(handle: Any) -> str:
+def content_checksum(handle: Any, datasets: dict[str, Any] | None = None) -> str:
     """SHA-256 of an HDF5 file's content: every dataset's dtype, shape and bytes and
     every attribute (but the checksum itself), object by object in name order.
 
     HDF5 attributes carry no checksum of their own, and the study keeps its summaries in
-    attributes: a digest of the whole content guards both.
+    attributes: a digest of the whole content guards both. Each dataset read for it is
+    put in ``datasets`` (by name) if given: a reader then need not read it again.
     """
     import hashlib
 
@@ -73,6 +74,8 @@ def content_checksum(handle: Any) -> str:
         digest.update(name.encode() + b"\x00")
         if isinstance(node, h5py.Dataset):
             data = node[()]
+            if datasets is not None:
+                datasets[name] = data
             digest.update(str(node.dtype).encode() + str(node.shape).encode())
             digest.update(_attribute_bytes(data))
         for key in sorted(node.attrs):
@@ -89,20 +92,23 @@ def content_checksum(handle: Any) -> str:
 
 def verify_checksum(
     handle: Any, path: str | os.PathLike[str], what: str, remedy: str | None
-) -> None:
-    """Refuse a file whose content does not match the checksum it was written with."""
+) -> dict[str, Any]:
+    """Refuse a file whose content does not match the checksum it was written with; else
+    its datasets' values (by name), as read for the checksum."""
     stored = handle.attrs.get(CHECKSUM_ATTRIBUTE)
     hint = f"; regenerate it with: {remedy}" if remedy else ""
     if stored is None:
         raise CorruptFileError(f"{what} {os.fspath(path)!r} has no content checksum{hint}")
+    datasets: dict[str, Any] = {}
     try:
-        actual = content_checksum(handle)
+        actual = content_checksum(handle, datasets)
     except (OSError, ValueError, KeyError) as error:  # a chunk that no longer decodes
         raise CorruptFileError(f"cannot read {what} {os.fspath(path)!r} ({error}){hint}") from None
     if actual != str(stored):
         raise CorruptFileError(
             f"{what} {os.fspath(path)!r} is corrupt: its content does not match its checksum{hint}"
         )
+    return datasets
 
 
 @contextlib.contextmanager

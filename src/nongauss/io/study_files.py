@@ -124,9 +124,12 @@ def write_map(path: str | os.PathLike[str], image: np.ndarray, attrs: Mapping[st
         _set_attrs(data, {"units": "uK", "nongauss_version": __version__, **attrs})
 
 
-def _open_for_reading(path: str | os.PathLike[str], what: str, remedy: str | None):
-    """The open file, once its content matches its checksum; else a CorruptFileError
-    naming the file and the command that regenerates it."""
+def _open_verified(
+    path: str | os.PathLike[str], what: str, remedy: str | None
+) -> tuple[Any, dict[str, Any]]:
+    """The open file and its datasets' values (by name, read once: for the checksum),
+    once its content matches its checksum; else a CorruptFileError naming the file and
+    the command that regenerates it."""
     import h5py
 
     try:
@@ -135,20 +138,25 @@ def _open_for_reading(path: str | os.PathLike[str], what: str, remedy: str | Non
         hint = f"; regenerate it with: {remedy}" if remedy else ""
         raise CorruptFileError(f"cannot read {what} {os.fspath(path)!r} ({error}){hint}") from None
     try:
-        verify_checksum(handle, path, what, remedy)
+        datasets = verify_checksum(handle, path, what, remedy)
     except CorruptFileError:
         handle.close()
         raise
-    return handle
+    return handle, datasets
+
+
+def _open_for_reading(path: str | os.PathLike[str], what: str, remedy: str | None):
+    """The open file, once its content matches its checksum (:func:`_open_verified`)."""
+    return _open_verified(path, what, remedy)[0]
 
 
 def read_map(
     path: str | os.PathLike[str], remedy: str | None = None
 ) -> tuple[np.ndarray, dict[str, Any]]:
     """A stored map as float64 and its attributes."""
-    with _open_for_reading(path, "map file", remedy) as handle:
-        data = handle["map"]
-        return np.asarray(data[...], dtype=np.float64), dict(data.attrs)
+    handle, datasets = _open_verified(path, "map file", remedy)
+    with handle:  # the values as read for the checksum: the map is decompressed once
+        return np.asarray(datasets["map"], dtype=np.float64), dict(handle["map"].attrs)
 
 
 def stats_rows(
@@ -194,21 +202,27 @@ def write_stats(
         _set_attrs(handle, {"nongauss_version": __version__, **attrs})
 
 
-def read_stats(path: str | os.PathLike[str], remedy: str | None = None) -> pd.DataFrame:
-    """A per-map statistics table written by :func:`write_stats`."""
-    import pandas as pd
-
-    with _open_for_reading(path, "statistics file", remedy) as handle:
+def _stats_columns(path: str | os.PathLike[str], remedy: str | None) -> dict[str, np.ndarray]:
+    """The columns of a per-map statistics file, as read for its checksum."""
+    handle, datasets = _open_verified(path, "statistics file", remedy)
+    with handle:
         try:
-            columns = {name: handle[name][...] for name in STATS_COLUMNS}
-        except (KeyError, OSError) as error:
+            columns = {name: datasets[name] for name in STATS_COLUMNS}
+        except KeyError as error:
             hint = f"; regenerate it with: {remedy}" if remedy else ""
             raise CorruptFileError(
                 f"statistics file {os.fspath(path)!r} is incomplete ({error}){hint}"
             ) from None
     for name in _TEXT_COLUMNS:
         columns[name] = columns[name].astype(str)
-    return pd.DataFrame(columns)
+    return columns
+
+
+def read_stats(path: str | os.PathLike[str], remedy: str | None = None) -> pd.DataFrame:
+    """A per-map statistics table written by :func:`write_stats`."""
+    import pandas as pd
+
+    return pd.DataFrame(_stats_columns(path, remedy))
 
 
 def read_all_stats(
@@ -222,10 +236,13 @@ def read_all_stats(
     import pandas as pd
 
     tables = [
-        read_stats(path, remedy=remedy.format(path=os.fspath(path)) if remedy else None)
+        _stats_columns(path, remedy.format(path=os.fspath(path)) if remedy else None)
         for path in paths
     ]
-    return pd.concat(tables, ignore_index=True)
+    if not tables:
+        return pd.DataFrame({name: [] for name in STATS_COLUMNS})
+    # one table of the concatenated columns (a DataFrame a file and their concat: 2x slower)
+    return pd.DataFrame({name: np.concatenate([t[name] for t in tables]) for name in STATS_COLUMNS})
 
 
 def write_kurtosis_table(
