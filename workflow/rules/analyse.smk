@@ -1,6 +1,8 @@
 # A mixture's job analyses one batch of realisations (ten; the *_last rules: the rest):
-# each map and its twin, every transform, ~8 s at 500^2 (one map a second). Jobs stay
-# under 15 s, the part of a job that Snakemake's benchmark samples every 0.5 s.
+# each map and its twin, every transform, ~5.5 s at 500^2 (~0.27 s a map). Jobs stay
+# under 15 s, the part of a job that Snakemake's benchmark samples every 0.5 s. They
+# go before the figures of the simulated skies (priority 1 against 0): those then run
+# beside the last analyses and the tables, on a core that would otherwise wait.
 
 
 rule analyse_d1:
@@ -15,6 +17,7 @@ rule analyse_d1:
         smk_benchmark("analyse_d1", "batch")
     wildcard_constraints:
         batch=smk_batch_constraint(FULL_BATCHES),
+    priority: 1
     conda:
         ENV
     params:
@@ -39,6 +42,7 @@ rule analyse_mixtures:
         smk_benchmark("analyse_mixtures", "mixture", "alpha", "batch")
     wildcard_constraints:
         batch=smk_batch_constraint(FULL_BATCHES),
+    priority: 1
     conda:
         ENV
     params:

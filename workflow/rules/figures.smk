@@ -12,7 +12,6 @@ rule fig1_maps:
         smk_log("fig1_maps"),
     benchmark:
         smk_benchmark("fig1_maps")
-    priority: 1
     conda:
         ENV
     params:
@@ -41,7 +40,6 @@ rule fig2_spectra:
         smk_log("fig2_spectra"),
     benchmark:
         smk_benchmark("fig2_spectra")
-    priority: 1
     conda:
         ENV
     params:
