@@ -121,5 +121,7 @@ def working_copy(image: np.ndarray, dtype: type) -> tuple[np.ndarray, float]:
 
 
 def kept_band(label: str, coefficients: np.ndarray, kept: np.ndarray) -> Band:
-    """The band of the ``coefficients`` a mask keeps (booleans ``kept``), counting the others."""
-    return Band(label, coefficients[kept], masked_out=int(kept.size - np.count_nonzero(kept)))
+    """The band of the ``coefficients`` a mask keeps (booleans ``kept``), counting the others
+    (all of them kept: the same band as without a mask, no copy)."""
+    lost = int(kept.size - np.count_nonzero(kept))
+    return Band(label, coefficients if lost == 0 else coefficients[kept], masked_out=lost)

@@ -120,7 +120,8 @@ def _deviation_order_statistics(
     n_rows, n = ordered.shape
     k = n // 2
     flat = ordered.ravel()
-    start = np.arange(n_rows) * n
+    index = np.int32 if flat.size < 2**31 else np.int64  # half the traffic of int64
+    start = np.arange(n_rows, dtype=index) * index(n)
 
     def left(i: np.ndarray) -> np.ndarray:
         return centre - flat[start + np.clip(k - 1 - i, 0, n - 1)]
@@ -129,13 +130,18 @@ def _deviation_order_statistics(
         return flat[start + np.clip(k + j, 0, n - 1)] - centre
 
     # The first `taken` of the rank + 1 smallest come from L: lo <= taken <= hi.
-    lo = np.full(n_rows, max(0, rank + 1 - (n - k)))
-    hi = np.full(n_rows, min(rank + 1, k))
+    lo = np.full(n_rows, max(0, rank + 1 - (n - k)), dtype=index)
+    hi = np.full(n_rows, min(rank + 1, k), dtype=index)
+    # L(mid) = centre − flat[left_end − mid], R(rank − mid) = flat[right_end − mid] − centre:
+    # within the row while lo < hi (no clipping); a finished row (lo == hi) may read a
+    # neighbour's value (at worst flat[−1]), which `& (lo < hi)` discards.
+    left_end, right_end = start + index(k - 1), start + index(k + rank)
     for _ in range(int(hi[0] - lo[0]).bit_length()):
         mid = (lo + hi) >> 1
-        more = (left(mid) < right(rank - mid)) & (lo < hi)
+        more = (centre - flat[left_end - mid]) < (flat[right_end - mid] - centre)
+        more &= lo < hi
         lo = np.where(more, mid + 1, lo)
-        hi = np.where(more, hi, np.minimum(hi, np.maximum(mid, lo)))
+        hi = np.where(more, hi, mid)
     taken = lo
     infinity = np.float32(np.inf)
     last = np.maximum(
