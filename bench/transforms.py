@@ -1,6 +1,7 @@
 """Median time of each transform, of the statistics and of analyse_map on one map.
 
     taskset -c 0 python bench/transforms.py [--size 500] [--repeats 7] [--job-environment]
+                                            [--profile]
 
 A plain Python process, as a library user runs it: no environment variables (give
 ``--job-environment`` to restart with those of a workflow job, nongauss.runtime).
@@ -8,7 +9,9 @@ Pin it to one core with ``taskset -c 0``: OpenBLAS then starts one thread, as it
 in a job. Prints one line per case, then the split of analyse_map (the five
 transforms, the moments of their bands, the rest), every figure also as a multiple of
 a numpy ``rfft2`` of the same map (to compare machines), and, last, the same figures
-as one JSON object.
+as one JSON object. With ``--profile``, first where analyse_map's time goes function by
+function (cProfile's own time of each, per analysis: numpy's operators and matrix
+products count in the function that calls them).
 """
 
 from __future__ import annotations
@@ -27,6 +30,9 @@ _ARGUMENTS.add_argument(
     "--job-environment",
     action="store_true",
     help="run with the environment of a workflow job (one BLAS thread, allocator settings)",
+)
+_ARGUMENTS.add_argument(
+    "--profile", action="store_true", help="print analyse_map's time function by function first"
 )
 ARGS = _ARGUMENTS.parse_args()
 if ARGS.job_environment:
@@ -52,6 +58,26 @@ def median_ms(function, repeats: int) -> float:
     return 1000 * statistics.median(times)
 
 
+def print_profile(function, repeats: int) -> None:
+    """cProfile's own time of each function over ``repeats`` calls, per call, largest first."""
+    import cProfile
+    import pstats
+
+    function()  # warm the caches and the work arrays
+    profiler = cProfile.Profile()
+    profiler.enable()
+    for _ in range(repeats):
+        function()
+    profiler.disable()
+    rows = pstats.Stats(profiler).stats.items()  # (file, line, name): (cc, nc, tt, ct, callers)
+    own = sorted(((tt, key) for key, (_, _, tt, _, _) in rows), reverse=True)
+    total = sum(tt for tt, _ in own)
+    print(f"analyse_map under cProfile: {1000 * total / repeats:.1f} ms a call; own time of")
+    for tt, (path, line, name) in own[:16]:
+        where = f"{os.path.basename(path)}:{line}" if line else "numpy/builtin"
+        print(f"  {1000 * tt / repeats:7.1f} ms  {name} ({where})")
+
+
 def main() -> None:
     if ARGS.repeats < 3:
         _ARGUMENTS.error(f"--repeats must be >= 3 (a median of at least three), got {ARGS.repeats}")
@@ -61,6 +87,8 @@ def main() -> None:
         _ARGUMENTS.error(f"--size {ARGS.size}: {error}")
     image = np.random.default_rng(0).standard_normal((ARGS.size, ARGS.size))
     bands = run_transforms(image, settings.transforms, settings.boundary)
+    if ARGS.profile:
+        print_profile(lambda: nongauss.analyse_map(image, settings), ARGS.repeats)
     cases = {
         "rfft2": lambda: np.fft.rfft2(image),
         "owt": lambda: owt(image),

@@ -33,6 +33,8 @@ def pixel_radians(pixel_arcmin: float) -> float:
 
 #: HEALPix's placeholder of unobserved pixels (healpy.UNSEEN).
 HEALPIX_UNSEEN = -1.6375e30
+#: The largest value that np.isclose(value, HEALPIX_UNSEEN, rtol=1e-6) can accept.
+_UNSEEN_HIGHEST = HEALPIX_UNSEEN + 1e-8 + 1e-6 * abs(HEALPIX_UNSEEN)
 
 
 def check_map(image: object, name: str = "image", min_shape: int = 1) -> np.ndarray:
@@ -57,15 +59,21 @@ def check_map(image: object, name: str = "image", min_shape: int = 1) -> np.ndar
     if not np.issubdtype(array.dtype, np.number) or np.iscomplexobj(array):
         raise ValueError(f"{name} must hold real numbers, got dtype {array.dtype}")
     array = array.astype(np.float64, copy=False)
-    if not np.all(np.isfinite(array)):
+    # Two reductions, no temporaries, decide both checks for nearly every map (a NaN or
+    # an infinity makes an extreme non-finite; UNSEEN pixels make the minimum ~-1.6e30):
+    # the per-pixel tests run only when one of them may fail (an analysis checks its map
+    # several times).
+    lowest, highest = (float(array.min()), float(array.max())) if array.size else (0.0, 0.0)
+    if not (np.isfinite(lowest) and np.isfinite(highest)):
         bad = int(np.count_nonzero(~np.isfinite(array)))
         raise ValueError(f"{name} has {bad} NaN or infinite pixels; fill or cut them")
-    unseen = np.isclose(array, HEALPIX_UNSEEN, rtol=1e-6)
-    if unseen.any():
-        raise ValueError(
-            f"{name} has {int(unseen.sum())} HEALPix UNSEEN pixels (-1.6375e30); "
-            "fill or cut the unobserved region first"
-        )
+    if lowest <= _UNSEEN_HIGHEST:
+        unseen = np.isclose(array, HEALPIX_UNSEEN, rtol=1e-6)
+        if unseen.any():
+            raise ValueError(
+                f"{name} has {int(unseen.sum())} HEALPix UNSEEN pixels (-1.6375e30); "
+                "fill or cut the unobserved region first"
+            )
     if min(array.shape) < min_shape:
         raise ValueError(
             f"{name} of shape {array.shape} is too small: expected at least "
