@@ -74,8 +74,8 @@ def test_the_cli_announces_a_long_analysis(tmp_path, capsys, monkeypatch):
     argv = ["analyse", str(path), "--twins", "2", "--transforms", "owt"]
     assert cli.main(argv) == 0
     assert "estimated" not in capsys.readouterr().err  # 3 maps of OWT: well under 10 s
-    # 61 maps of the five transforms are estimated above the announcing threshold
-    assert estimate_cost((256, 256), n_maps=61).seconds > cli.ANNOUNCE_SECONDS
+    # 201 maps of the five transforms are estimated above the announcing threshold
+    assert estimate_cost((256, 256), n_maps=201).seconds > cli.ANNOUNCE_SECONDS
     monkeypatch.setattr(cli, "ANNOUNCE_SECONDS", 0.0)  # announce even this small one
     assert cli.main(argv) == 0
     assert "256×256 map and 2 twins: about" in capsys.readouterr().err

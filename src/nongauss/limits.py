@@ -43,12 +43,13 @@ RETAINED_BYTES_PER_PIXEL: dict[str, float] = {
     "ridgelet": 62.0,
     "curvelet": 256.0,
 }
-#: Time a pixel of each transform alone, one core, ns (1000² map; less on smaller maps).
+#: Time a pixel of each transform alone with the moments of its bands, one core, ns
+#: (a 1000² map, rounded up: 37, 110, 103-125 and 694 measured; less on smaller maps).
 NANOSECONDS_PER_PIXEL: dict[str, float] = {
-    "owt": 80.0,
-    "atrous": 300.0,
-    "ridgelet": 400.0,
-    "curvelet": 3000.0,
+    "owt": 40.0,
+    "atrous": 120.0,
+    "ridgelet": 130.0,
+    "curvelet": 700.0,
 }
 #: For a transform of no measured cost (a plugin): the costliest measured one's.
 _UNKNOWN = "curvelet"
