@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from nongauss.transforms.radon import (
+    DFT_BY_PRODUCTS_MAX,
     half_spectrum_matrices,
     n_ridgelet_scales,
     radon_tables,
@@ -33,7 +34,11 @@ def test_tables_are_computed_once():
     assert radon_tables(16) is radon_tables(16)
 
 
-@pytest.mark.parametrize("block_size", [16, 17, 32, 33, 65])
+# Up to DFT_BY_PRODUCTS_MAX the half-spectrum comes from matrix products, beyond from
+# pocketfft's rfft2: both paths, whatever the constant.
+@pytest.mark.parametrize(
+    "block_size", [16, 17, 32, 33, 65, DFT_BY_PRODUCTS_MAX + 1, DFT_BY_PRODUCTS_MAX + 2]
+)
 def test_fast_paths_equal_the_spec_steps(block_size):
     blocks = np.random.default_rng(0).standard_normal((7, block_size, block_size))
     fast = rectopolar(blocks)
