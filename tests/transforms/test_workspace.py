@@ -21,6 +21,18 @@ def test_a_name_is_one_buffer_grown_to_the_largest_request():
     assert workspace.array("a", (3,), np.float64).dtype == np.float64  # one per precision
 
 
+def test_a_workspace_keeps_no_more_than_its_bytes():
+    # a process that once analysed a huge map must not hold its buffers for good
+    workspace = Workspace(kept_bytes=1000)
+    kept = workspace.array("a", (100,), np.float64)  # 800 bytes: kept
+    assert np.shares_memory(kept, workspace.array("a", (50,), np.float64))
+    fresh = workspace.array("b", (100,), np.float64)  # 800 more: over 1000, not kept
+    assert not np.shares_memory(fresh, workspace.array("b", (100,), np.float64))
+    bigger = workspace.array("a", (200,), np.float64)  # 1600 bytes alone: not kept either
+    assert np.shares_memory(kept, workspace.array("a", (100,), np.float64))
+    assert not np.shares_memory(bigger, kept)
+
+
 def test_each_thread_has_its_own_workspace():
     import threading
 

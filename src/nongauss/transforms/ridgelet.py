@@ -197,8 +197,9 @@ def local_ridgelet_scales(
     of ``dtype`` (the working precision, :data:`WORKING_DTYPE` unless asked); give it
     a :func:`~nongauss.transforms.bands.working_copy` of a map, not a map of absolute
     values, so that the precision holds the fluctuations.
-    All blocks go through one batched half-spectrum FFT, one gather, one matrix product for all
-    scales; with ``normalise`` each coefficient is divided by the MAD of its
+    All blocks go through one batched half-spectrum DFT
+    (:func:`~nongauss.transforms.radon.half_spectrum_planes`), one gather, one matrix
+    product for all scales; with ``normalise`` each coefficient is divided by the MAD of its
     (scale, direction, position) over all blocks, in one call; over the blocks ``keep``
     only (an (n_blocks_0, n_blocks_1) boolean array: a masked map's observed blocks) if given.
     With a ``workspace`` the coefficients are its array ``name``
