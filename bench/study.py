@@ -63,13 +63,26 @@ def copy_workflow(target: Path) -> None:
             shutil.copy(source, target / name)
 
 
-def read_benchmarks(folder: Path, since: float = 0.0) -> list[tuple[str, float, float]]:
-    """(rule, cpu seconds, max RSS in MB) of every job that left a benchmark file.
+def results_folder(folder: Path, config_files: list[str]) -> Path:
+    """The run's ``results_dir``: config/config.yaml's, or the last config file's that
+    sets it (as Snakemake merges them)."""
+    import yaml
+
+    results_dir = "results"
+    for name in ["config/config.yaml", *config_files]:
+        with open(folder / name) as handle:
+            results_dir = (yaml.safe_load(handle) or {}).get("results_dir", results_dir)
+    return folder / results_dir
+
+
+def read_benchmarks(results: Path, since: float = 0.0) -> list[tuple[str, float, float]]:
+    """(rule, cpu seconds, max RSS in MB) of every job that left a benchmark file in the
+    ``results`` folder of the run (:func:`results_folder`).
 
     ``since``: only the files written from that time on (time.time(): a rerun's jobs).
     """
     jobs = []
-    top = folder / "results" / "benchmarks"
+    top = results / "benchmarks"
     for path in sorted(top.rglob("*.tsv")):
         if path.stat().st_mtime < since:
             continue
@@ -123,7 +136,10 @@ def main() -> None:
         arguments += ["--configfile", *config_files]
     wall, run_cpu = run_snakemake(folder, arguments)
 
-    jobs = read_benchmarks(folder)
+    results = results_folder(folder, config_files)
+    jobs = read_benchmarks(results)
+    if not jobs:
+        sys.exit(f"the study left no benchmark files in {results / 'benchmarks'}")
     per_rule: dict[str, list[float]] = defaultdict(list)
     for rule, cpu, _ in jobs:
         per_rule[rule].append(cpu)
@@ -176,7 +192,9 @@ def main() -> None:
         edit_arguments += [*config_files, "config/then.yaml"]
         since = time.time()
         rerun_wall, _ = run_snakemake(folder, edit_arguments)
-        rerun_jobs = read_benchmarks(folder, since=since)
+        rerun_jobs = read_benchmarks(
+            results_folder(folder, [*config_files, "config/then.yaml"]), since=since
+        )
         rerun_cpu = sum(cpu for _, cpu, _ in rerun_jobs)
         rules = sorted({rule for rule, _, _ in rerun_jobs})
         print(f"rerun with {args.then_config} on top: {len(rerun_jobs)} jobs ({', '.join(rules)})")

@@ -25,6 +25,9 @@ import time
 # Parsed before numpy loads: --job-environment restarts the process with the variables.
 _ARGUMENTS = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 _ARGUMENTS.add_argument("--size", type=int, default=500, help="map side (default 500)")
+_ARGUMENTS.add_argument(
+    "--config", help="a config file whose transforms settings are timed (default: the study's)"
+)
 _ARGUMENTS.add_argument("--repeats", type=int, default=7, help="timed runs (default 7)")
 _ARGUMENTS.add_argument(
     "--job-environment",
@@ -43,9 +46,10 @@ if ARGS.job_environment:
 import numpy as np  # noqa: E402
 
 import nongauss  # noqa: E402
+from nongauss.config import load_config_file  # noqa: E402
 from nongauss.settings import ConfigError, settings_from_config  # noqa: E402
 from nongauss.stats.moments import band_moments  # noqa: E402
-from nongauss.transforms import atrous, curvelet, owt, ridgelet, run_transforms  # noqa: E402
+from nongauss.transforms import run_transforms  # noqa: E402
 
 
 def median_ms(function, repeats: int) -> float:
@@ -82,7 +86,12 @@ def main() -> None:
     if ARGS.repeats < 3:
         _ARGUMENTS.error(f"--repeats must be >= 3 (a median of at least three), got {ARGS.repeats}")
     try:
-        settings = settings_from_config({"map": {"n_pixels": ARGS.size}})
+        config = load_config_file(ARGS.config, check_map_size=False) if ARGS.config else {}
+    except ConfigError as error:
+        _ARGUMENTS.error(f"--config {ARGS.config}: {error}")
+    try:
+        config["map"] = {**config.get("map", {}), "n_pixels": ARGS.size}
+        settings = settings_from_config(config)
     except ConfigError as error:
         _ARGUMENTS.error(f"--size {ARGS.size}: {error}")
     image = np.random.default_rng(0).standard_normal((ARGS.size, ARGS.size))
@@ -91,11 +100,13 @@ def main() -> None:
         print_profile(lambda: nongauss.analyse_map(image, settings), ARGS.repeats)
     cases = {
         "rfft2": lambda: np.fft.rfft2(image),
-        "owt": lambda: owt(image),
-        "atrous": lambda: atrous(image),
-        "ridgelet16": lambda: ridgelet(image, 16),
-        "ridgelet32": lambda: ridgelet(image, 32),
-        "curvelet": lambda: curvelet(image),
+        # each transform of the settings (the config's block sizes, scales) on its own
+        **{
+            name: lambda name=name: run_transforms(
+                image, settings.transforms, settings.boundary, [name]
+            )
+            for name in bands
+        },
         "all_transforms": lambda: run_transforms(image, settings.transforms, settings.boundary),
         "moments": lambda: band_moments(bands),
         "analyse_map": lambda: nongauss.analyse_map(image, settings),

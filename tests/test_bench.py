@@ -43,3 +43,35 @@ def test_the_realisations_sweep_plans_the_study_and_prints_its_growth(repo):
     # 3 realisations: one short batch; 30: three full ones, each sky and mixture rule x3
     assert figures["30"]["jobs"] > figures["3"]["jobs"] > 10
     assert "growth of the seconds per step of [10.0] realisations" in result.stdout
+
+
+@pytest.mark.slow
+def test_the_study_benchmark_reads_the_benchmarks_of_the_configs_results_dir(repo):
+    """config/tiny.yaml writes to results/tiny: the benchmark found no jobs there and
+    crashed on max() of nothing."""
+    import json
+
+    result = subprocess.run(
+        [sys.executable, str(repo / "bench" / "study.py"), "--config", "config/tiny.yaml"],
+        capture_output=True,
+        text=True,
+        timeout=900,
+        cwd=repo,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    figures = json.loads(result.stdout.strip().splitlines()[-1])
+    assert figures["n_jobs"] > 10 and figures["wall_s"] > 0
+
+
+def test_the_transforms_benchmark_takes_a_config(repo, tmp_path):
+    config = tmp_path / "blocks.yaml"
+    config.write_text("transforms:\n  ridgelet:\n    block_sizes: [8]\n  owt:\n    n_scales: 3\n")
+    result = subprocess.run(
+        [sys.executable, str(repo / "bench" / "transforms.py"), "--config", str(config)]
+        + ["--size", "128", "--repeats", "3"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert '"size": 128' in result.stdout

@@ -92,3 +92,21 @@ def test_a_script_without_a_main_guard_can_use_workers(tmp_path):
     )
     serial, parallel = run.stdout.strip().splitlines()
     assert serial == parallel
+
+
+def test_masked_twins_with_ridgelets_and_curvelets_equal_over_processes():
+    """The red team's case: a mask, the transforms whose products go through BLAS."""
+    observed = np.ones(SHAPE)
+    observed[100:140, 30:90] = 0
+    tables = [
+        analyse_against_twins(
+            _map(),
+            3,
+            np.random.default_rng(2),
+            transforms=["ridgelet32", "curvelet"],
+            mask=observed,
+            jobs=j,
+        )[0]
+        for j in (1, 2)
+    ]
+    pd.testing.assert_frame_equal(tables[1], tables[0], check_exact=True)

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from nongauss.blas import one_blas_thread
 from nongauss.flatsky import check_map
 from nongauss.limits import Estimate, analysis_estimate, check_memory
 from nongauss.masks import MIN_COEFFICIENTS, MaskRule, fill_masked, observed_pixels
@@ -34,6 +35,7 @@ def _settings(settings: Settings | dict | None) -> Settings:
     return settings_from_config(settings, check_map_size=False)
 
 
+@one_blas_thread()
 def band_columns(
     image: np.ndarray,
     settings: Settings,

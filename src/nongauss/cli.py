@@ -388,7 +388,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         default=1,
         help="processes that analyse the twins at once (default 1; the same numbers "
-        "whatever N); as many as the machine's cores is fastest",
+        "whatever N, on one machine kind: docs/costs.md); as many as the machine's cores "
+        "is fastest",
     )
     analyse.add_argument(
         "--transforms",

@@ -456,20 +456,33 @@ def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
             f"## Smallest string power fraction 1 − α detected at 3σ, {title}",
             "",
             "Against the twins (is anything non-Gaussian?) and against the same mixture at "
-            "α = 1, realisation by realisation (are strings there?): for D3 only the "
-            "second asks the question, the clusters pass the first.",
+            "α = 1, realisation by realisation (are strings there?): "
+            + (
+                "for D3 only the second asks the question, the clusters pass the first."
+                if mixture == "d3"
+                else "in D2, whose only non-Gaussian component is the strings, both do."
+            ),
             "",
             *markdown_table(headers, cells),
             "",
         ]
+    scored = [
+        frame for name, frame in frames.items() if name.startswith("single_map/") and len(frame)
+    ]
+    n_twins = min((int(frame["n_twins"].min()) for frame in scored), default=0)
+    floor = (
+        f"with {n_twins} scored twins a rate below 1/{n_twins + 1} ≈ {1 / (n_twins + 1):.1%} "
+        'is "above every twin"'
+        if n_twins
+        else "no twins were scored"
+    )
     lines += [
         f"## Single-map detection rates, α = {alpha_label}",
         "",
         "One observed sky: a map is detected when its statistic exceeds the twins' "
         "(1 − rate) quantile. Each transform's band is chosen on the even realisations and "
         "the rates measured on the odd ones (maps against their own twins), with 95 % "
-        'Wilson intervals; with 50 twins "1 %" is "above every twin", ≈ 2 % of '
-        "Gaussian maps.",
+        f"Wilson intervals; {floor}.",
         "",
     ]
     cells = []

@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from nongauss.blas import one_blas_thread
+
 __all__ = [
     "CONSTANT_BAND",
     "STATISTICS_COLUMNS",
@@ -127,6 +129,7 @@ def _about_the_mean(
     return m2, m3, m4, point
 
 
+@one_blas_thread()
 def moments(values: np.ndarray) -> tuple[float, float]:
     """(skewness, excess kurtosis) of ``values`` (any shape) with population moments.
 
@@ -175,6 +178,7 @@ def skewness(values: np.ndarray) -> float:
     return moments(values)[0]
 
 
+@one_blas_thread()
 def band_moments(bands: Mapping[str, Sequence[Any]]) -> dict[str, list]:
     """:data:`STATISTICS_COLUMNS` of every band of ``{table name: bands}`` (plain lists).
 

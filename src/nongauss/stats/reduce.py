@@ -7,6 +7,7 @@ import warnings
 import numpy as np
 import pandas as pd
 
+from nongauss.blas import one_blas_thread
 from nongauss.datasets import TWIN_OF, group_path, split_group, twin_group
 from nongauss.seeds import bootstrap_generator
 
@@ -117,6 +118,7 @@ def bootstrap_indices(
 _RESAMPLES_PER_BLOCK = 1000
 
 
+@one_blas_thread()
 def normalised_kurtosis(
     kurtosis: np.ndarray, twin_kurtosis: np.ndarray, resamples: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray | None]:
@@ -260,6 +262,7 @@ def _paired_differences(summary: pd.DataFrame, kept: dict) -> None:
         summary.loc[rows, "paired_d2_difference_error"] = replicate_scatter(paired - d2_replicates)
 
 
+@one_blas_thread()
 def study_tables(
     per_map: pd.DataFrame,
     root_seed: int,

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from nongauss.blas import one_blas_thread
 from nongauss.transforms.atrous import atrous, starlet_planes
 from nongauss.transforms.bands import BOUNDARY_MODES, Band, centre
 from nongauss.transforms.curvelet import curvelet
@@ -31,6 +32,7 @@ __all__ = [
 ]
 
 
+@one_blas_thread()
 def run_transforms(
     image: np.ndarray,
     sections: Mapping[str, Mapping[str, Any]],

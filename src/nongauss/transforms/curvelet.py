@@ -18,6 +18,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from nongauss.blas import one_blas_thread
 from nongauss.flatsky import check_map
 from nongauss.geometry import curvelet_block_sizes
 from nongauss.masks import MaskRule
@@ -35,6 +36,7 @@ from nongauss.transforms.workspace import Workspace
 __all__ = ["curvelet", "curvelet_block_sizes"]
 
 
+@one_blas_thread()
 def curvelet(
     image: np.ndarray,
     n_scales: int = 5,

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from nongauss.blas import one_blas_thread
 from nongauss.flatsky import check_map
 from nongauss.geometry import MIN_BLOCK_SIZE, block_step, min_pixels_blocks
 from nongauss.masks import MIN_OBSERVED_BLOCKS, MaskRule
@@ -177,6 +178,7 @@ def mad(values: np.ndarray) -> np.ndarray:
     return (spread / _MAD_SCALE).reshape(values.shape[:-1])
 
 
+@one_blas_thread()
 def local_ridgelet_scales(
     image: np.ndarray,
     block_size: int,
@@ -262,6 +264,7 @@ def interior_coefficients(
     return np.multiply(scale, unit, dtype=np.float64)
 
 
+@one_blas_thread()
 def ridgelet(
     image: np.ndarray,
     block_size: int = 16,
