@@ -190,6 +190,56 @@ def test_the_output_may_not_be_the_input(tmp_path, string_map, capsys):
     assert path.read_bytes() == before
 
 
+def test_the_output_may_be_no_input_nor_write_over_one_through_its_companion(
+    tmp_path, string_map, capsys
+):
+    """Issue 29: `--mask mask.h5 --out mask.h5` replaced the mask with the table, and
+    `--config t_products.csv --out t.csv` the config with the products."""
+    np.save(tmp_path / "map.npy", string_map)
+    mask = tmp_path / "mask.h5"
+    with h5py.File(mask, "w") as handle:
+        handle["mask"] = np.ones(string_map.shape)
+    before = mask.read_bytes()
+    argv = ["analyse", str(tmp_path / "map.npy"), "--twins", "2", "--transforms", "atrous"]
+    assert main([*argv, "--mask", str(mask), "--out", str(mask)]) == 2
+    assert f"is the input {str(mask)!r}" in capsys.readouterr().err
+    assert mask.read_bytes() == before
+    config = tmp_path / "t_products.csv"
+    config.write_text("map:\n  pixel_arcmin: 1.5\n")
+    assert main([*argv, "--config", str(config), "--out", str(tmp_path / "t.csv")]) == 2
+    err = capsys.readouterr().err
+    assert f"writes {str(config)!r}, which is the input" in err
+    assert config.read_text() == "map:\n  pixel_arcmin: 1.5\n"
+    assert not (tmp_path / "t.csv").exists()
+
+
+def test_an_output_whose_companion_is_a_folder_or_whose_name_is_too_long_is_refused_first(
+    tmp_path, string_map, capsys
+):
+    # Both were found after all the work, as tracebacks (the old t.csv already replaced).
+    np.save(tmp_path / "map.npy", string_map)
+    (tmp_path / "t.csv").write_text("old")
+    (tmp_path / "t_products.csv").mkdir()
+    argv = ["analyse", str(tmp_path / "map.npy"), "--twins", "2", "--transforms", "atrous"]
+    assert main([*argv, "--out", str(tmp_path / "t.csv")]) == 2
+    assert "t_products.csv', which is a folder" in capsys.readouterr().err
+    assert (tmp_path / "t.csv").read_text() == "old"
+    long = tmp_path / ("x" * 246 + ".csv")  # 250 bytes: its companion would be 259
+    assert main([*argv, "--out", str(long)]) == 2
+    err = capsys.readouterr().err
+    assert "has a name of 259 bytes: this file system takes at most 255" in err
+
+
+def test_one_twin_is_refused_and_few_twins_warn_in_one_line(tmp_path, string_map, capsys):
+    np.save(tmp_path / "map.npy", string_map)
+    argv = ["analyse", str(tmp_path / "map.npy"), "--transforms", "atrous"]
+    assert main([*argv, "--twins", "1"]) == 2  # gave NaN normalised kurtosis silently
+    assert "one twin does not have" in capsys.readouterr().err
+    assert main([*argv, "--twins", "5"]) == 0
+    warnings = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
+    assert len(warnings) == 1 and "±35 %" in warnings[0] and "--twins 20" in warnings[0]
+
+
 def test_an_unwritable_or_full_output_folder_is_refused_before_work(
     tmp_path, string_map, capsys, monkeypatch
 ):

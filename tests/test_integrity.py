@@ -145,3 +145,40 @@ def test_the_remedy_names_the_studys_config_files(tmp_path):
     path.write_bytes(path.read_bytes()[:300])
     with pytest.raises(io.CorruptFileError, match="--configfile config/sweep.yaml --force"):
         read(path, remedy=REMEDY.format(path=path))
+
+
+def test_a_map_copied_over_another_is_refused_by_its_identity(tmp_path):
+    """A valid checksum does not make a file the one its path stands for (issue 29:
+    cmb/0000.h5 copied over cmb/0001.h5 rebuilt D1-D3 of realisation 1 from CMB 0)."""
+    from nongauss.study import map_identity
+
+    image = np.random.default_rng(0).standard_normal((64, 64))
+    path = tmp_path / "0001.h5"
+    io.write_map(path, image, map_identity("cmb", 0, 12345, "abc"))
+    io.read_map(path, None, map_identity("cmb", 0, 12345, "abc"))  # its own identity reads
+    for wrong in (
+        map_identity("cmb", 1, 12345, "abc"),  # another realisation
+        map_identity("ksz", 0, 12345, "abc"),  # another component
+        map_identity("cmb", 0, 12345, "ffffffffffffffff"),  # another config
+    ):
+        with pytest.raises(io.CorruptFileError, match=r"0001\.h5.*regenerate it with: redo"):
+            io.read_map(path, "redo", wrong)
+
+
+def test_a_stats_file_of_another_map_or_config_is_refused_named(tmp_path):
+    from nongauss.study import stats_identity
+
+    columns = _stats_columns()
+    path = tmp_path / "0001.h5"
+    io.write_stats(path, columns, {"config_digest": "ffffffffffffffff"})  # a valid checksum
+    right = stats_identity("d1", 0, None, "ffffffffffffffff", with_twin=False)
+    io.read_all_stats([path], None, [right])
+    cases = {
+        "config_digest": stats_identity("d1", 0, None, "0123456789abcdef", with_twin=False),
+        "realisation": stats_identity("d1", 1, None, "ffffffffffffffff", with_twin=False),
+        "dataset": stats_identity("d2", 0, None, "ffffffffffffffff", with_twin=False),
+        "alpha": stats_identity("d1", 0, 0.82, "ffffffffffffffff", with_twin=False),
+    }
+    for key, identity in cases.items():
+        with pytest.raises(io.CorruptFileError, match=rf"0001\.h5.* holds {key} .*redo .*0001"):
+            io.read_all_stats([path], "redo {path}", [identity])

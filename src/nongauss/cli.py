@@ -23,6 +23,7 @@ from nongauss.io.user_maps import (
     InputError,
     check_user_map,
     file_suffix,
+    output_files,
     read_user_array,
     read_user_map,
     write_user_map,
@@ -71,16 +72,26 @@ def _settings(config_path: str | None, image_shape: tuple[int, int] | None = Non
     return settings_from_config(config)
 
 
+#: Twins below which the scatter σ_K,G (±1/√(2(N−1))) is too rough for a 3σ reading.
+RECOMMENDED_TWINS = 20
+
 #: Largest seed a map's provenance can record (an HDF5 int64 spawn key).
 MAX_SEED = 2**63 - 1
 
 
-def check_output_path(out: Path, inputs: Sequence[str | None] = (), size: int = 0) -> None:
+def check_output_path(
+    out: Path,
+    inputs: Sequence[str | None] = (),
+    size: int = 0,
+    companions: Sequence[str] | None = None,
+) -> None:
     """Refuse, before any work, an --out that cannot or must not be written.
 
-    Its folder must exist and be writable with ``size`` bytes free; it must not be a
-    folder, nor any of ``inputs`` (the same file, or a link to it): the table would
-    replace the map it was made from.
+    Its folder must exist and be writable with ``size`` bytes free. None of the files it
+    writes (``out`` and, with ``companions``, its CSV companions: :func:`output_files`)
+    may be a folder, have a name longer than the file system takes, or be any of
+    ``inputs`` (the same file, or a link to it): the table would replace the map, the
+    mask or the config it was made from.
     """
     import os
     import shutil
@@ -88,15 +99,30 @@ def check_output_path(out: Path, inputs: Sequence[str | None] = (), size: int = 
     folder = out.parent  # "." for a bare file name
     if not folder.is_dir():
         raise InputError(f"--out {str(out)!r}: the folder {str(folder)!r} does not exist")
-    if out.is_dir():
-        raise InputError(f"--out {str(out)!r} is a folder: expected a file name")
-    for given in filter(None, inputs):
-        source = Path(given)
-        same = source.exists() and (
-            out.resolve() == source.resolve() or (out.exists() and os.path.samefile(out, source))
-        )
-        if same:
-            raise InputError(f"--out {str(out)!r} is the input {str(given)!r}: choose another file")
+    written = output_files(out, companions) if companions is not None else [out]
+    try:
+        longest = os.pathconf(folder, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        longest = 255
+    for path in written:
+        role = "" if path == out else f" writes {str(path)!r}, which"
+        if len(os.fsencode(path.name)) > longest:
+            raise InputError(
+                f"--out {str(out)!r}{role} has a name of {len(os.fsencode(path.name))} bytes: "
+                f"this file system takes at most {longest}"
+            )
+        if path.is_dir():
+            raise InputError(f"--out {str(out)!r}{role} is a folder: expected a file name")
+        for given in filter(None, inputs):
+            source = Path(given)
+            same = source.exists() and (
+                path.resolve() == source.resolve()
+                or (path.exists() and os.path.samefile(path, source))
+            )
+            if same:
+                raise InputError(
+                    f"--out {str(out)!r}{role} is the input {str(given)!r}: choose another file"
+                )
     if not os.access(folder, os.W_OK):
         raise InputError(f"--out {str(out)!r}: the folder {str(folder)!r} is not writable")
     free = shutil.disk_usage(folder).free
@@ -244,9 +270,24 @@ def analyse_command(args: argparse.Namespace) -> int:
     if out is not None and file_suffix(out) not in OUTPUT_SUFFIXES:
         raise InputError(f"--out {args.out!r}: expected a .csv, .h5 or .hdf5 file")
     if out is not None:
-        check_output_path(out, (args.map, args.config), size=1_000_000)
+        companions = ("products", "combined") if args.healpix or args.car else ("products",)
+        inputs = (args.map, args.config, None if args.mask == "unseen" else args.mask)
+        check_output_path(out, inputs, size=1_000_000, companions=companions)
     if args.twins < 0:
         raise InputError(f"--twins must be >= 0, got {args.twins}")
+    if args.twins == 1:
+        raise InputError(
+            "--twins 1: the normalised kurtosis divides by the twins' scatter, which one "
+            "twin does not have; give 0 (no normalisation) or 2 or more (20 recommended)"
+        )
+    if 1 < args.twins < RECOMMENDED_TWINS:
+        spread = 100 / np.sqrt(2 * (args.twins - 1))
+        print(
+            f"nongauss analyse: warning: with {args.twins} twins their scatter is known to "
+            f"±{spread:.0f} %, so a normalised kurtosis of 3 is not 3σ; "
+            f"use --twins {RECOMMENDED_TWINS} or more",
+            file=sys.stderr,
+        )
     if args.jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {args.jobs}")
     if args.healpix and args.car:

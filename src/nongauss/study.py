@@ -22,10 +22,12 @@ __all__ = [
     "MAX_BATCHES",
     "batch_digits",
     "component_statistics",
+    "map_identity",
     "mixture_statistics",
     "RERUN_VARIABLE",
     "read_sky_context",
     "rerun_command",
+    "stats_identity",
     "stored_component",
 ]
 
@@ -115,20 +117,45 @@ def stored_component(
     The map is returned in float64 holding the float32 values that are written, so
     that it is analysed exactly as the mixture jobs will read it.
     """
-    from nongauss.seeds import spawn_key
     from nongauss.sims import simulate
 
     image = simulate(component, realisation, settings, spectrum, cluster_model)
     image = image.astype(np.float32).astype(np.float64)
     attributes = {
-        "component": component,
-        "realisation": realisation,
-        "root_seed": str(settings.root_seed),
-        "spawn_key": spawn_key(component, realisation),
-        "config_digest": config_digest,
+        **map_identity(component, realisation, settings.root_seed, config_digest),
         "pixel_arcmin": settings.map.pixel_arcmin,
     }
     return image, attributes
+
+
+def map_identity(
+    component: str, realisation: int, root_seed: int, config_digest: str
+) -> dict[str, object]:
+    """What a stored component map says it is (its provenance attributes), and what a
+    reader checks it against (:func:`nongauss.io.read_map`'s ``expected``)."""
+    from nongauss.seeds import spawn_key
+
+    return {
+        "component": component,
+        "realisation": int(realisation),
+        "root_seed": str(root_seed),
+        "spawn_key": spawn_key(component, int(realisation)),
+        "config_digest": config_digest,
+    }
+
+
+def stats_identity(
+    name: str, realisation: int, alpha: float | None, config_digest: str, with_twin: bool = True
+) -> dict[str, object]:
+    """What a per-map statistics file of map ``name`` (a component or mixture) must hold:
+    its rows' datasets (the map and its twin), realisation and α, and the digest of the
+    config it was computed with (:func:`nongauss.io.read_all_stats`'s ``identities``)."""
+    return {
+        "datasets": [name, TWIN_OF[name]] if with_twin else [name],
+        "realisation": int(realisation),
+        "alpha": None if alpha is None else float(alpha),
+        "config_digest": config_digest,
+    }
 
 
 #: Most batches of realisations a study's per-map rules get (docs/outputs.md, "Jobs").

@@ -124,6 +124,34 @@ def test_a_corrupt_intermediate_names_itself_and_its_remedy(repo, tiny_run, tmp_
     assert "Traceback" not in log  # the message, not a traceback from inside h5py
 
 
+@pytest.mark.parametrize(
+    ("source", "victim", "rule", "held"),
+    [
+        ("maps/cmb/0000.h5", "maps/cmb/0001.h5", "analyse_d1", "realisation = 0"),
+        ("maps/cmb/0001.h5", "maps/ksz/0001.h5", "analyse_d1", "component = 'cmb'"),
+        ("stats/d1/0000.h5", "stats/d1/0001.h5", "kurtosis_table", "realisation = [0]"),
+    ],
+    ids=["cmb-over-cmb", "cmb-over-ksz", "stats-over-stats"],
+)
+def test_a_file_copied_over_another_is_refused_not_analysed(
+    repo, tiny_run, tmp_path, source, victim, rule, held
+):
+    """Issue 29: a copied map has a valid checksum; its identity is what gives it away."""
+    folder = copy_workflow(repo, tmp_path / "copied")
+    for name in ("results", ".snakemake"):
+        subprocess.run(["cp", "-a", str(tiny_run / name), str(folder / name)], check=True)
+    results = folder / "results" / "tiny"
+    subprocess.run(["cp", str(results / source), str(results / victim)], check=True)
+    result = run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", check=False)
+    assert result.returncode != 0
+    log = next((results / "logs" / rule).rglob("*.log")).read_text()
+    assert f"results/tiny/{victim}' holds {held}" in log
+    assert f"--force results/tiny/{victim}" in log and "Traceback" not in log
+    for table in TABLES:  # nothing was rebuilt from the wrong file (a failed job's is removed)
+        stays = not (folder / table).exists()
+        assert stays or (folder / table).read_bytes() == (tiny_run / table).read_bytes()
+
+
 def test_a_study_whose_ksz_maps_are_all_empty_runs_to_the_end(repo, tmp_path):
     # Clusters above 3e15 Msun/h: rarer than one a map, every KSZ map is empty. A valid
     # config: its KSZ bands have no moments (NaN, left blank), the rest of the study stands.

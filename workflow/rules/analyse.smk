@@ -24,6 +24,7 @@ rule analyse_d1:
         realisations=smk_batch_realisations,
         analysis=MIXTURE_CONFIG,
         digest=config_digest(MIXTURE_CONFIG),
+        maps=MAP_IDENTITY,
         mixture="d1",
         alpha=None,
     script:
@@ -49,6 +50,7 @@ rule analyse_mixtures:
         realisations=smk_batch_realisations,
         analysis=MIXTURE_CONFIG,
         digest=config_digest(MIXTURE_CONFIG),
+        maps=MAP_IDENTITY,
         mixture=lambda wildcards: wildcards.mixture,
         alpha=lambda wildcards: float(wildcards.alpha),
     script:

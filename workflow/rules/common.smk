@@ -17,7 +17,7 @@ from nongauss.config import (
 from nongauss.limits import MemoryLimitError, check_memory, study_estimate
 from nongauss.paper import PAPER_ALPHA
 from nongauss.registry import COMPONENTS
-from nongauss.study import RERUN_VARIABLE, batch_digits
+from nongauss.study import RERUN_VARIABLE, batch_digits, stats_identity
 from nongauss.sims.mixtures import string_map_index
 
 try:
@@ -204,6 +204,14 @@ def smk_sky_digests(components):
     }
 
 
+# What a mixture job checks each component map against (nongauss.study.map_identity).
+MAP_IDENTITY = {
+    "root_seed": STUDY["root_seed"],
+    "n_string_maps": STUDY["strings"]["n_maps"],
+    "digests": smk_sky_digests(list(COMPONENTS)),
+}
+
+
 def smk_component_outputs(components, size=None):
     """Named outputs of a sky job: <component>_map and <component>_stats per component.
 
@@ -282,6 +290,25 @@ def smk_all_stats():
         ALPHA_STATS, mixture=["d2", "d3"], alpha=ALPHAS, realisation=REALISATIONS
     )
     return files
+
+
+def smk_all_stats_identities():
+    """What each file of smk_all_stats() must hold (same order): checked on reading."""
+    analysis, mixture = config_digest(ANALYSIS_CONFIG), config_digest(MIXTURE_CONFIG)
+    identities = []
+    for component, realisations in COMPONENT_REALISATIONS.items():
+        identities += [
+            stats_identity(component, int(r), None, analysis, COMPONENT_TWINS)
+            for r in realisations
+        ]
+    identities += [stats_identity("d1", int(r), None, mixture) for r in REALISATIONS]
+    identities += [
+        stats_identity(name, int(r), float(alpha), mixture)
+        for name in ("d2", "d3")
+        for alpha in ALPHAS
+        for r in REALISATIONS
+    ]
+    return identities
 
 
 FIGURES = [

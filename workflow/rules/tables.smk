@@ -18,6 +18,7 @@ rule kurtosis_table:
         n_string_maps=STUDY["strings"]["n_maps"],
         g_mu=STUDY["strings"]["g_mu"],
         digest=STUDY_DIGEST,
+        identities=smk_all_stats_identities(),
     script:
         "../scripts/kurtosis_table.py"
 

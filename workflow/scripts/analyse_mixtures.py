@@ -9,20 +9,43 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 from functools import cache
 
-from nongauss.io import read_map, read_scalars, write_stats
+from nongauss.io import CorruptFileError, read_map, read_scalars, write_stats
 from nongauss.registry import COMPONENTS
 from nongauss.settings import settings_from_config
-from nongauss.study import mixture_statistics
+from nongauss.sims.mixtures import string_map_index
+from nongauss.study import map_identity, mixture_statistics, rerun_command
 
 params, inputs = snakemake.params, snakemake.input
 settings = settings_from_config(params.analysis, validate=False)
 components = [name for name in COMPONENTS if name in set(inputs.keys())]
-factor = read_scalars(inputs.normalisation)["factor"] if "cs" in components else None
-read_strings = cache(lambda path: read_map(path)[0] * factor)  # one map serves many
+command = rerun_command()
 
-stored = {name: read_strings if name == "cs" else (lambda p: read_map(p)[0]) for name in components}
 
-for index, label in enumerate(params.realisations):
-    maps = {name: stored[name](inputs[name][index]) for name in components}
-    columns = mixture_statistics(params.mixture, maps, params.alpha, int(label), settings)
-    write_stats(snakemake.output.stats[index], columns, {"config_digest": params.digest})
+@cache  # one string map serves many realisations
+def read_component(name: str, path: str, realisation: int):
+    """The map at ``path``, refused unless it is ``name``'s map of ``realisation``."""
+    identity = map_identity(
+        name, realisation, params.maps["root_seed"], params.maps["digests"][name]
+    )
+    remedy = f"{command} --force {path} && {command}"
+    return read_map(path, remedy, identity)[0]
+
+
+try:
+    factor = None
+    if "cs" in components:
+        remedy = f"{command} --force {inputs.normalisation} && {command}"
+        factor = read_scalars(inputs.normalisation, remedy)["factor"]
+    for index, label in enumerate(params.realisations):
+        maps = {}
+        for name in components:
+            realisation = int(label)
+            if name == "cs":
+                realisation = string_map_index(realisation, params.maps["n_string_maps"])
+            maps[name] = read_component(name, inputs[name][index], realisation)
+        if factor is not None:
+            maps["cs"] = maps["cs"] * factor
+        columns = mixture_statistics(params.mixture, maps, params.alpha, int(label), settings)
+        write_stats(snakemake.output.stats[index], columns, {"config_digest": params.digest})
+except CorruptFileError as error:
+    sys.exit(f"{snakemake.rule}: {error}")  # the message and its remedy, no traceback

@@ -18,7 +18,7 @@ params = snakemake.params
 command = rerun_command()
 remedy = f"{command} --force {{path}} && {command}"
 try:
-    per_map = add_group_column(read_all_stats(snakemake.input.stats, remedy))
+    per_map = add_group_column(read_all_stats(snakemake.input.stats, remedy, params.identities))
 except CorruptFileError as error:
     sys.exit(f"kurtosis_table: {error}")  # the message, without a traceback
 tension = (read_scalars(snakemake.input.normalisation)["factor"], params.g_mu)

@@ -150,13 +150,59 @@ def _open_for_reading(path: str | os.PathLike[str], what: str, remedy: str | Non
     return _open_verified(path, what, remedy)[0]
 
 
+def _same_value(found: Any, expected: Any) -> bool:
+    if isinstance(expected, (tuple, list)) or isinstance(found, np.ndarray):
+        return np.array_equal(np.asarray(found).ravel(), np.asarray(expected).ravel())
+    if isinstance(found, bytes):
+        found = found.decode()
+    return found == expected
+
+
+def _plain(value: Any) -> Any:
+    """An attribute as the user wrote it (text, a number, a list), for a message."""
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value.item() if isinstance(value, np.generic) else value
+
+
+def _check_identity(
+    path: str | os.PathLike[str],
+    what: str,
+    found: Mapping[str, Any],
+    expected: Mapping[str, Any],
+    remedy: str | None,
+) -> None:
+    """Refuse a file whose identity (component, realisation, digest, ...) is not the one
+    its path stands for: a file copied over another keeps a valid checksum."""
+    for key, value in expected.items():
+        if key not in found or not _same_value(found[key], value):
+            held = "nothing" if key not in found else repr(_plain(found[key]))
+            hint = f"; regenerate it with: {remedy}" if remedy else "; regenerate it"
+            raise CorruptFileError(
+                f"{what} {os.fspath(path)!r} holds {key} = {held}, expected {value!r} "
+                f"for this file (copied or left from another run?){hint}"
+            )
+
+
 def read_map(
-    path: str | os.PathLike[str], remedy: str | None = None
+    path: str | os.PathLike[str],
+    remedy: str | None = None,
+    expected: Mapping[str, Any] | None = None,
 ) -> tuple[np.ndarray, dict[str, Any]]:
-    """A stored map as float64 and its attributes."""
+    """A stored map as float64 and its attributes.
+
+    With ``expected`` (attributes the map must hold, e.g.
+    :func:`nongauss.study.map_identity`) a map of another component, realisation or
+    configuration is refused with a :class:`CorruptFileError` naming the file.
+    """
     handle, datasets = _open_verified(path, "map file", remedy)
     with handle:  # the values as read for the checksum: the map is decompressed once
-        return np.asarray(datasets["map"], dtype=np.float64), dict(handle["map"].attrs)
+        attrs = dict(handle["map"].attrs)
+        if expected:
+            _check_identity(path, "map file", attrs, expected, remedy)
+        return np.asarray(datasets["map"], dtype=np.float64), attrs
 
 
 def stats_rows(
@@ -202,8 +248,13 @@ def write_stats(
         _set_attrs(handle, {"nongauss_version": __version__, **attrs})
 
 
-def _stats_columns(path: str | os.PathLike[str], remedy: str | None) -> dict[str, np.ndarray]:
-    """The columns of a per-map statistics file, as read for its checksum."""
+def _stats_columns(
+    path: str | os.PathLike[str],
+    remedy: str | None,
+    identity: Mapping[str, Any] | None = None,
+) -> dict[str, np.ndarray]:
+    """The columns of a per-map statistics file, as read for its checksum; with
+    ``identity`` (:func:`nongauss.study.stats_identity`) checked to be that file's."""
     handle, datasets = _open_verified(path, "statistics file", remedy)
     with handle:
         try:
@@ -213,8 +264,25 @@ def _stats_columns(path: str | os.PathLike[str], remedy: str | None) -> dict[str
             raise CorruptFileError(
                 f"statistics file {os.fspath(path)!r} is incomplete ({error}){hint}"
             ) from None
+        attrs = dict(handle.attrs)
     for name in _TEXT_COLUMNS:
         columns[name] = columns[name].astype(str)
+    if identity:
+        alpha = identity["alpha"]
+        alphas = np.unique(columns["alpha"])
+        found = {
+            "config_digest": attrs.get("config_digest"),
+            "realisation": sorted(set(columns["realisation"].tolist())),
+            "dataset": sorted(set(columns["dataset"].tolist())),
+            "alpha": "none" if np.isnan(alphas).all() else alphas.tolist(),
+        }
+        expected = {
+            "config_digest": identity["config_digest"],
+            "realisation": [identity["realisation"]],
+            "dataset": sorted(identity["datasets"]),
+            "alpha": "none" if alpha is None else [float(alpha)],
+        }
+        _check_identity(path, "statistics file", found, expected, remedy)
     return columns
 
 
@@ -226,18 +294,26 @@ def read_stats(path: str | os.PathLike[str], remedy: str | None = None) -> pd.Da
 
 
 def read_all_stats(
-    paths: Iterable[str | os.PathLike[str]], remedy: str | None = None
+    paths: Iterable[str | os.PathLike[str]],
+    remedy: str | None = None,
+    identities: Iterable[Mapping[str, Any]] | None = None,
 ) -> pd.DataFrame:
     """Every per-map statistics file of ``paths``, one table (in the order given).
 
     ``remedy`` may hold ``{path}``: the command that regenerates a corrupt file, named
-    in the :class:`CorruptFileError`.
+    in the :class:`CorruptFileError`. ``identities``, parallel to ``paths``
+    (:func:`nongauss.study.stats_identity`), are what each file must hold: a file of
+    another map, realisation, α or configuration is refused, named.
     """
     import pandas as pd
 
+    paths = list(paths)
+    identities = list(identities) if identities is not None else [None] * len(paths)
+    if len(identities) != len(paths):
+        raise ValueError(f"{len(identities)} identities for {len(paths)} statistics files")
     tables = [
-        _stats_columns(path, remedy.format(path=os.fspath(path)) if remedy else None)
-        for path in paths
+        _stats_columns(path, remedy.format(path=os.fspath(path)) if remedy else None, identity)
+        for path, identity in zip(paths, identities, strict=True)
     ]
     if not tables:
         return pd.DataFrame({name: [] for name in STATS_COLUMNS})

@@ -8,6 +8,7 @@ it is complete (:func:`nongauss.io.atomic.atomic_path`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +22,7 @@ __all__ = [
     "InputError",
     "check_user_map",
     "file_suffix",
+    "output_files",
     "read_user_array",
     "read_user_map",
     "write_user_map",
@@ -170,11 +172,19 @@ def check_user_map(data: Any, name: str = "map") -> np.ndarray:
         raise InputError(str(error)) from None
 
 
+def output_files(out: Path, companions: Sequence[str] = ("products",)) -> list[Path]:
+    """Every file :func:`write_user_table` writes for ``out``: the table, and for CSV each
+    companion ``<out>_<name>.csv`` beside it (HDF5 holds them as groups of one file)."""
+    if file_suffix(out) != ".csv":
+        return [out]
+    return [out, *(out.with_name(f"{out.stem}_{name}.csv") for name in companions)]
+
+
 def write_user_table(
     out: Path, table: Any, products: Any, others: dict[str, Any] | None = None
 ) -> None:
     """The CLI's table (and products, and ``others`` by name): CSV (each companion beside
-    it, ``<out>_<name>.csv``) or HDF5 (a group each), atomically."""
+    it, ``<out>_<name>.csv``, :func:`output_files`) or HDF5 (a group each), atomically."""
     companions = {"products": products, **(others or {})}
     if file_suffix(out) == ".csv":
         with atomic_path(out) as temporary:
