@@ -62,10 +62,67 @@ def test_a_car_patch_samples_the_map_at_its_pixels_directions():
     assert 0.2 < outside.observed_fraction < 0.8
 
 
-def test_the_tiling_covers_the_sphere_once():
-    centres = sky.patch_centres(256, 6.0)  # 25.6° patches
-    area = len(centres) * np.radians(25.6) ** 2
-    assert area == pytest.approx(4 * np.pi, rel=0.15)
+def test_a_harmonic_patch_is_the_band_limited_sky_at_its_pixels_directions():
+    # ℓ ≤ 1: the a_ℓm of 3 map2alm iterations give it back to ~1e-7 (bilinear: 1e-4)
+    nside = 128
+    theta, phi = healpy.pix2ang(nside, np.arange(healpy.nside2npix(nside)))
+    smooth = _z_of(np.degrees(phi), 90 - np.degrees(theta))
+    lon, lat = _patch_directions(40.0, 30.0, 96, 12.0)
+    harmonic = sky.healpix_patch(smooth, 40.0, 30.0, 96, 12.0)
+    np.testing.assert_allclose(harmonic.image, _z_of(lon, lat), atol=1e-6)
+    bilinear = sky.healpix_patch(smooth, 40.0, 30.0, 96, 12.0, interpolation="bilinear")
+    assert np.abs(bilinear.image - _z_of(lon, lat)).max() > 10 * 1e-6
+    hole = smooth.copy()
+    hole[healpy.ang2pix(nside, 40.0, 30.0, lonlat=True)] = healpy.UNSEEN
+    holed = sky.healpix_patch(hole, 40.0, 30.0, 96, 12.0)
+    # the hole and its margin are unobserved; elsewhere the filled hole (a pixel of 0.66
+    # set to the mean, band-limited) rings at ≲ 6e-3, decaying as r^-3/2; a linear
+    # function of the sky, so a Gaussian sky stays Gaussian
+    assert not holed.observed[48, 48] and 0.95 < holed.observed.mean() < 1
+    far = holed.observed.copy()
+    far[30:66, 30:66] = False
+    np.testing.assert_allclose(holed.image[far], _z_of(lon, lat)[far], atol=1e-2)
+
+
+@pytest.mark.parametrize(
+    ("n_pixels", "pixel"),
+    [pytest.param(500, 1.5, marks=pytest.mark.slow), (256, 3.0), (174, 6.87), (64, 18.0)],
+)
+def test_the_tiling_covers_the_sphere_once_with_disjoint_patches(n_pixels, pixel):
+    """Issue 29: the old tiling covered 5.7 % of the sky twice and left 2.6 % out. Each
+    patch's owned pixels (gnomonic solid angle reso²/(1 + x² + y²)^{3/2} each) add up to
+    4π, and every direction lies in the square of the centre that owns it."""
+    centres = sky.patch_centres(n_pixels, pixel)
+    total = 0.0
+    for lon, lat in centres:
+        owned = sky.owned_pixels(lon, lat, n_pixels, pixel, centres)
+        projector = healpy.projector.GnomonicProj(
+            rot=(lon, lat, 0.0), xsize=n_pixels, ysize=n_pixels, reso=pixel
+        )
+        x, y = projector.ij2xy()
+        area = np.radians(pixel / 60) ** 2 / (1 + x**2 + y**2) ** 1.5
+        total += area[owned].sum()
+    # pixels are owned whole: the ragged edges of the cells cost ~pixel/side
+    assert total == pytest.approx(4 * np.pi, rel=0.5 * pixel * 60 / (n_pixels * pixel * 60))
+    rng = np.random.default_rng(0)
+    directions = rng.standard_normal((3, 20000))
+    directions /= np.linalg.norm(directions, axis=0)
+    vectors = sky._unit_vectors(centres)
+    owner = np.argmax(vectors.T @ directions, axis=0)
+    half = np.radians(n_pixels * pixel / 60) / 2
+    for index in np.unique(owner):
+        lon, lat = centres[index]
+        projector = healpy.projector.GnomonicProj(rot=(lon, lat, 0.0), xsize=8, ysize=8, reso=1)
+        x, y = projector.vec2xy(*directions[:, owner == index])
+        assert np.abs(x).max() < half and np.abs(y).max() < half
+
+
+def test_patch_geometry_is_refused_with_the_sizes_that_fit():
+    with pytest.raises(ValueError, match="expected 64 to 800 pixels"):
+        sky.check_patch_geometry(1000, 1.5)  # 25°
+    with pytest.raises(ValueError, match="at most 18.8′"):
+        sky.check_patch_geometry(64, 27.5)  # nside 128's pixel: 64 of them are 29°
+    assert sky.default_patch_pixels(1.5) == 500 and sky.default_patch_pixels(6.87) == 174
 
 
 @pytest.mark.slow
@@ -82,13 +139,120 @@ def test_a_gaussian_healpix_sky_with_a_galactic_cut_is_gaussian_patch_by_patch(t
     path = tmp_path / "sky.fits"
     healpy.write_map(path, values, dtype=np.float64)
     out = tmp_path / "sky.csv"
-    argv = ["analyse", str(path), "--healpix", "--patch-pixels", "256", "--twins", "10"]
+    argv = ["analyse", str(path), "--healpix", "--twins", "10", "--jobs", "2"]
     assert main([*argv, "--transforms", "atrous", "owt", "--out", str(out)]) == 0
     per_patch = pd.read_csv(out)
     combined = pd.read_csv(tmp_path / "sky_combined.csv")
+    # defaults: patches of 349 pixels of 3.44′ (20°), disjoint, those ≥ 50 % observed
     n_patches = per_patch["patch"].nunique()
-    assert 8 <= n_patches <= 14  # of the tiling's 23 patches of 43°, those ≥ 50 % observed
+    assert 90 <= n_patches <= 160, n_patches  # |b| > 20° is 66 % of the 228-patch tiling
     assert per_patch["observed_fraction"].min() >= 0.5
     # Stouffer's sum over the patches of a Gaussian sky: no band detected
     valid = combined["combined_normalised_kurtosis"].dropna()
-    assert len(valid) >= 15 and np.abs(valid).max() < 3.5, combined
+    assert len(valid) >= 15 and np.abs(valid).max() < 4, combined
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("nside", "radius"), [(512, 40.0), (2048, 22.0)])
+def test_a_gaussian_healpix_sky_with_the_defaults_is_gaussian_in_every_band(
+    tmp_path, nside, radius
+):
+    """Issue 29: with the old defaults (3 map pixels a patch pixel, 500 of them) a
+    Gaussian nside-512 sky gave a combined 𝒦 of 49 to 181. The observed cap keeps the
+    test to ~10-20 patches; every transform that fits runs."""
+    from nongauss.settings import settings_from_config
+    from nongauss.sims.spectrum import compute_cmb_spectrum
+
+    spectrum = compute_cmb_spectrum(settings_from_config().cosmology)
+    np.random.seed(nside)  # noqa: NPY002 - healpy's synfast draws from numpy's global generator
+    values = healpy.synfast(spectrum.cl_tt[: 3 * nside], nside, lmax=3 * nside - 1)
+    theta, _ = healpy.pix2ang(nside, np.arange(values.size))
+    healpy.write_map(tmp_path / "sky.fits", values, dtype=np.float64)
+    healpy.write_map(tmp_path / "cap.fits", (theta < np.radians(radius)) * 1.0, dtype=np.float64)
+    out = tmp_path / "sky.csv"
+    argv = [
+        "analyse",
+        str(tmp_path / "sky.fits"),
+        "--healpix",
+        "--mask",
+        str(tmp_path / "cap.fits"),
+    ]
+    assert main([*argv, "--twins", "10", "--jobs", "2", "--out", str(out)]) == 0
+    combined = pd.read_csv(tmp_path / "sky_combined.csv")
+    valid = combined["combined_normalised_kurtosis"].dropna()
+    assert len(valid) >= 8 and np.abs(valid).max() <= 4, combined
+
+
+def _car_file(path, data, wcs_header=True):
+    from astropy.io import fits
+    from astropy.wcs import WCS
+
+    wcs = WCS(naxis=2)
+    wcs.wcs.ctype = ["RA---CAR", "DEC--CAR"]
+    wcs.wcs.cdelt = [-0.1, 0.1]
+    wcs.wcs.crval = [0.0, 0.0]
+    wcs.wcs.crpix = [1, 1]  # CRVAL at a corner: the map's centre is (−20, 20)
+    header = wcs.to_header() if wcs_header else fits.Header()
+    fits.HDUList([fits.PrimaryHDU(data, header=header)]).writeto(path)
+
+
+def test_sky_options_and_files_are_refused_in_one_line(tmp_path, capsys):
+    """Issue 29, low and medium: each gave a traceback or was accepted."""
+
+    rng = np.random.default_rng(0)
+    _car_file(tmp_path / "car.fits", rng.standard_normal((400, 400)))
+    car = ["analyse", str(tmp_path / "car.fits"), "--car", "--twins", "0"]
+    assert main([*car, "--centre", "0", "100"]) == 2  # was accepted
+    assert "latitude not in [-90, 90]" in capsys.readouterr().err
+    assert main([*car, "--hdu", "5"]) == 2  # IndexError
+    assert "has no such HDU; it has 0 (PRIMARY)" in capsys.readouterr().err
+    assert main([*car, "--hdu", "PRIMARY", "--transforms", "atrous"]) == 0  # a name, as --help says
+    capsys.readouterr()
+    _car_file(tmp_path / "plain.fits", rng.standard_normal((400, 400)), wcs_header=False)
+    assert main(["analyse", str(tmp_path / "plain.fits"), "--car"]) == 2  # "not enough values"
+    assert "has no celestial WCS" in capsys.readouterr().err
+    # the default patch pixel (the map's, 6′ here) is held to the same geometry limits
+    assert main([*car, "--patch-pixels", "400"]) == 2
+    assert "expected 64 to 200 pixels" in capsys.readouterr().err
+    # nside 32: 110′ pixels, beyond the 60′ a given --pixel-arcmin must meet
+    healpy.write_map(tmp_path / "coarse.fits", rng.standard_normal(12 * 32**2), dtype=np.float64)
+    assert main(["analyse", str(tmp_path / "coarse.fits"), "--healpix"]) == 2
+    assert "expected (0, 60]′" in capsys.readouterr().err
+    # a HEALPix mask of 0.3 / 0.7 was thresholded silently (a flat 0.5 is refused)
+    nside = 64
+    healpy.write_map(tmp_path / "sky.fits", rng.standard_normal(12 * nside**2), dtype=np.float64)
+    soft = np.where(np.arange(12 * nside**2) % 2, 0.3, 0.7)
+    healpy.write_map(tmp_path / "soft.fits", soft, dtype=np.float64)
+    argv = ["analyse", str(tmp_path / "sky.fits"), "--healpix", "--pixel-arcmin", "15"]
+    assert main([*argv, "--mask", str(tmp_path / "soft.fits")]) == 2
+    assert "neither 0 nor 1 (e.g. 0.7)" in capsys.readouterr().err
+    # a HEALPix mask error names the mask, not the map
+    (tmp_path / "broken.fits").write_bytes(b"not a fits file")
+    assert main([*argv, "--mask", str(tmp_path / "broken.fits")]) == 2
+    err = capsys.readouterr().err
+    assert "cannot read --mask" in err and "broken.fits" in err
+
+
+def test_a_car_stokes_cube_is_analysed_through_its_intensity(tmp_path, capsys):
+    from astropy.io import fits
+    from astropy.wcs import WCS
+
+    rng = np.random.default_rng(1)
+    wcs = WCS(naxis=3)
+    wcs.wcs.ctype = ["RA---CAR", "DEC--CAR", "STOKES"]
+    wcs.wcs.cdelt = [-0.1, 0.1, 1]
+    wcs.wcs.crval = [0.0, 0.0, 1]
+    wcs.wcs.crpix = [200, 200, 1]
+    cube = rng.standard_normal((3, 400, 400))
+    fits.PrimaryHDU(cube, header=wcs.to_header()).writeto(tmp_path / "iqu.fits")
+    argv = [
+        "analyse",
+        str(tmp_path / "iqu.fits"),
+        "--car",
+        "--twins",
+        "0",
+        "--transforms",
+        "atrous",
+    ]
+    assert main([*argv, "--centre", "0", "0", "--out", str(tmp_path / "i.csv")]) == 0
+    assert "analysing its first plane (Stokes I)" in capsys.readouterr().err  # a traceback

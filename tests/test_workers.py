@@ -1,5 +1,6 @@
 """Twins over worker processes: the same numbers as in one process, and honest failures."""
 
+import os
 import subprocess
 import sys
 
@@ -110,3 +111,40 @@ def test_masked_twins_with_ridgelets_and_curvelets_equal_over_processes():
         for j in (1, 2)
     ]
     pd.testing.assert_frame_equal(tables[1], tables[0], check_exact=True)
+
+
+def test_a_config_plugin_transform_runs_in_the_workers(tmp_path):
+    """Issue 29: with --jobs 2 the workers never imported the config's plugins
+    (``WorkerError: ValueError: unknown transforms ['laplacian']``). The plugin is found
+    on the caller's sys.path only (no PYTHONPATH), as from a script's own folder."""
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    plugin = Path(__file__).parent / "workflow" / "plugins" / "toy_laplacian.py"
+    shutil.copy(plugin, tmp_path / plugin.name)
+    np.save(tmp_path / "map.npy", np.random.default_rng(2).standard_normal((128, 128)) ** 3)
+    (tmp_path / "toy.yaml").write_text(
+        "plugins: [toy_laplacian]\ntransforms:\n  laplacian:\n    step: 2\n"
+    )
+    script = (
+        "import sys; sys.path.insert(0, sys.argv[1]); from nongauss.cli import main; "
+        "sys.exit(main(sys.argv[2:]))"
+    )
+    tables = []
+    for jobs in ("1", "2"):
+        out = tmp_path / f"jobs{jobs}.csv"
+        argv = ["analyse", "map.npy", "--config", "toy.yaml", "--twins", "4", "--jobs", jobs]
+        argv += ["--transforms", "laplacian", "atrous", "--out", str(out)]
+        environment = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+        done = subprocess.run(
+            [sys.executable, "-c", script, str(tmp_path), *argv],
+            cwd=tmp_path,
+            env=environment,
+            capture_output=True,
+            text=True,
+        )
+        assert done.returncode == 0, done.stderr
+        tables.append(out.read_bytes())
+    assert tables[0] == tables[1] and b"laplacian" in tables[0]

@@ -180,54 +180,125 @@ def _map_and_mask(args: argparse.Namespace):
     return check_user_map(image, args.map), observed
 
 
-def _sky_patches(args: argparse.Namespace) -> list:
+def _binary_sky_mask(values: np.ndarray, name: str) -> np.ndarray:
+    """A sky mask of 0 and 1 (NaN/UNSEEN: 0), or a one-line refusal naming it."""
+    from nongauss.flatsky import HEALPIX_UNSEEN
+
+    values = np.where(np.isfinite(values) & (values != HEALPIX_UNSEEN), values, 0.0)
+    strange = ~np.isin(values, (0.0, 1.0))
+    if strange.any():
+        raise InputError(
+            f"--mask {name!r}: {int(strange.sum())} pixels are neither 0 nor 1 (e.g. "
+            f"{values[strange][0]:g}): expected a mask of 0 (unobserved) and 1 (observed); "
+            "threshold an apodised mask yourself"
+        )
+    return values
+
+
+def _fits_hdu(hdus, given: str | None, name: str):
+    """The HDU --hdu names (a number or an EXTNAME), or the first with data."""
+    if given is None:
+        found = next((h for h in hdus if h.data is not None), None)
+        if found is None:
+            raise InputError(f"{name!r} has no HDU with data")
+        return found
+    try:
+        return hdus[int(given)] if given.lstrip("-").isdigit() else hdus[given]
+    except (IndexError, KeyError):
+        names = [f"{i} ({h.name})" for i, h in enumerate(hdus)]
+        raise InputError(
+            f"--hdu {given!r}: {name!r} has no such HDU; it has {', '.join(names)}"
+        ) from None
+
+
+def _car_image(hdu, name: str):
+    """The 2-D intensity of a CAR HDU and its celestial WCS (a STOKES or frequency cube:
+    its first plane, I), or a one-line refusal."""
+    from astropy.wcs import WCS
+
+    if hdu.data is None:
+        raise InputError(f"{name!r}: the HDU {hdu.name!r} holds no image")
+    wcs = WCS(hdu.header)
+    if not wcs.has_celestial:
+        raise InputError(
+            f"{name!r}: the HDU {hdu.name!r} has no celestial WCS (CTYPE1/2 such as "
+            "RA---CAR, DEC--CAR): --car needs the map's sky coordinates"
+        )
+    data = np.asarray(hdu.data, dtype=np.float64)
+    if data.ndim > 2:  # numpy's axes are the WCS's reversed: the celestial ones last
+        print(
+            f"nongauss analyse: {name!r} is a {data.ndim}-D cube {data.shape}: "
+            "analysing its first plane (Stokes I)",
+            file=sys.stderr,
+        )
+        data = data.reshape(-1, *data.shape[-2:])[0]
+    if data.ndim != 2:
+        raise InputError(f"{name!r}: expected a 2-D image, got shape {data.shape}")
+    return data, wcs.celestial
+
+
+def _sky_patches(args: argparse.Namespace, settings_for) -> list:
     """The flat patches of a HEALPix (--healpix) or CAR/WCS (--car) sky map."""
     from nongauss import sky
 
-    n, pixel = args.patch_pixels, args.pixel_arcmin
-    if pixel is not None and not 0 < pixel <= 60 or n < 64:
+    if args.centre and not -90 <= args.centre[1] <= 90:
         raise InputError(
-            f"--patch-pixels {n} / --pixel-arcmin {pixel}: expected >= 64 pixels of (0, 60]′"
+            f"--centre {args.centre[0]:g} {args.centre[1]:g}: latitude not in [-90, 90]"
         )
+    if args.pixel_arcmin is not None and not 0 < args.pixel_arcmin <= 60:
+        raise InputError(f"--pixel-arcmin {args.pixel_arcmin}: expected (0, 60]′")
     centres = [tuple(args.centre)] if args.centre else None
     try:
         if args.healpix:
             import healpy
 
             values = healpy.read_map(args.map, field=0, dtype=np.float64)
-            if pixel is None:  # docs/masks.md: finer is not Gaussian
-                nside = healpy.npix2nside(values.size)
-                pixel = sky.default_pixel_arcmin(healpy.nside2resol(nside, arcmin=True))
-            mask = None
-            if args.mask not in (None, "unseen"):
-                mask = healpy.read_map(args.mask, field=0, dtype=np.float64)
-            patches = list(
-                sky.patches_of_healpix(values, n, pixel, mask, args.min_observed, centres)
-            )
+            map_pixel = healpy.nside2resol(healpy.npix2nside(values.size), arcmin=True)
         else:
             from astropy.io import fits
-            from astropy.wcs import WCS
 
             with fits.open(args.map) as hdus:
-                hdu = (
-                    hdus[int(args.hdu)] if args.hdu else next(h for h in hdus if h.data is not None)
-                )
-                image, wcs = np.asarray(hdu.data, dtype=np.float64), WCS(hdu.header)
-            mask = None
-            if args.mask not in (None, "unseen"):
-                mask = read_user_array(args.mask, hdu=args.mask_hdu, what="mask", any_image=True)
-            if centres is None:
-                centres = [tuple(float(v) for v in wcs.celestial.wcs.crval)]
-            if pixel is None:  # as for HEALPix
-                scale = 60 * float(np.abs(wcs.celestial.pixel_scale_matrix).max())
-                pixel = sky.default_pixel_arcmin(scale)
-            patches = [sky.car_patch(image, wcs, lon, lat, n, pixel, mask) for lon, lat in centres]
-            patches = [p for p in patches if p.observed_fraction >= args.min_observed]
+                image, wcs = _car_image(_fits_hdu(hdus, args.hdu, args.map), args.map)
+            map_pixel = 60 * float(np.abs(wcs.pixel_scale_matrix).diagonal().min())
     except ImportError as error:
         raise InputError(str(error)) from None
-    except (OSError, ValueError, StopIteration) as error:
-        raise InputError(f"cannot read sky map {args.map!r}: {error}") from None
-    said = f"{len(patches)} patches of {n}×{n} pixels of {pixel:.3g}′"
+    except (OSError, ValueError, TypeError) as error:
+        hint = " (a HEALPix map? pass --healpix)" if args.car else ""
+        raise InputError(f"cannot read sky map {args.map!r}: {error}{hint}") from None
+    pixel = args.pixel_arcmin or sky.default_pixel_arcmin(map_pixel)
+    n = args.patch_pixels or sky.default_patch_pixels(pixel)
+    try:
+        sky.check_patch_geometry(n, pixel)
+    except ValueError as error:
+        raise InputError(f"--patch-pixels / --pixel-arcmin: {error}") from None
+    settings_for(n)  # the memory and time of the patches' analyses, before cutting them
+    mask = None
+    if args.mask not in (None, "unseen"):
+        try:
+            if args.healpix:
+                mask = healpy.read_map(args.mask, field=0, dtype=np.float64)
+            else:
+                mask = read_user_array(args.mask, hdu=args.mask_hdu, what="mask", any_image=True)
+        except (OSError, ValueError, TypeError) as error:
+            raise InputError(f"cannot read --mask {args.mask!r}: {error}") from None
+        mask = _binary_sky_mask(mask, args.mask)
+        size = values.size if args.healpix else image.shape
+        if mask.size != values.size if args.healpix else mask.shape != image.shape:
+            raise InputError(f"--mask {args.mask!r} has {mask.shape}, the map {size}")
+    if args.healpix:
+        patches = list(sky.patches_of_healpix(values, n, pixel, mask, args.min_observed, centres))
+    else:
+        tiled = centres is None
+        if tiled:
+            centres = sky.patch_centres(n, pixel)
+        patches = []
+        for lon, lat in centres:
+            patch = sky.car_patch(image, wcs, lon, lat, n, pixel, mask)
+            if tiled and patch.observed.any():
+                patch = patch.owning(sky.owned_pixels(lon, lat, n, pixel, centres))
+            if patch.observed_fraction >= args.min_observed:
+                patches.append(patch)
+    said = f"{len(patches)} patches of {n}×{n} pixels of {pixel:.3g}′ ({n * pixel / 60:.1f}°)"
     print(f"nongauss analyse: {said}", file=sys.stderr)
     if not patches:
         raise InputError(
@@ -241,14 +312,50 @@ def sky_command(args: argparse.Namespace, out: Path | None) -> int:
     from nongauss.seeds import generator
     from nongauss.sky import analyse_patches
 
-    patches = _sky_patches(args)
-    settings = _settings(args.config, (args.patch_pixels, args.patch_pixels))
+    chosen: dict = {}
+
+    def settings_for(n_pixels: int) -> None:
+        from nongauss.registry import transform_instances
+
+        settings = _settings(args.config, (n_pixels, n_pixels))
+        instances = transform_instances(settings.transforms)
+        known = [i.table_name for i in instances]
+        unknown = [name for name in args.transforms or () if name not in known]
+        if unknown:
+            raise InputError(f"unknown transforms {unknown}: expected some of {known}")
+        fit = [i.table_name for i in instances if i.min_pixels <= n_pixels]
+        wanted = args.transforms or known
+        too_big = [name for name in wanted if name not in fit]
+        if too_big and args.transforms:
+            raise InputError(
+                f"patches of {n_pixels} pixels are too small for {too_big}: "
+                f"run those that fit with --transforms {' '.join(fit)}"
+                if fit
+                else f"patches of {n_pixels} pixels are too small for every transform"
+            )
+        if too_big:
+            if not fit:
+                raise InputError(f"patches of {n_pixels} pixels are too small for every transform")
+            print(
+                f"nongauss analyse: patches of {n_pixels} pixels: {', '.join(too_big)} left "
+                "out (too few pixels a side; a finer map, or --pixel-arcmin smaller)",
+                file=sys.stderr,
+            )
+        transforms = [name for name in wanted if name in fit]
+        chosen.update(transforms=transforms)
+        check_analysis_cost(
+            (n_pixels, n_pixels), settings, transforms, args.twins, args.ignore_memory_limit
+        )
+        chosen.update(settings=settings)
+
+    patches = _sky_patches(args, settings_for)
+    settings = chosen["settings"]
     per_patch, combined = analyse_patches(
         patches,
         args.twins,
         generator(args.seed, "twin", 0, 0),
         settings,
-        args.transforms,
+        chosen["transforms"],
         progress=lambda items, n: progress(items, n, "patches"),
         jobs=args.jobs,
     )
@@ -456,14 +563,18 @@ def build_parser() -> argparse.ArgumentParser:
         nargs=2,
         type=float,
         metavar=("LON", "LAT"),
-        help="one patch at this centre, degrees (default: tile the sky; --car: the WCS centre)",
+        help="one patch at this centre, degrees (default: tile the sky with disjoint patches)",
     )
-    sky.add_argument("--patch-pixels", type=int, default=500, help="patch side (default 500)")
+    sky.add_argument(
+        "--patch-pixels",
+        type=int,
+        help="patch side in pixels (default 500, or as many as 20° holds)",
+    )
     sky.add_argument(
         "--pixel-arcmin",
         type=float,
-        help="patch pixel, arcmin (default: three of the sky map's pixels; finer sampling of "
-        "a pixelised sky is not Gaussian at the finest scales, docs/masks.md)",
+        help="patch pixel, arcmin (default: the sky map's own pixel, resampled harmonically "
+        "for HEALPix and by a cubic spline for CAR; docs/masks.md)",
     )
     sky.add_argument(
         "--min-observed",
@@ -503,6 +614,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``nongauss``; returns the exit status."""
     from nongauss.limits import MemoryLimitError
     from nongauss.settings import ConfigError
+    from nongauss.workers import WorkerError
 
     args = build_parser().parse_args(argv)
     try:
@@ -510,6 +622,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (InputError, ConfigError, ValueError, MemoryLimitError) as error:
         print(f"nongauss {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except WorkerError as error:
+        print(
+            f"nongauss {args.command}: error: {error} (rerun; --jobs 1 works in-process)",
+            file=sys.stderr,
+        )
+        return 1
+    except OSError as error:  # a write that failed after the checks (disk full, removed folder)
+        print(f"nongauss {args.command}: error: {error}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"nongauss {args.command}: interrupted; nothing was written", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -31,6 +31,7 @@ from nongauss import geometry
 
 __all__ = [
     "COMPONENTS",
+    "IMPORTED_PLUGINS",
     "PLUGINS_VARIABLE",
     "TRANSFORMS",
     "Component",
@@ -164,6 +165,10 @@ def register_component(component: Component, replace: bool = False) -> Component
 PLUGINS_VARIABLE = "NONGAUSS_PLUGINS"
 
 
+#: The plugin modules imported in this process, in order: worker processes import them too.
+IMPORTED_PLUGINS: list[str] = []
+
+
 def import_plugins(modules: Iterable[str]) -> None:
     """Import the modules a config names under ``plugins`` (each registers its entries)."""
     for module in modules:
@@ -171,6 +176,8 @@ def import_plugins(modules: Iterable[str]) -> None:
             importlib.import_module(module)
         except ImportError as error:
             raise ValueError(f"plugin module {module!r} cannot be imported: {error}") from None
+        if module not in IMPORTED_PLUGINS:
+            IMPORTED_PLUGINS.append(module)
 
 
 def transform_instances(

@@ -2,10 +2,21 @@
 
 The transforms work on flat square maps (paper §3: 500² pixels of 1.5′). A sky map is
 cut into gnomonic (tangent-plane) patches, each a square of ``n_pixels`` pixels of
-``pixel_arcmin`` around a centre, sampled at each patch pixel's direction (the nearest
-HEALPix pixel; a CAR map bilinearly). The mask goes with the map: a HEALPix UNSEEN or
-NaN pixel, or a 0 of the given mask, is unobserved in the patch, and so is any patch
-pixel outside a CAR map's footprint. Needs ``healpy`` (``pip install -e ".[sky]"``).
+``pixel_arcmin`` around a centre. By default a patch pixel is the map's own pixel
+(HEALPix: ``nside2resol``) and a patch is at most :data:`MAX_SIDE_DEG` across (500
+pixels when they fit), so that the tangent plane stays close to the sphere.
+
+A HEALPix map is resampled harmonically by default: its a_ℓm (``map2alm``, 3
+iterations, ℓ < 3·nside) are synthesised exactly at each patch pixel's direction
+(``ducc0.sht.synthesis_general``), so that a Gaussian sky gives a Gaussian patch; the
+"bilinear" and "nearest" look-ups of the pixels are kept as options (they draw the
+pixelisation into the finest bands: measured in docs/masks.md). A CAR map is resampled
+by a cubic spline. The patches of :func:`patch_centres` overlap; each direction
+belongs to the patch whose centre is nearest (:func:`owned_pixels`), so the patches
+analysed are disjoint and cover the sphere. The mask goes with the map: a HEALPix
+UNSEEN or NaN pixel, or a 0 of the given mask, is unobserved in the patch (and, with
+the harmonic resampling, a margin around it), and so is any patch pixel outside a CAR
+map's footprint. Needs ``healpy`` and ``ducc0`` (``pip install -e ".[sky]"``).
 """
 
 from __future__ import annotations
@@ -17,40 +28,89 @@ from typing import Any
 import numpy as np
 
 __all__ = [
-    "MAP_PIXELS_PER_PATCH_PIXEL",
+    "MAX_SIDE_DEG",
+    "MIN_PATCH_PIXELS",
     "Patch",
-    "default_pixel_arcmin",
     "analyse_patches",
     "car_patch",
+    "check_patch_geometry",
+    "default_patch_pixels",
+    "default_pixel_arcmin",
+    "healpix_alm",
     "healpix_patch",
+    "owned_pixels",
     "patch_centres",
     "patches_of_healpix",
 ]
 
-
-#: A patch pixel spans this many of the sky map's pixels by default: a pixelised sky
-#: sampled finer is not Gaussian at the finest scales (Gaussian CMB at nside 1024, 23
-#: patches combined: à trous scale 1 𝒦 = 4.8 at 2 map pixels a patch pixel, 1.2 at 3).
-MAP_PIXELS_PER_PATCH_PIXEL = 3.0
+#: Largest patch side (degrees): beyond, the gnomonic plane stretches the sky at the
+#: patch's corners by more than 1/cos³(~14°) − 1 ≈ 9 % in area.
+MAX_SIDE_DEG = 20.0
+#: Smallest patch side in pixels (the transforms' own minimum, docs/transforms.md).
+MIN_PATCH_PIXELS = 64
+#: Ring spacing and along-ring spacing of the tiling, in patch sides. Neighbouring rings
+#: hold different numbers of patches, so a centre's nearest-centre cell reaches up to
+#: step/2 + step/8 from it (a hexagon's vertex): 0.75 keeps that (0.47 side) inside the
+#: patch's half side, and every direction lies in the square of its nearest centre.
+TILING_STEP = 0.75
 
 
 def default_pixel_arcmin(map_pixel_arcmin: float) -> float:
-    """The default patch pixel: :data:`MAP_PIXELS_PER_PATCH_PIXEL` of the map's pixels."""
-    return MAP_PIXELS_PER_PATCH_PIXEL * map_pixel_arcmin
+    """The default patch pixel: the map's own pixel (harmonic resampling keeps a
+    Gaussian sky Gaussian at it; docs/masks.md)."""
+    return float(map_pixel_arcmin)
+
+
+def default_patch_pixels(pixel_arcmin: float) -> int:
+    """500 pixels a side (the paper's), or as many as :data:`MAX_SIDE_DEG` holds."""
+    return int(min(500, np.floor(MAX_SIDE_DEG * 60.0 / pixel_arcmin)))
+
+
+def check_patch_geometry(n_pixels: int, pixel_arcmin: float) -> None:
+    """Refuse a patch too large for the tangent plane or too small for the transforms,
+    naming the sizes that fit."""
+    side = n_pixels * pixel_arcmin / 60.0
+    fit = int(np.floor(MAX_SIDE_DEG * 60.0 / pixel_arcmin))
+    if not 0 < pixel_arcmin <= 60:
+        raise ValueError(f"patch pixel {pixel_arcmin}′: expected (0, 60]′")
+    if fit < MIN_PATCH_PIXELS:
+        raise ValueError(
+            f"patch pixels of {pixel_arcmin:.3g}′: {MIN_PATCH_PIXELS} of them span "
+            f"{MIN_PATCH_PIXELS * pixel_arcmin / 60:.1f}°, more than the {MAX_SIDE_DEG:g}° "
+            f"a gnomonic patch may; give pixels of at most "
+            f"{MAX_SIDE_DEG * 60 / MIN_PATCH_PIXELS:.3g}′ "
+            "(a finer map, or --pixel-arcmin)"
+        )
+    if side > MAX_SIDE_DEG or n_pixels < MIN_PATCH_PIXELS:
+        raise ValueError(
+            f"patches of {n_pixels} pixels of {pixel_arcmin:.3g}′ ({side:.1f}° a side): "
+            f"expected {MIN_PATCH_PIXELS} to {fit} pixels ({MAX_SIDE_DEG:g}° at most: the "
+            "tangent plane distorts larger patches)"
+        )
 
 
 @dataclass(frozen=True)
 class Patch:
-    """A flat patch: its centre (degrees), its map and its observed pixels."""
+    """A flat patch: its centre (degrees), its map and its observed pixels; ``owned``
+    the pixels it owns in a tiling (:func:`owned_pixels`; None: all)."""
 
     lon: float
     lat: float
     image: np.ndarray
     observed: np.ndarray
+    owned: np.ndarray | None = None
 
     @property
     def observed_fraction(self) -> float:
-        return float(self.observed.mean())
+        """The observed share of the pixels the patch owns."""
+        if self.owned is None:
+            return float(self.observed.mean())
+        return float(self.observed.sum() / max(1, self.owned.sum()))
+
+    def owning(self, owned: np.ndarray) -> Patch:
+        """This patch keeping the pixels of ``owned`` only (the others unobserved)."""
+        observed = self.observed & owned
+        return Patch(self.lon, self.lat, np.where(observed, self.image, 0.0), observed, owned)
 
 
 def _healpy():
@@ -84,6 +144,53 @@ def _unobserved(values: np.ndarray) -> np.ndarray:
         return ~np.isfinite(values) | np.isclose(values, HEALPIX_UNSEEN, rtol=1e-6)
 
 
+def _healpix_unobserved(sky: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
+    bad = _unobserved(sky)
+    if mask is not None:
+        mask = np.asarray(mask, dtype=np.float64)
+        if mask.shape != sky.shape:
+            raise ValueError(f"mask has {mask.size} pixels, the HEALPix map {sky.size}")
+        bad |= ~(mask > 0.5) | ~np.isfinite(mask)
+    return bad
+
+
+def healpix_alm(sky: np.ndarray, mask: np.ndarray | None = None) -> np.ndarray:
+    """The a_ℓm (healpy's order, ℓ ≤ 3·nside − 1) of HEALPix map ``sky``, its unobserved
+    pixels (UNSEEN, NaN, a 0 of ``mask``) filled with the observed mean first."""
+    healpy = _healpy()
+    sky = np.asarray(sky, dtype=np.float64)
+    nside = healpy.npix2nside(sky.size)
+    bad = _healpix_unobserved(sky, mask)
+    if bad.all():
+        raise ValueError("no pixel of the HEALPix map is observed")
+    filled = np.where(bad, sky[~bad].mean(), sky)
+    return healpy.map2alm(filled, lmax=3 * nside - 1, iter=3, use_pixel_weights=False)
+
+
+def _synthesis(alm: np.ndarray, theta: np.ndarray, phi: np.ndarray, lmax: int) -> np.ndarray:
+    try:
+        import ducc0
+    except ImportError:
+        raise ImportError(
+            "harmonic resampling needs ducc0: pip install -e '.[sky]' (or pip install ducc0)"
+        ) from None
+    location = np.stack([theta, phi], axis=1).astype(np.float64)
+    values = ducc0.sht.synthesis_general(
+        alm=np.asarray(alm, dtype=np.complex128)[None],
+        spin=0,
+        lmax=lmax,
+        loc=location,
+        epsilon=1e-10,
+        nthreads=1,  # one thread: the same bits whatever the machine's cores
+    )
+    return values[0]
+
+
+#: Patch pixels this close (in patch pixels) to an unobserved one are unobserved too,
+#: with the harmonic resampling: the filled hole rings at the band limit's scale.
+HARMONIC_MARGIN = 2
+
+
 def healpix_patch(
     sky: np.ndarray,
     lon: float,
@@ -91,36 +198,46 @@ def healpix_patch(
     n_pixels: int = 500,
     pixel_arcmin: float = 1.5,
     mask: np.ndarray | None = None,
-    interpolation: str = "bilinear",
+    interpolation: str = "harmonic",
+    alm: np.ndarray | None = None,
 ) -> Patch:
     """The gnomonic patch of HEALPix map ``sky`` (RING order) centred on (lon, lat) in
     degrees; ``mask`` a HEALPix map of 1 (observed) and 0, or None (UNSEEN/NaN only).
 
-    "bilinear" interpolates between the four nearest HEALPix pixels (healpy's
-    ``get_interp_val``), "nearest" takes the pixel holding each direction; a patch pixel
-    is observed when every HEALPix pixel it draws on is.
+    "harmonic" (the default) synthesises the map's a_ℓm (``alm``: :func:`healpix_alm`,
+    computed here if not given) at each patch pixel's direction; "bilinear" interpolates
+    between the four nearest HEALPix pixels (healpy's ``get_interp_weights``),
+    "nearest" takes the pixel holding each direction. A patch pixel is observed when
+    every HEALPix pixel it draws on is (harmonic: the four nearest, and
+    :data:`HARMONIC_MARGIN` patch pixels around).
     """
     healpy = _healpy()
+    if interpolation not in ("harmonic", "bilinear", "nearest"):
+        raise ValueError(
+            f"interpolation {interpolation!r}: expected 'harmonic', 'bilinear' or 'nearest'"
+        )
     sky = np.asarray(sky, dtype=np.float64)
     nside = healpy.npix2nside(sky.size)
     x, y, z = _directions(lon, lat, n_pixels, pixel_arcmin)
-    bad = _unobserved(sky)
-    if mask is not None:
-        mask = np.asarray(mask)
-        if mask.shape != sky.shape:
-            raise ValueError(f"mask has {mask.size} pixels, the HEALPix map {sky.size}")
-        bad |= mask < 0.5
+    bad = _healpix_unobserved(sky, mask)
     if interpolation == "nearest":
         pixels = healpy.vec2pix(nside, x, y, z)
         image, observed = sky[pixels], ~bad[pixels]
-    elif interpolation == "bilinear":
-        theta, phi = healpy.vec2ang(np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1))
-        neighbours, weights = healpy.get_interp_weights(nside, theta, phi)
+        return Patch(lon, lat, np.where(observed, image, 0.0), observed)
+    theta, phi = healpy.vec2ang(np.stack([x.ravel(), y.ravel(), z.ravel()], axis=1))
+    neighbours, weights = healpy.get_interp_weights(nside, theta, phi)
+    observed = ~bad[neighbours].any(axis=0).reshape(x.shape)
+    if interpolation == "bilinear":
         clean = np.where(bad, 0.0, sky)
         image = (clean[neighbours] * weights).sum(axis=0).reshape(x.shape)
-        observed = ~bad[neighbours].any(axis=0).reshape(x.shape)
     else:
-        raise ValueError(f"interpolation {interpolation!r}: expected 'bilinear' or 'nearest'")
+        if alm is None:
+            alm = healpix_alm(sky, mask)
+        image = _synthesis(alm, theta, phi, 3 * nside - 1).reshape(x.shape)
+        if not observed.all():
+            from scipy.ndimage import binary_dilation
+
+            observed = ~binary_dilation(~observed, iterations=HARMONIC_MARGIN)
     return Patch(lon, lat, np.where(observed, image, 0.0), observed)
 
 
@@ -134,9 +251,10 @@ def car_patch(
     mask: np.ndarray | None = None,
 ) -> Patch:
     """The gnomonic patch of a map with a celestial ``wcs`` (astropy; CAR or any other
-    projection), sampled bilinearly; pixels outside the map or near a masked one (NaN,
-    UNSEEN, a 0 of ``mask``) are unobserved."""
-    from scipy.ndimage import map_coordinates
+    projection), resampled by a cubic spline; pixels outside the map or within
+    :data:`HARMONIC_MARGIN` patch pixels of a masked one (NaN, UNSEEN, a 0 of ``mask``)
+    are unobserved."""
+    from scipy.ndimage import binary_dilation, map_coordinates
 
     healpy = _healpy()
     x, y, z = _directions(lon, lat, n_pixels, pixel_arcmin)
@@ -146,29 +264,71 @@ def car_patch(
     image = np.asarray(image, dtype=np.float64)
     bad = _unobserved(image)
     if mask is not None:
-        mask = np.asarray(mask)
+        mask = np.asarray(mask, dtype=np.float64)
         if mask.shape != image.shape:
             raise ValueError(f"mask has shape {mask.shape}, the map {image.shape}")
-        bad |= mask < 0.5
-    coordinates = np.stack([row, column])
-    values = map_coordinates(np.where(bad, 0.0, image), coordinates, order=1, cval=np.nan)
-    # a patch pixel is observed when none of its four neighbours in the map is masked
-    touched = map_coordinates(bad.astype(np.float64), coordinates, order=1, cval=1.0)
-    observed = (touched == 0) & np.isfinite(values)
+        bad |= ~(mask > 0.5)
     shape = (n_pixels, n_pixels)
-    observed = observed.reshape(shape)
+    inside = (row >= 0) & (row <= image.shape[0] - 1) & (column >= 0)
+    inside &= column <= image.shape[1] - 1
+    coordinates = np.stack(
+        [np.clip(row, 0, image.shape[0] - 1), np.clip(column, 0, image.shape[1] - 1)]
+    )
+    filled = np.where(bad, image[~bad].mean() if (~bad).any() else 0.0, image)
+    values = map_coordinates(filled, coordinates, order=3, mode="nearest")
+    # a patch pixel is observed when none of its four neighbours in the map is masked,
+    # nor any within the spline's reach (the margin)
+    touched = map_coordinates(bad.astype(np.float64), coordinates, order=1, mode="nearest")
+    observed = ((touched == 0) & inside).reshape(shape)
+    if not observed.all():
+        observed = ~binary_dilation(~observed, iterations=HARMONIC_MARGIN)
     return Patch(lon, lat, np.where(observed, values.reshape(shape), 0.0), observed)
 
 
 def patch_centres(n_pixels: int = 500, pixel_arcmin: float = 1.5) -> list[tuple[float, float]]:
-    """Centres (lon, lat) in degrees of patches tiling the sphere: rings of latitude one
-    patch side apart, and along each ring as many patches as its circumference holds."""
+    """Centres (lon, lat) in degrees of patches tiling the sphere with overlap: a patch
+    at each pole, rings of latitude at most :data:`TILING_STEP` sides apart, and along
+    each ring enough patches that their spacing at the ring's edge nearer the equator
+    is at most that much; with :func:`owned_pixels` the patches cover every direction
+    once."""
     side = n_pixels * pixel_arcmin / 60.0
-    centres = []
-    for lat in np.arange(-90.0 + side / 2, 90.0, side):
-        count = max(1, int(np.floor(360.0 * np.cos(np.radians(lat)) / side)))
-        centres += [(float(lon), float(lat)) for lon in np.arange(count) * 360.0 / count]
+    step = TILING_STEP * side
+    n_steps = max(2, int(np.ceil(180.0 / step)))
+    spacing = 180.0 / n_steps
+    centres = [(0.0, -90.0)]
+    for lat in -90.0 + spacing * np.arange(1, n_steps):
+        edge = max(abs(lat) - spacing / 2, 0.0)
+        count = max(1, int(np.ceil(360.0 * np.cos(np.radians(edge)) / step)))
+        centres += [(float(k * 360.0 / count), float(lat)) for k in range(count)]
+    centres.append((0.0, 90.0))
     return centres
+
+
+def _unit_vectors(centres: list[tuple[float, float]]) -> np.ndarray:
+    lon, lat = np.radians(np.asarray(centres, dtype=np.float64)).T
+    return np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)])
+
+
+def owned_pixels(
+    lon: float,
+    lat: float,
+    n_pixels: int,
+    pixel_arcmin: float,
+    centres: list[tuple[float, float]],
+) -> np.ndarray:
+    """The pixels of the patch centred on (lon, lat) whose direction is nearer its centre
+    than any other of ``centres`` (ties to the first): disjoint patches that, with
+    :func:`patch_centres`, cover the sphere."""
+    directions = _directions(lon, lat, n_pixels, pixel_arcmin).reshape(3, -1)
+    vectors = _unit_vectors(centres)
+    own = _unit_vectors([(lon, lat)])[:, 0]
+    # only the centres whose patch can reach this one's (two diagonals apart)
+    side = np.radians(n_pixels * pixel_arcmin / 60.0)
+    near = vectors.T @ own > np.cos(min(np.pi, 2 * np.sqrt(2) * side))
+    nearest = np.argmax(vectors[:, near].T @ directions, axis=0)
+    mine = np.flatnonzero(near)[nearest]
+    index = int(np.argmax(vectors.T @ own))
+    return (mine == index).reshape(n_pixels, n_pixels)
 
 
 def patches_of_healpix(
@@ -178,11 +338,21 @@ def patches_of_healpix(
     mask: np.ndarray | None = None,
     min_observed: float = 0.5,
     centres: list[tuple[float, float]] | None = None,
+    interpolation: str = "harmonic",
 ) -> Iterator[Patch]:
-    """The patches of ``centres`` (default: :func:`patch_centres`, tiling the sphere)
-    with at least ``min_observed`` of their pixels observed."""
-    for lon, lat in centres if centres is not None else patch_centres(n_pixels, pixel_arcmin):
-        patch = healpix_patch(sky, lon, lat, n_pixels, pixel_arcmin, mask)
+    """The patches of ``centres`` with at least ``min_observed`` of their pixels observed.
+
+    By default the centres tile the sphere (:func:`patch_centres`) and each patch keeps
+    only the pixels it owns (:func:`owned_pixels`), so that the patches are disjoint;
+    given ``centres`` are cut whole. The a_ℓm are computed once for all patches.
+    """
+    tiled = centres is None
+    centres = patch_centres(n_pixels, pixel_arcmin) if tiled else centres
+    alm = healpix_alm(sky, mask) if interpolation == "harmonic" else None
+    for lon, lat in centres:
+        patch = healpix_patch(sky, lon, lat, n_pixels, pixel_arcmin, mask, interpolation, alm)
+        if tiled:
+            patch = patch.owning(owned_pixels(lon, lat, n_pixels, pixel_arcmin, centres))
         if patch.observed_fraction >= min_observed:
             yield patch
 

@@ -45,9 +45,15 @@ class WorkerPool:
         self.jobs = int(jobs)
 
     def __enter__(self) -> WorkerPool:
+        from nongauss.registry import IMPORTED_PLUGINS, PLUGINS_VARIABLE
         from nongauss.runtime import JOB_ENVIRONMENT
 
         environment = {**os.environ, **JOB_ENVIRONMENT}
+        if IMPORTED_PLUGINS:  # a config's plugins: the workers register them as well,
+            # found where this process found them (its script's folder, a notebook's cwd)
+            environment[PLUGINS_VARIABLE] = ",".join(IMPORTED_PLUGINS)
+            path = [entry or os.getcwd() for entry in sys.path]
+            environment["PYTHONPATH"] = os.pathsep.join(path)
         self._processes = [
             subprocess.Popen(
                 [sys.executable, "-m", "nongauss.workers"],
@@ -95,7 +101,7 @@ def _feed(process: subprocess.Popen, job: tuple, count: int, results: queue.Queu
         process.stdin.close()
         for _ in range(count):
             results.put(pickle.load(process.stdout))
-    except (EOFError, OSError, pickle.UnpicklingError):
+    except Exception:  # a pipe closed under the thread (EOF, OSError, a released buffer)
         status = process.wait()
         results.put((-1, None, f"a worker process stopped (exit status {status}): see above"))
 
