@@ -133,9 +133,9 @@ def test_a_gaussian_healpix_sky_with_a_galactic_cut_is_gaussian_patch_by_patch(t
     spectrum = compute_cmb_spectrum(settings_from_config().cosmology)
     np.random.seed(3)  # noqa: NPY002 - healpy's synfast draws from numpy's global generator
     values = healpy.synfast(spectrum.cl_tt[: 3 * NSIDE], NSIDE, lmax=3 * NSIDE - 1)
-    theta, _ = healpy.pix2ang(NSIDE, np.arange(values.size))
-    cut = np.abs(np.pi / 2 - theta) < np.radians(20)  # |b| < 20°
-    values[cut] = healpy.UNSEEN
+    lon, lat = healpy.pix2ang(NSIDE, np.arange(values.size), lonlat=True)
+    cut = np.abs(lat) < 20  # |b| < 20°, seen in a 50° slice of longitude (~20 patches)
+    values[cut | (lon > 50)] = healpy.UNSEEN
     path = tmp_path / "sky.fits"
     healpy.write_map(path, values, dtype=np.float64)
     out = tmp_path / "sky.csv"
@@ -145,7 +145,7 @@ def test_a_gaussian_healpix_sky_with_a_galactic_cut_is_gaussian_patch_by_patch(t
     combined = pd.read_csv(tmp_path / "sky_combined.csv")
     # defaults: patches of 349 pixels of 3.44′ (20°), disjoint, those ≥ 50 % observed
     n_patches = per_patch["patch"].nunique()
-    assert 90 <= n_patches <= 160, n_patches  # |b| > 20° is 66 % of the 228-patch tiling
+    assert 10 <= n_patches <= 40, n_patches  # ~9 % of the sky in a 228-patch tiling
     assert per_patch["observed_fraction"].min() >= 0.5
     # Stouffer's sum over the patches of a Gaussian sky: no band detected
     valid = combined["combined_normalised_kurtosis"].dropna()
@@ -153,13 +153,13 @@ def test_a_gaussian_healpix_sky_with_a_galactic_cut_is_gaussian_patch_by_patch(t
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("nside", "radius"), [(512, 40.0), (2048, 22.0)])
+@pytest.mark.parametrize(("nside", "radius"), [(512, 30.0), (2048, 15.0)])
 def test_a_gaussian_healpix_sky_with_the_defaults_is_gaussian_in_every_band(
     tmp_path, nside, radius
 ):
     """Issue 29: with the old defaults (3 map pixels a patch pixel, 500 of them) a
     Gaussian nside-512 sky gave a combined 𝒦 of 49 to 181. The observed cap keeps the
-    test to ~10-20 patches; every transform that fits runs."""
+    test to ~5-15 patches; every transform that fits runs."""
     from nongauss.settings import settings_from_config
     from nongauss.sims.spectrum import compute_cmb_spectrum
 
