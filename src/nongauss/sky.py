@@ -350,9 +350,14 @@ def patches_of_healpix(
     centres = patch_centres(n_pixels, pixel_arcmin) if tiled else centres
     alm = healpix_alm(sky, mask) if interpolation == "harmonic" else None
     for lon, lat in centres:
+        owned = owned_pixels(lon, lat, n_pixels, pixel_arcmin, centres) if tiled else None
+        # a cheap look-up first: a patch too little observed is not synthesised
+        probe = healpix_patch(sky, lon, lat, n_pixels, pixel_arcmin, mask, "nearest")
+        if (probe if owned is None else probe.owning(owned)).observed_fraction < min_observed:
+            continue
         patch = healpix_patch(sky, lon, lat, n_pixels, pixel_arcmin, mask, interpolation, alm)
-        if tiled:
-            patch = patch.owning(owned_pixels(lon, lat, n_pixels, pixel_arcmin, centres))
+        if owned is not None:
+            patch = patch.owning(owned)
         if patch.observed_fraction >= min_observed:
             yield patch
 
