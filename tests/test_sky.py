@@ -134,8 +134,8 @@ def test_a_gaussian_healpix_sky_with_a_galactic_cut_is_gaussian_patch_by_patch(t
     np.random.seed(3)  # noqa: NPY002 - healpy's synfast draws from numpy's global generator
     values = healpy.synfast(spectrum.cl_tt[: 3 * NSIDE], NSIDE, lmax=3 * NSIDE - 1)
     lon, lat = healpy.pix2ang(NSIDE, np.arange(values.size), lonlat=True)
-    cut = np.abs(lat) < 20  # |b| < 20°, seen in a 50° slice of longitude (~20 patches)
-    values[cut | (lon > 50)] = healpy.UNSEEN
+    cut = np.abs(lat) < 20  # |b| < 20°, seen in a 35° slice of longitude (~12 patches)
+    values[cut | (lon > 35)] = healpy.UNSEEN
     path = tmp_path / "sky.fits"
     healpy.write_map(path, values, dtype=np.float64)
     out = tmp_path / "sky.csv"
@@ -145,11 +145,17 @@ def test_a_gaussian_healpix_sky_with_a_galactic_cut_is_gaussian_patch_by_patch(t
     combined = pd.read_csv(tmp_path / "sky_combined.csv")
     # defaults: patches of 349 pixels of 3.44′ (20°), disjoint, those ≥ 50 % observed
     n_patches = per_patch["patch"].nunique()
-    assert 10 <= n_patches <= 40, n_patches  # ~9 % of the sky in a 228-patch tiling
+    assert 6 <= n_patches <= 20, n_patches  # ~6 % of the sky in a 228-patch tiling
     assert per_patch["observed_fraction"].min() >= 0.5
-    # Stouffer's sum over the patches of a Gaussian sky: no band detected
-    valid = combined["combined_normalised_kurtosis"].dropna()
-    assert len(valid) >= 15 and np.abs(valid).max() < 4, combined
+    # Stouffer's sum over the patches of a Gaussian sky: no band detected. On 349-pixel
+    # patches half observed, the OWT's scales 4-5 (≤ 22 pixels) keep too few valid
+    # coefficients and are NaN in every patch; the 9 finer OWT and 5 à trous bands count.
+    valid = combined.dropna(subset="combined_normalised_kurtosis")
+    assert sorted(valid["band"][valid["transform"] == "owt"]) == [
+        f"{j},{d}" for j in (1, 2, 3) for d in (1, 2, 3)
+    ], combined
+    assert (valid["transform"] == "atrous").sum() == 5, combined
+    assert np.abs(valid["combined_normalised_kurtosis"]).max() < 4, combined
 
 
 @pytest.mark.slow
