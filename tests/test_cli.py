@@ -377,6 +377,13 @@ def test_simulate_cmb_caches_the_camb_spectrum_on_disk(tmp_path, monkeypatch, ca
     assert main([*args, "--config", str(config)]) == 0
     assert len(calls) == 2
     np.testing.assert_array_equal(np.load(tmp_path / "b.npy"), maps[0])
+    # issue 29: a cache "folder" that is a file said "cached in …" though nothing was
+    monkeypatch.setenv(spectrum_module.CACHE_VARIABLE, str(tmp_path / "a.npy"))
+    capsys.readouterr()
+    assert main([*args, "--config", str(config)]) == 0
+    said = capsys.readouterr().err
+    assert "not cached" in said and "a.npy' is not a writable folder" in said, said
+    assert "cached in" not in said
 
 
 def _bad_inputs(folder):

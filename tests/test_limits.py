@@ -49,6 +49,14 @@ def test_the_limit_variable_caps_the_available_memory(monkeypatch):
         available_memory()
 
 
+@pytest.mark.parametrize("value", ["nan", "-5", "0", "inf"])
+def test_a_limit_variable_that_is_no_positive_size_is_refused(monkeypatch, value):
+    # issue 29: nan disabled the limit, -5 read as "-5e-09 GB available"
+    monkeypatch.setenv(MEMORY_VARIABLE, value)
+    with pytest.raises(ValueError, match=f"NONGAUSS_MEMORY_LIMIT='{value}': expected a positive"):
+        available_memory()
+
+
 def test_analyse_map_refuses_a_map_above_the_memory_before_any_work(monkeypatch):
     monkeypatch.setenv(MEMORY_VARIABLE, "1e7")
     with pytest.raises(MemoryLimitError, match=r"256×256 map needs about 0\.\d+ GB .* 0\.01 GB"):
@@ -100,3 +108,17 @@ def test_a_study_above_the_memory_is_refused_before_any_job(tmp_path):
         check=False,
     )
     assert result.returncode == 0, result.stderr[-2000:]
+
+
+def test_a_map_wider_than_the_simulators_limit_meets_only_the_memory_check(
+    monkeypatch, tmp_path, capsys
+):
+    # issue 29: an 8,200² map was refused through "config key 'map.n_pixels'", which the
+    # user never set, and --ignore-memory-limit could not lift it
+    path = tmp_path / "wide.npy"
+    np.lib.format.open_memmap(path, mode="w+", dtype=np.float32, shape=(8200, 8200)).flush()
+    monkeypatch.setenv(MEMORY_VARIABLE, "1e9")
+    assert cli.main(["analyse", str(path), "--twins", "0", "--transforms", "atrous"]) == 2
+    error = capsys.readouterr().err
+    assert "8200×8200 map needs about" in error and "--ignore-memory-limit" in error, error
+    assert "map.n_pixels" not in error

@@ -66,8 +66,8 @@ def _settings(config_path: str | None, image_shape: tuple[int, int] | None = Non
 
     config = load_config_file(config_path, check_map_size=False) if config_path else {}
     if image_shape is not None:
-        # The user's map decides the geometry; the config keeps the transforms' settings.
-        config = {**config, "map": {**config.get("map", {}), "n_pixels": max(64, min(image_shape))}}
+        # The user's map decides the geometry (its shape, not the config's map.n_pixels,
+        # which only the simulators read); the config keeps the transforms' settings.
         return settings_from_config(config, check_map_size=False)
     return settings_from_config(config)
 
@@ -466,10 +466,16 @@ def simulate_command(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     spectrum = None
     if args.component == "cmb":  # CAMB's C_ℓ: computed once per cosmology, then from disk
-        from nongauss.sims.spectrum import cached_cmb_spectrum
+        from nongauss.sims.spectrum import CACHE_VARIABLE, cache_folder, cached_cmb_spectrum
 
         spectrum, cache, hit = cached_cmb_spectrum(settings.cosmology)
-        said = f"read from {cache}" if hit else f"computed by CAMB and cached in {cache}"
+        if cache is None:
+            said = (
+                f"computed by CAMB and not cached: {str(cache_folder())!r} is not a "
+                f"writable folder (set {CACHE_VARIABLE} to one)"
+            )
+        else:
+            said = f"read from {cache}" if hit else f"computed by CAMB and cached in {cache}"
         print(f"nongauss simulate: the CMB spectrum was {said}", file=sys.stderr)
     image = simulate(args.component, args.seed, settings, spectrum=spectrum)
     write_user_map(out, image, _map_attributes(args.component, args.seed, settings))

@@ -10,6 +10,7 @@ rather than a MemoryError a minute into the work.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -121,11 +122,15 @@ def available_memory() -> float:
     limit = os.environ.get(MEMORY_VARIABLE)
     if limit:
         try:
-            have = min(have, float(limit))
+            bytes_allowed = float(limit)
         except ValueError:
+            bytes_allowed = math.nan
+        # nan would compare False with every need and so disable the limit silently
+        if not math.isfinite(bytes_allowed) or bytes_allowed <= 0:
             raise ValueError(
-                f"{MEMORY_VARIABLE}={limit!r}: expected a number of bytes, e.g. 8e9"
-            ) from None
+                f"{MEMORY_VARIABLE}={limit!r}: expected a positive number of bytes, e.g. 8e9"
+            )
+        have = min(have, bytes_allowed)
     return have
 
 

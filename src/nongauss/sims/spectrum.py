@@ -116,8 +116,10 @@ def _cache_path(cosmology: Cosmology, folder: Path) -> Path:
 
 def cached_cmb_spectrum(
     cosmology: Cosmology, folder: Path | None = None
-) -> tuple[CMBSpectrum, Path, bool]:
-    """(spectrum, its cache file, whether it was read from there) for ``cosmology``.
+) -> tuple[CMBSpectrum, Path | None, bool]:
+    """(spectrum, its cache file, whether it was read from there) for ``cosmology``;
+    the cache file is None when it could not be written (the folder is a file or
+    read-only).
 
     CAMB takes 6-16 s; the command line calls it once per cosmology and CAMB version
     (the file's key: both) and reads the file afterwards. A file that does not read back
@@ -147,5 +149,5 @@ def cached_cmb_spectrum(
                 sigma8=spectrum.sigma8,
             )
     except OSError:  # a read-only home: no cache, the spectrum all the same
-        pass
+        return spectrum, None, False
     return spectrum, path, False
