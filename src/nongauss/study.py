@@ -26,6 +26,7 @@ __all__ = [
     "mixture_statistics",
     "RERUN_VARIABLE",
     "read_sky_context",
+    "regenerate_command",
     "rerun_command",
     "stats_identity",
     "stored_component",
@@ -189,6 +190,12 @@ def rerun_command() -> str:
     import os
 
     return os.environ.get(RERUN_VARIABLE, "snakemake --cores 2")
+
+
+def regenerate_command(rule: str) -> str:
+    """The command that regenerates the outputs of the workflow's ``rule`` (the study's
+    own command, config files included, forced: a corrupt file's date is still new)."""
+    return f"{rerun_command()} --forcerun {rule}"
 
 
 def read_sky_context(paths: Mapping[str, str], rerun: str | None = None) -> dict[str, object]:

@@ -124,6 +124,25 @@ def test_a_corrupt_intermediate_names_itself_and_its_remedy(repo, tiny_run, tmp_
     assert "Traceback" not in log  # the message, not a traceback from inside h5py
 
 
+def test_a_corrupt_table_names_the_runs_own_command_as_its_remedy(repo, tiny_run, tmp_path):
+    """Issue 29: a corrupt kurtosis.h5 gave "snakemake --cores 2", without the run's
+    --configfile (which would regenerate the default study's tables, not this one's)."""
+    folder = copy_workflow(repo, tmp_path / "corrupt_table")
+    for name in ("results", ".snakemake"):
+        subprocess.run(["cp", "-a", str(tiny_run / name), str(folder / name)], check=True)
+    _truncate(folder / "results" / "tiny" / "tables" / "kurtosis.h5")
+    args = ["--cores", "2", "--configfile", "config/tiny.yaml", "--forcerun", "paper_tables"]
+    result = run_snakemake(folder, *args, check=False)
+    assert result.returncode != 0
+    log = next((folder / "results" / "tiny" / "logs" / "paper_tables").rglob("*.log")).read_text()
+    command = "snakemake --cores 2 --configfile config/tiny.yaml --forcerun kurtosis_table"
+    assert "results/tiny/tables/kurtosis.h5" in log and f"regenerate it with: {command}" in log
+    assert "Traceback" not in log
+    run_snakemake(folder, *command.split()[1:])  # the remedy, as said, repairs the run
+    for table in TABLES:
+        assert (folder / table).read_bytes() == (tiny_run / table).read_bytes(), table
+
+
 @pytest.mark.parametrize(
     ("source", "victim", "rule", "held"),
     [

@@ -5,13 +5,18 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
 
 from nongauss.datasets import TITLES
-from nongauss.io import read_kurtosis_table, read_products_table
+from nongauss.io import CorruptFileError, read_kurtosis_table, read_products_table
 from nongauss.plots import plot_band_kurtosis, plot_normalised_kurtosis, plot_products
+from nongauss.study import regenerate_command
 from nongauss.tables import products_table
 
 alpha = snakemake.wildcards.alpha
-summary = read_kurtosis_table(snakemake.input.kurtosis)
-products = read_products_table(snakemake.input.products)
+remedy = regenerate_command("kurtosis_table")
+try:
+    summary = read_kurtosis_table(snakemake.input.kurtosis, remedy)
+    products = read_products_table(snakemake.input.products, remedy)
+except CorruptFileError as error:
+    sys.exit(f"band_figures: {error}")  # the message, without a traceback
 mixtures = {"d1": "d1", "d2": f"d2/alpha_{alpha}", "d3": f"d3/alpha_{alpha}"}
 groups = {TITLES[c]: c for c in ("cmb", "ksz", "cs")}
 groups |= {TITLES[d]: g for d, g in mixtures.items()}

@@ -5,6 +5,7 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
 
 from nongauss.io import (
+    CorruptFileError,
     read_kurtosis_table,
     read_per_map_kurtosis,
     read_products_table,
@@ -13,15 +14,23 @@ from nongauss.io import (
 )
 from nongauss.plots import plot_detection, plot_roc, plot_single_map_rates
 from nongauss.stats.detection import detection_groups, detection_study
+from nongauss.study import regenerate_command
 
 inputs, params, alphas = snakemake.input, snakemake.params, snakemake.params.alphas
-factor = read_scalars(inputs.normalisation)["factor"]
+remedy = regenerate_command("kurtosis_table")
+try:
+    scalars = read_scalars(inputs.normalisation, regenerate_command("string_normalisation"))
+    tables = (
+        read_kurtosis_table(inputs.kurtosis, remedy),
+        read_products_table(inputs.products, remedy),
+        read_per_map_kurtosis(inputs.kurtosis, detection_groups(alphas), remedy),
+    )
+except CorruptFileError as error:
+    sys.exit(f"detection: {error}")  # the message, without a traceback
 study = detection_study(
-    read_kurtosis_table(inputs.kurtosis),
-    read_products_table(inputs.products),
-    read_per_map_kurtosis(inputs.kurtosis, detection_groups(alphas)),
+    *tables,
     alphas,
-    factor,
+    scalars["factor"],
     *(params.g_mu, params.root_seed, params.n_bootstrap, params.n_string_maps),
 )
 write_frames(snakemake.output.table, study.frames, {"alphas": list(alphas), "detection_sigma": 3.0})

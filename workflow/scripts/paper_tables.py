@@ -6,12 +6,17 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 from pathlib import Path
 
-from nongauss.io import read_kurtosis_table, read_products_table
+from nongauss.io import CorruptFileError, read_kurtosis_table, read_products_table
 from nongauss.paper import paper_comparison, render_comparison
+from nongauss.study import regenerate_command
 from nongauss.tables import paper_tables, to_markdown
 
-summary = read_kurtosis_table(snakemake.input.kurtosis)
-products = read_products_table(snakemake.input.products)
+remedy = regenerate_command("kurtosis_table")
+try:
+    summary = read_kurtosis_table(snakemake.input.kurtosis, remedy)
+    products = read_products_table(snakemake.input.products, remedy)
+except CorruptFileError as error:
+    sys.exit(f"paper_tables: {error}")  # the message, without a traceback
 folder = Path(snakemake.output.document).parent
 sections = ["# The paper's tables, from this run", ""]
 for name, (title, table) in paper_tables(summary, products, snakemake.params.alphas).items():

@@ -6,14 +6,21 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 from pathlib import Path
 
-from nongauss.io import read_frames, read_kurtosis_table, read_products_table
+from nongauss.io import CorruptFileError, read_frames, read_kurtosis_table, read_products_table
 from nongauss.stats.findings import summary_document
+from nongauss.study import regenerate_command
 
-summary = read_kurtosis_table(snakemake.input.kurtosis)
+remedy = regenerate_command("kurtosis_table")
+try:
+    summary = read_kurtosis_table(snakemake.input.kurtosis, remedy)
+    products = read_products_table(snakemake.input.products, remedy)
+    detection = read_frames(snakemake.input.detection, regenerate_command("detection"))
+except CorruptFileError as error:
+    sys.exit(f"summary: {error}")  # the message, without a traceback
 text = summary_document(
     summary,
-    read_products_table(snakemake.input.products),
-    read_frames(snakemake.input.detection),
+    products,
+    detection,
     snakemake.params.alpha,
     snakemake.params.digest,
 )
