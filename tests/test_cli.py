@@ -92,6 +92,8 @@ def test_fits_and_hdf5_maps_are_read(tmp_path, string_map):
         (lambda p: np.save(p, np.full((300, 300), np.nan)), "NaN or infinite"),
         (lambda p: np.save(p, np.where(np.eye(300) > 0, HEALPIX_UNSEEN, 0.0)), "HEALPix UNSEEN"),
         (lambda p: np.save(p, np.zeros((300, 40))), "too small"),
+        # issue 29: a pixel at 1e308 gave 24 bands of inf/NaN with no note
+        (lambda p: np.save(p, np.where(np.eye(300) > 0, 1e308, 0.0)), "up to 1e+308"),
     ],
 )
 def test_bad_maps_are_refused_before_work(tmp_path, capsys, make, message):

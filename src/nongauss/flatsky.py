@@ -35,6 +35,10 @@ def pixel_radians(pixel_arcmin: float) -> float:
 HEALPIX_UNSEEN = -1.6375e30
 #: The largest value that np.isclose(value, HEALPIX_UNSEEN, rtol=1e-6) can accept.
 _UNSEEN_HIGHEST = HEALPIX_UNSEEN + 1e-8 + 1e-6 * abs(HEALPIX_UNSEEN)
+#: The largest |pixel| analysed: the transforms' weighted sums (taps up to 6, FFTs) of
+#: a pixel near float64's 1.8e308 overflow to inf and NaN bands; moments do not depend
+#: on the unit, and maps scaled up to 1e305 were measured exact.
+MAX_ABS_PIXEL = 1e300
 
 
 def check_map(image: object, name: str = "image", min_shape: int = 1) -> np.ndarray:
@@ -43,7 +47,8 @@ def check_map(image: object, name: str = "image", min_shape: int = 1) -> np.ndar
     The one check of a map for the library and the command line: refuses masked arrays
     (their masked pixels would be analysed as if observed; :func:`nongauss.analyse_map`
     takes them apart first, :mod:`nongauss.masks`), arrays
-    that are not 2-D, NaN or infinite pixels, HEALPix UNSEEN placeholders, and maps
+    that are not 2-D, NaN or infinite pixels, pixels beyond ±``MAX_ABS_PIXEL``, HEALPix
+    UNSEEN placeholders, and maps
     smaller than ``min_shape`` pixels along either axis.
     """
     if isinstance(image, np.ma.MaskedArray):
@@ -67,6 +72,12 @@ def check_map(image: object, name: str = "image", min_shape: int = 1) -> np.ndar
     if not (np.isfinite(lowest) and np.isfinite(highest)):
         bad = int(np.count_nonzero(~np.isfinite(array)))
         raise ValueError(f"{name} has {bad} NaN or infinite pixels; fill or cut them")
+    if max(-lowest, highest) > MAX_ABS_PIXEL:
+        raise ValueError(
+            f"{name} has pixels up to {max(-lowest, highest):.3g} in absolute value: "
+            f"expected at most {MAX_ABS_PIXEL:.0e} (the transforms' sums would overflow); "
+            "rescale the map, its kurtosis does not depend on the unit"
+        )
     if lowest <= _UNSEEN_HIGHEST:
         unseen = np.isclose(array, HEALPIX_UNSEEN, rtol=1e-6)
         if unseen.any():
