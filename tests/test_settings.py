@@ -156,6 +156,19 @@ def test_results_dir_inside_the_project_or_of_the_user_is_accepted(folder):
     assert settings_from_config({"results_dir": folder}).config["results_dir"] == folder
 
 
+@pytest.mark.parametrize("relative", ["", "/", "/..", "/../"])
+def test_results_dir_that_is_the_project_as_an_absolute_path_is_refused(
+    tmp_path, monkeypatch, relative
+):
+    # issue 29: "." was refused but the same folder as an absolute path was accepted
+    project = tmp_path / "project"
+    project.mkdir()
+    monkeypatch.chdir(project)
+    with pytest.raises(ConfigError, match="is the project folder or holds it"):
+        settings_from_config({"results_dir": f"{project}{relative}"})
+    assert settings_from_config({"results_dir": f"{project}/results"})
+
+
 def test_numbers_given_on_the_command_line_are_numbers():
     # `snakemake --config 'alphas=[0.9]'` hands over the text "0.9"; it was refused with
     # "'0.9' is text: write it without quotes", though no quotes were written.

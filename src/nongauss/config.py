@@ -408,13 +408,25 @@ SYSTEM_FOLDERS = (
 )
 
 
-def check_results_dir(value: str) -> None:
+def check_results_dir(value: str, project: str | None = None) -> None:
     """``results_dir`` is inside the project, or an absolute folder that is not the system's.
 
     Refused: a relative path that climbs out of the project (``..``), the root or a
-    top-level folder (``/``, ``/home``), and anything in a system folder (``/usr/...``).
+    top-level folder (``/``, ``/home``), anything in a system folder (``/usr/...``), and
+    the project folder (``project``, by default the working folder the workflow runs
+    in) or a folder holding it, however written.
     """
+    import os
     import posixpath
+
+    project_folder = os.path.realpath(project if project is not None else os.getcwd())
+    if posixpath.isabs(value):
+        resolved = os.path.realpath(value)
+        if resolved == project_folder or project_folder.startswith(resolved.rstrip("/") + "/"):
+            raise ConfigError(
+                f"config key 'results_dir' = {value!r} is the project folder or holds it: "
+                "expected a folder inside it (results) or an absolute path elsewhere"
+            )
 
     normal = posixpath.normpath(value)
     if not posixpath.isabs(normal):
