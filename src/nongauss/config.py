@@ -29,6 +29,7 @@ __all__ = [
     "load_schema",
     "min_map_pixels",
     "numbers_from_command_line",
+    "sections_used",
 ]
 
 
@@ -456,3 +457,13 @@ def config_digest(section: Any) -> str:
     """SHA-256 (hex, 16 characters) of a config section in canonical JSON."""
     text = json.dumps(section, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def sections_used(config: dict[str, Any], *keys: str) -> dict[str, Any]:
+    """The ``keys`` sections of a complete ``config`` as a job uses them: a disabled
+    mask is ``{"enabled": False}`` alone, so that editing its other keys (holes, fill)
+    reruns nothing and changes no digest (docs/outputs.md, what reruns)."""
+    used = {key: config[key] for key in keys}
+    if "mask" in used and not used["mask"]["enabled"]:
+        used["mask"] = {"enabled": False}
+    return used

@@ -77,6 +77,12 @@ def test_an_instrument_reruns_only_the_jobs_that_make_mixtures(tiny_run):
     assert jobs == {"analyse_d1_last": 1, "analyse_mixtures_last": 2} | tables
 
 
+def test_editing_a_disabled_mask_reruns_nothing(tiny_run):
+    # issue 29: mask.holes edited while mask.enabled is false reran every analysis
+    edit = _edit(tiny_run, "holes.yaml", "mask:\n  enabled: false\n  holes: 7\n  fill: mean\n")
+    assert scheduled_jobs(tiny_run, "config/tiny.yaml", edit) == {}
+
+
 def test_editing_the_root_seed_reruns_every_random_thing(tiny_run):
     edit = _edit(tiny_run, "seed.yaml", "root_seed: 7\n")
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)

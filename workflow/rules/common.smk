@@ -13,6 +13,7 @@ from nongauss.config import (
     complete_config,
     config_digest,
     numbers_from_command_line,
+    sections_used,
 )
 from nongauss.limits import MemoryLimitError, check_memory, study_estimate
 from nongauss.paper import PAPER_ALPHA
@@ -140,7 +141,9 @@ def smk_detection_table(folder):
 COMPARISON = STUDY["comparison"]
 # The study's own digest (tables, summary): the comparison only adds outputs.
 STUDY_DIGEST = config_digest(
-    {k: v for k, v in STUDY.items() if k not in ("comparison", "ignore_memory_limit")}
+    sections_used(
+        STUDY, *(k for k in STUDY if k not in ("comparison", "ignore_memory_limit"))
+    )
 )
 for label, folder in COMPARISON.items():
     if os.path.normpath(folder) != os.path.normpath(RESULTS) and not os.path.exists(
@@ -172,7 +175,7 @@ def smk_benchmark(rule_name, *wildcards):
 
 def smk_section(*keys):
     """The config sections a job depends on, as one dict (passed as params)."""
-    return {key: STUDY[key] for key in keys}
+    return sections_used(STUDY, *keys)
 
 
 # Config sections each kind of job depends on, passed as params so that editing
