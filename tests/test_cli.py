@@ -481,3 +481,43 @@ def test_analyse_with_a_mask_file_or_the_maps_unseen_pixels(tmp_path, capsys):
     np.save(bad, np.full((256, 256), 0.5))
     assert main(["analyse", str(tmp_path / "map.npy"), "--mask", str(bad)]) == 2
     assert "only 0 (masked) and 1 (observed)" in capsys.readouterr().err
+
+
+def test_an_hdf5_group_and_a_fifo_are_named_for_what_they_are(tmp_path, capsys):
+    # issue 29: a group named "map" gave h5py's "'ellipsis'", a FIFO "does not exist"
+    import os
+
+    path = tmp_path / "grouped.h5"
+    with h5py.File(path, "w") as handle:
+        handle.create_group("map")["sky"] = np.zeros((300, 300))
+        handle["other"] = np.zeros((300, 300))
+    assert main(["analyse", str(path), "--dataset", "map", "--out", str(tmp_path / "a.csv")]) == 2
+    said = capsys.readouterr().err
+    assert "'map' is a group, not a dataset" in said and "map/sky" in said, said
+    assert main(["analyse", str(path), "--out", str(tmp_path / "a.csv")]) == 2
+    assert "give the dataset with --dataset" in capsys.readouterr().err
+    fifo = tmp_path / "pipe.npy"
+    os.mkfifo(fifo)
+    assert main(["analyse", str(fifo), "--out", str(tmp_path / "b.csv")]) == 2
+    assert "is not a regular file" in capsys.readouterr().err
+
+
+def test_a_healpix_file_given_without_healpix_says_to_add_it(tmp_path, capsys):
+    healpy = pytest.importorskip("healpy")
+    path = tmp_path / "sky.fits"
+    healpy.write_map(path, np.zeros(healpy.nside2npix(16)), dtype=np.float64)
+    assert main(["analyse", str(path), "--out", str(tmp_path / "a.csv")]) == 2
+    assert "holds a HEALPix map, not a 2-D image: add --healpix" in capsys.readouterr().err
+
+
+def test_a_config_enabling_the_study_mask_is_noted_not_silently_ignored(
+    tmp_path, string_map, capsys
+):
+    # issue 29: mask.enabled in --config was silently ignored by nongauss analyse
+    path, config = tmp_path / "map.npy", tmp_path / "masked.yaml"
+    np.save(path, string_map)
+    config.write_text("mask:\n  enabled: true\n")
+    args = ["analyse", str(path), "--twins", "0", "--transforms", "atrous"]
+    assert main([*args, "--config", str(config), "--out", str(tmp_path / "a.csv")]) == 0
+    said = capsys.readouterr().err
+    assert "mask.enabled in" in said and "give its mask with --mask" in said, said

@@ -93,3 +93,13 @@ def test_analyse_map_without_settings_runs_the_papers_five_transforms():
         "curvelet",
     ]
     assert table.groupby("transform", sort=False).size().tolist() == [15, 5, 2, 3, 19]
+
+
+def test_a_band_of_rounding_noise_only_is_noted_and_a_gaussian_map_has_none():
+    # issue 29: a pure gradient's OWT bands (its wavelets have vanishing moments) hold
+    # only rounding error, yet got a kurtosis with no note
+    rows, columns = np.mgrid[:256, :256]
+    gradient = analyse_map(0.3 * columns + 0.7 * rows, transforms=["owt"])
+    assert gradient["note"].str.startswith("rounding noise only").all(), gradient
+    noise = np.random.default_rng(5).standard_normal((256, 256))
+    assert (analyse_map(noise, transforms=["owt", "atrous"])["note"] == "").all()

@@ -35,39 +35,56 @@ def _settings(settings: Settings | dict | None) -> Settings:
     return settings_from_config(settings, check_map_size=False)
 
 
+#: A band whose rms is below this many rounding units (float eps of its dtype) of the
+#: map's largest deviation holds only the transforms' rounding error: a smooth map, a
+#: pure gradient, a beam far wider than the band's scale, with no noise.
+ROUNDING_FLOOR = 1e3
+ROUNDING_NOTE = "rounding noise only: rms {ratio:.1e} of the map's largest deviation"
+
+
 @one_blas_thread()
 def band_columns(
     image: np.ndarray,
     settings: Settings,
     transforms: Sequence[str] | None = None,
     observed: np.ndarray | None = None,
+    note_rounding: bool = False,
 ) -> dict[str, list]:
     """The columns of :func:`analyse_map` as plain lists (no pandas: cheap for jobs).
 
     With ``observed`` (booleans, True where observed) the masked pixels are filled and
     each band keeps its valid coefficients (:mod:`nongauss.masks`, ``settings.mask``).
+    With ``note_rounding`` a band of rounding noise only (:data:`ROUNDING_FLOOR`) keeps
+    its numbers and gets a note saying so (the study's skies have none).
     """
     image = check_map(image)
     # The bands live only until their moments are taken: their coefficients can be this
     # thread's work arrays, reused map after map (no fresh ~100 MB a map to fault in).
     workspace = thread_workspace()
-    if observed is None:
-        return band_moments(
-            run_transforms(
-                image, settings.transforms, settings.boundary, transforms, workspace=workspace
-            )
+    rule = None
+    if observed is not None:
+        rule = MaskRule(
+            observed, settings.mask.max_masked_weight, settings.mask.min_observed_fraction
         )
-    rule = MaskRule(observed, settings.mask.max_masked_weight, settings.mask.min_observed_fraction)
-    filled = fill_masked(image, observed, settings.mask.fill)
+        image = fill_masked(image, observed, settings.mask.fill)
     bands = run_transforms(
-        filled, settings.transforms, settings.boundary, transforms, rule, workspace=workspace
+        image, settings.transforms, settings.boundary, transforms, rule, workspace=workspace
     )
     columns = band_moments(bands)
-    lost = [band.masked_out for table in bands.values() for band in table]
-    for row, count in enumerate(columns["n_coefficients"]):
-        if lost[row] and count < MIN_COEFFICIENTS:  # a band the mask left too small
-            columns["kurtosis"][row] = columns["skewness"][row] = float("nan")
-            columns["note"][row] = f"fewer than {MIN_COEFFICIENTS} unmasked coefficients"
+    every_band = [band for table in bands.values() for band in table]
+    if observed is not None:
+        for row, count in enumerate(columns["n_coefficients"]):
+            if every_band[row].masked_out and count < MIN_COEFFICIENTS:  # left too small
+                columns["kurtosis"][row] = columns["skewness"][row] = float("nan")
+                columns["note"][row] = f"fewer than {MIN_COEFFICIENTS} unmasked coefficients"
+    if note_rounding:
+        deviation = float(np.max(np.abs(image - image.mean())))
+        for row, band in enumerate(every_band):
+            if columns["note"][row] or band.size < 2 or deviation == 0.0:
+                continue
+            ratio = float(np.std(band.values, dtype=np.float64)) / deviation
+            if ratio < ROUNDING_FLOOR * np.finfo(band.values.dtype).eps:
+                columns["note"][row] = ROUNDING_NOTE.format(ratio=ratio)
     return columns
 
 
@@ -168,7 +185,7 @@ def analyse_map(
     image, settings = check_map(image), _settings(settings)
     if not ignore_memory_limit:
         check_cost(image.shape, settings, transforms)
-    return pd.DataFrame(band_columns(image, settings, transforms, observed))
+    return pd.DataFrame(band_columns(image, settings, transforms, observed, note_rounding=True))
 
 
 def analyse_against_twins(
@@ -208,7 +225,7 @@ def analyse_against_twins(
     image = check_map(image)
     if not ignore_memory_limit:
         check_cost(image.shape, settings, transforms, n_jobs=min(int(jobs), max(n_twins, 1)))
-    table = pd.DataFrame(band_columns(image, settings, transforms, observed))
+    table = pd.DataFrame(band_columns(image, settings, transforms, observed, note_rounding=True))
     if observed is not None:  # the twins' spectrum: the observed sky's, through the fill
         image = fill_masked(image, observed, settings.mask.fill)
     twin_generators = rng.spawn(n_twins) if n_twins else []

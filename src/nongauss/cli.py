@@ -68,7 +68,15 @@ def _settings(config_path: str | None, image_shape: tuple[int, int] | None = Non
     if image_shape is not None:
         # The user's map decides the geometry (its shape, not the config's map.n_pixels,
         # which only the simulators read); the config keeps the transforms' settings.
-        return settings_from_config(config, check_map_size=False)
+        settings = settings_from_config(config, check_map_size=False)
+        if settings.mask.enabled:
+            print(
+                f"nongauss analyse: note: mask.enabled in {config_path!r} draws the study's "
+                "simulated mask, not used on a map of yours: give its mask with --mask "
+                "(the mask section's rules, fill and validity, apply to it)",
+                file=sys.stderr,
+            )
+        return settings
     return settings_from_config(config)
 
 
@@ -589,12 +597,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="smallest observed fraction of a patch to analyse it (default 0.5)",
     )
     analyse.add_argument(
-        "--config", help="a YAML config whose transforms/boundary/mask sections to use"
+        "--config",
+        help="a YAML config whose transforms/boundary/mask sections to use (boundary: "
+        "periodic only for a map that wraps, as simulations do: on a real map it makes "
+        "the wrap edge a line that the ridgelets and curvelets detect)",
     )
     analyse.add_argument(
         "--seed", type=int, default=0, help="seed of the twins' phases (default 0)"
     )
-    analyse.add_argument("--out", help="also write the table: .csv (products beside it) or .h5")
+    analyse.add_argument(
+        "--out",
+        help="also write the table: .csv (its products in <out>_products.csv beside it, "
+        "replaced if there) or .h5",
+    )
     analyse.add_argument(
         "--ignore-memory-limit",
         action="store_true",

@@ -49,7 +49,9 @@ properties:
   boundary:
     description: >
       Boundary mode of every transform: mirror (numpy 'reflect', the 2004 code),
-      edge (repeat the edge sample, today's Sparse2D) or periodic (exact on the torus).
+      edge (repeat the edge sample, today's Sparse2D) or periodic (exact on the torus;
+      only for maps that wrap: on an observed map the wrap edge is a line every
+      directional transform detects).
     type: string
     enum: [mirror, edge, periodic]
     default: mirror

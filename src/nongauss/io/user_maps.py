@@ -75,6 +75,8 @@ def read_user_array(
     its type, where a map's is the first floating-point one)."""
     path = Path(path)
     if not path.is_file():
+        if path.exists():  # a folder, a FIFO, a device: there, but no file to read
+            raise InputError(f"{what} file {str(path)!r} is not a regular file")
         raise InputError(f"{what} file {str(path)!r} does not exist")
     kind = MAP_SUFFIXES.get(file_suffix(path))
     if kind is None:
@@ -135,6 +137,11 @@ def _read_fits(path: Path, hdu: str | None = None, any_image: bool = False) -> n
                 f"FITS file {str(path)!r} holds no floating-point image, only {listed}: "
                 "give the map's HDU with --hdu"
             )
+        if any(h.header.get("PIXTYPE") == "HEALPIX" or "NSIDE" in h.header for h in hdus):
+            raise InputError(
+                f"FITS file {str(path)!r} holds a HEALPix map, not a 2-D image: add --healpix "
+                "to cut it into flat patches"
+            )
     raise InputError(f"FITS file {str(path)!r} holds no 2-D image")
 
 
@@ -142,16 +149,21 @@ def _read_hdf5(path: Path, dataset: str | None) -> np.ndarray:
     import h5py
 
     with h5py.File(path, "r") as handle:
-        if dataset is not None:
-            if dataset not in handle:
-                raise InputError(f"HDF5 file {str(path)!r} has no dataset {dataset!r}")
-            return handle[dataset][...]
-        if "map" in handle:
-            return handle["map"][...]
-        found = []
+        found: list[str] = []
         handle.visititems(
             lambda name, node: found.append(name) if getattr(node, "ndim", 0) == 2 else None
         )
+        if dataset is not None:
+            if dataset not in handle:
+                raise InputError(f"HDF5 file {str(path)!r} has no dataset {dataset!r}")
+            if not isinstance(handle[dataset], h5py.Dataset):
+                raise InputError(
+                    f"HDF5 file {str(path)!r}: {dataset!r} is a group, not a dataset "
+                    f"(2-D datasets found: {found or 'none'})"
+                )
+            return handle[dataset][...]
+        if isinstance(handle.get("map"), h5py.Dataset):
+            return handle["map"][...]
         if len(found) != 1:
             raise InputError(
                 f"HDF5 file {str(path)!r}: give the dataset with --dataset "
