@@ -262,3 +262,46 @@ def test_a_car_stokes_cube_is_analysed_through_its_intensity(tmp_path, capsys):
     ]
     assert main([*argv, "--centre", "0", "0", "--out", str(tmp_path / "i.csv")]) == 0
     assert "analysing its first plane (Stokes I)" in capsys.readouterr().err  # a traceback
+
+
+@pytest.mark.slow
+def test_a_gaussian_car_sky_far_from_the_equator_is_gaussian_patch_by_patch(tmp_path):
+    """Issue 29: a band-limited Gaussian sky sampled at the pixel centres of a CAR map of
+    4′ pixels, RA 0-60°, Dec 10-70° (its pixels 3× narrower in RA at the top than at
+    the bottom): the cubic-spline patches, tiled over the footprint, detect nothing."""
+    import ducc0
+    from astropy.io import fits
+    from astropy.wcs import WCS
+
+    from nongauss.settings import settings_from_config
+    from nongauss.sims.spectrum import compute_cmb_spectrum
+
+    lmax, step = 2000, 4.0 / 60.0
+    spectrum = compute_cmb_spectrum(settings_from_config().cosmology)
+    np.random.seed(11)  # noqa: NPY002 - healpy's synalm draws from numpy's global generator
+    alm = healpy.synalm(spectrum.cl_tt[: lmax + 1], lmax=lmax)
+    n_dec, n_ra = 900, 900
+    dec = 10.0 + step * (np.arange(n_dec) + 0.5)
+    ra = 60.0 - step * (np.arange(n_ra) + 0.5)  # RA grows to the left, as CDELT1 < 0
+    theta, phi = np.meshgrid(np.radians(90.0 - dec), np.radians(ra), indexing="ij")
+    locations = np.stack([theta.ravel(), phi.ravel()], axis=1)
+    values = ducc0.sht.synthesis_general(
+        alm=alm[None, :], spin=0, lmax=lmax, loc=locations, epsilon=1e-10, nthreads=2
+    )[0].reshape(n_dec, n_ra)
+    wcs = WCS(naxis=2)
+    wcs.wcs.ctype = ["RA---CAR", "DEC--CAR"]
+    wcs.wcs.cdelt = [-step, step]
+    wcs.wcs.crval = [0.0, 0.0]  # the reference on the equator: a plain CAR grid
+    wcs.wcs.crpix = [1.0 + ra[0] / step, 1.0 - dec[0] / step]
+    fits.PrimaryHDU(values, header=wcs.to_header()).writeto(tmp_path / "car.fits")
+    # the WCS places every pixel where it was synthesised
+    world = WCS(fits.getheader(tmp_path / "car.fits")).pixel_to_world_values([0, 899], [0, 899])
+    np.testing.assert_allclose(world, [[ra[0], ra[-1]], [dec[0], dec[-1]]], atol=1e-9)
+    out = tmp_path / "car.csv"
+    argv = ["analyse", str(tmp_path / "car.fits"), "--car", "--twins", "10", "--jobs", "2"]
+    assert main([*argv, "--transforms", "atrous", "owt", "--out", str(out)]) == 0
+    per_patch = pd.read_csv(out)
+    assert per_patch["patch"].nunique() >= 4
+    combined = pd.read_csv(tmp_path / "car_combined.csv")
+    valid = combined["combined_normalised_kurtosis"].dropna()
+    assert len(valid) >= 14 and np.abs(valid).max() < 4, combined
