@@ -18,12 +18,6 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
-# Plugins (config key `plugins`) are imported by every job: through the environment.
-from nongauss.registry import PLUGINS_VARIABLE
-
-os.environ[PLUGINS_VARIABLE] = ",".join(config.get("plugins", []))
-
-
 # common.smk checks the config first (messages that name the key and its range)
 include: "workflow/rules/common.smk"
 

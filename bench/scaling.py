@@ -41,8 +41,9 @@ import numpy as np
 import scipy.fft
 
 import nongauss
+from nongauss import simulate
 from nongauss.settings import ConfigError, settings_from_config
-from nongauss.sims import compute_cmb_spectrum, simulate
+from nongauss.sims import compute_cmb_spectrum
 
 #: What is timed: the code, and the library primitives it is measured against.
 CODE = ("analyse_map", "cmb", "ksz", "cs")

@@ -46,10 +46,10 @@ if ARGS.job_environment:
 import numpy as np  # noqa: E402
 
 import nongauss  # noqa: E402
+from nongauss.analysis import run_transforms  # noqa: E402
 from nongauss.config import load_config_file  # noqa: E402
 from nongauss.settings import ConfigError, settings_from_config  # noqa: E402
 from nongauss.stats.moments import band_moments  # noqa: E402
-from nongauss.transforms import run_transforms  # noqa: E402
 
 
 def median_ms(function, repeats: int) -> float:

@@ -13,7 +13,7 @@ from nongauss.flatsky import HEALPIX_UNSEEN
 
 @pytest.fixture(scope="module")
 def string_map(tmp_path_factory) -> np.ndarray:
-    from nongauss.sims import simulate
+    from nongauss import simulate
 
     folder = tmp_path_factory.mktemp("maps")
     image = simulate("cs", 0, {"map": {"n_pixels": 256}})

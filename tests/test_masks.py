@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import nongauss
-from nongauss.analysis import analyse_against_twins
+from nongauss.analysis import analyse_against_twins, run_transforms
 from nongauss.flatsky import HEALPIX_UNSEEN
 from nongauss.masks import (
     MIN_COEFFICIENTS,
@@ -20,7 +20,6 @@ from nongauss.masks import (
     study_mask,
 )
 from nongauss.settings import settings_from_config
-from nongauss.transforms import run_transforms
 
 SETTINGS = settings_from_config({"map": {"n_pixels": 256}})
 
@@ -166,7 +165,7 @@ def test_a_masked_gaussian_sky_shows_no_non_gaussianity_but_a_zero_filled_one_do
     survey edge (9 % of the pixels) has |𝒦| < 3 in every band against 20 twins through
     the same mask; zero-filled and analysed as if observed, the holes' edges are a
     false detection of 𝒦 ≫ 3."""
-    from nongauss.sims import simulate
+    from nongauss import simulate
 
     cmb = simulate("cmb", 0)
     observed = point_source_mask((500, 500), np.random.default_rng(5), 200, (2.0, 6.7), 20)

@@ -1,42 +1,79 @@
 """nongauss: detect and tell apart non-Gaussian signatures in CMB maps.
 
 A reproduction and extension of Starck, Aghanim & Forni (2004, A&A 416, 9).
-``analyse_map`` runs the study's transforms on one map; ``nongauss.transforms``
-has the transforms themselves, ``nongauss.sims`` the simulated skies.
-Heavy modules load on first use, so ``import nongauss`` stays cheap.
+
+The public API is flat: ``nongauss.analyse_map`` (every band of one map),
+``nongauss.analyse_against_twins`` (one map against Gaussian twins of its own),
+``nongauss.simulate`` (one map of a sky component), the transforms (``owt``,
+``atrous``, ``ridgelet``, ``curvelet``), ``Band`` and ``MapGeometry``; the
+subpackages (``nongauss.sims``, ``nongauss.sky``, ``nongauss.masks``, …) hold the rest.
+Each name loads its module on first use, so ``import nongauss`` stays cheap.
+
+>>> import numpy as np, nongauss
+>>> table = nongauss.analyse_map(np.zeros((256, 256)) + 1.0, transforms=["atrous"])
+>>> list(table["note"].unique())
+['constant band: zero variance']
 """
 
 from __future__ import annotations
 
-from importlib import import_module
-from typing import Any
-
 __version__ = "0.1.0"
 
-__all__ = ["__version__", "analyse_map"]
+#: The flat API: each public name and the module that defines it.
+_API = {
+    "analyse_map": "nongauss.analysis",
+    "analyse_against_twins": "nongauss.analysis",
+    "estimate_cost": "nongauss.analysis",
+    "run_transforms": "nongauss.analysis",
+    "simulate": "nongauss.study",
+    "owt": "nongauss.transforms",
+    "atrous": "nongauss.transforms",
+    "ridgelet": "nongauss.transforms",
+    "curvelet": "nongauss.transforms",
+    "Band": "nongauss.transforms",
+    "MapGeometry": "nongauss.geometry",
+    "Settings": "nongauss.parameters",
+    "settings_from_config": "nongauss.settings",
+}
+#: The modules reachable as attributes (``nongauss.sky``), loaded on first use.
+_MODULES = (
+    "analysis",
+    "blas",
+    "cli",
+    "config",
+    "datasets",
+    "flatsky",
+    "geometry",
+    "io",
+    "limits",
+    "markdown",
+    "masks",
+    "paper",
+    "parameters",
+    "plots",
+    "registry",
+    "seeds",
+    "settings",
+    "sims",
+    "sky",
+    "stats",
+    "study",
+    "tables",
+    "transforms",
+)
+
+__all__ = ["__version__", *sorted(_API)]
 
 
-def __getattr__(name: str) -> Any:
-    if name == "analyse_map":
-        return import_module("nongauss.analysis").analyse_map
-    if name in {
-        "analysis",
-        "cli",
-        "config",
-        "markdown",
-        "registry",
-        "study",
-        "geometry",
-        "plots",
-        "tables",
-        "sims",
-        "transforms",
-        "stats",
-        "settings",
-        "io",
-        "seeds",
-        "flatsky",
-        "datasets",
-    }:
+def __getattr__(name: str) -> object:
+    from importlib import import_module
+
+    if name in _API:
+        return getattr(import_module(_API[name]), name)
+    if name in _MODULES:
         return import_module(f"nongauss.{name}")
     raise AttributeError(f"module 'nongauss' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted([*__all__, *_MODULES])

@@ -8,7 +8,7 @@ in :mod:`nongauss.study`.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
 
@@ -16,17 +16,63 @@ import numpy as np
 
 from nongauss.blas import one_blas_thread
 from nongauss.flatsky import check_map
+from nongauss.geometry import min_pixels_atrous
 from nongauss.limits import Estimate, analysis_estimate, check_memory
 from nongauss.masks import MIN_COEFFICIENTS, MaskRule, fill_masked, observed_pixels
+from nongauss.registry import transform_instances
 from nongauss.settings import Settings, settings_from_config
+from nongauss.sims.mixtures import gaussian_twin
 from nongauss.stats.moments import band_moments
-from nongauss.transforms import run_transforms
+from nongauss.stats.reduce import kurtosis_products
+from nongauss.transforms import Band, starlet_planes
+from nongauss.transforms.bands import centre
 from nongauss.transforms.workspace import thread_workspace
+from nongauss.workers import WorkerPool
 
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["analyse_against_twins", "analyse_map", "estimate_cost"]
+__all__ = ["analyse_against_twins", "analyse_map", "estimate_cost", "run_transforms"]
+
+
+@one_blas_thread()
+def run_transforms(
+    image: np.ndarray,
+    sections: Mapping[str, Mapping[str, Any]],
+    boundary: str = "mirror",
+    names: Sequence[str] | None = None,
+    mask: Any = None,
+    workspace: Any = None,
+) -> dict[str, list[Band]]:
+    """Every registered transform of ``image``: {table name: its bands}, tables' order.
+
+    ``sections`` is the config's ``transforms`` mapping (each transform's keyword
+    arguments); ``names`` picks some table names (default: all). The à trous planes
+    are made once and shared by the transforms that start from them (à trous and
+    curvelets), when their numbers of scales agree. ``mask``, a
+    :class:`~nongauss.masks.MaskRule`, goes to every transform (the map already filled).
+    ``workspace`` (:mod:`nongauss.transforms.workspace`) goes to the transforms that take
+    one: their bands are then views of its arrays, valid until its next use.
+    """
+    instances = transform_instances(sections, names)
+    sharing = [i for i in instances if i.transform.shares_planes]
+    n_planes = {i.options.get("n_scales") for i in sharing}
+    planes = None
+    if len(sharing) > 1 and len(n_planes) == 1:
+        (count,) = n_planes
+        image = centre(check_map(image, min_shape=min_pixels_atrous(count)))
+        planes = starlet_planes(image, count, boundary)
+    bands = {}
+    for instance in instances:
+        extra = {"planes": planes} if instance.transform.shares_planes else {}
+        if mask is not None:
+            extra["mask"] = mask
+        if workspace is not None and instance.transform.takes_workspace:
+            extra["workspace"] = workspace
+        bands[instance.table_name] = instance.transform.function(
+            image, boundary=boundary, **instance.options, **extra
+        )
+    return bands
 
 
 def _settings(settings: Settings | dict | None) -> Settings:
@@ -78,14 +124,22 @@ def band_columns(
                 columns["kurtosis"][row] = columns["skewness"][row] = float("nan")
                 columns["note"][row] = f"fewer than {MIN_COEFFICIENTS} unmasked coefficients"
     if note_rounding:
-        deviation = float(np.max(np.abs(image - image.mean())))
-        for row, band in enumerate(every_band):
-            if columns["note"][row] or band.size < 2 or deviation == 0.0:
-                continue
-            ratio = float(np.std(band.values, dtype=np.float64)) / deviation
-            if ratio < ROUNDING_FLOOR * np.finfo(band.values.dtype).eps:
-                columns["note"][row] = ROUNDING_NOTE.format(ratio=ratio)
+        _note_rounding_noise(columns, every_band, image)
     return columns
+
+
+def _note_rounding_noise(columns: dict[str, list], bands: list[Band], image: np.ndarray) -> None:
+    """Note the bands in the map's units (float64: the OWT's, the à trous'; the ridgelet
+    and curvelet bands are renormalised by their MAD, which hides their scale) that hold
+    rounding noise only."""
+    deviation = float(np.max(np.abs(image - image.mean())))
+    for row, band in enumerate(bands):
+        if columns["note"][row] or band.size < 2 or band.values.dtype != np.float64:
+            continue
+        with np.errstate(all="ignore"):  # a map of 1e-300: only the ratio counts
+            ratio = float(np.std(band.values)) / deviation if deviation > 0 else np.inf
+        if ratio < ROUNDING_FLOOR * np.finfo(np.float64).eps:
+            columns["note"][row] = ROUNDING_NOTE.format(ratio=ratio)
 
 
 def estimate_cost(
@@ -96,7 +150,6 @@ def estimate_cost(
 ) -> Estimate:
     """Peak memory and one-core time of analysing ``n_maps`` maps of ``shape``
     (:mod:`nongauss.limits`)."""
-    from nongauss.registry import transform_instances
 
     instances = transform_instances(_settings(settings).transforms, transforms)
     return analysis_estimate(shape, [i.transform.name for i in instances], n_maps)
@@ -121,7 +174,6 @@ def check_cost(
 def twin_kurtosis(rng: np.random.Generator, work: tuple) -> list[float]:
     """The kurtosis column of one Gaussian twin of the map of ``work`` = (filled map,
     settings, transforms, observed pixels or None)."""
-    from nongauss.sims.mixtures import gaussian_twin
 
     image, settings, transforms, observed = work
     twin = gaussian_twin(image, rng)
@@ -135,7 +187,6 @@ def _twin_runner(work: tuple, jobs: int):
     if jobs <= 1:
         yield lambda generators: (twin_kurtosis(g, work) for g in generators)
         return
-    from nongauss.workers import WorkerPool
 
     with WorkerPool(jobs) as pool:
         yield lambda generators: pool.map("nongauss.analysis:twin_kurtosis", generators, work)
@@ -215,8 +266,6 @@ def analyse_against_twins(
     BLAS thread, :mod:`nongauss.runtime`).
     """
     import pandas as pd
-
-    from nongauss.stats.reduce import kurtosis_products
 
     settings = _settings(settings)
     if int(jobs) != jobs or jobs < 1:

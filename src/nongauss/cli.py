@@ -18,6 +18,9 @@ from typing import TypeVar
 
 import numpy as np
 
+from nongauss import sky
+from nongauss.analysis import analyse_against_twins, check_cost, estimate_cost
+from nongauss.flatsky import HEALPIX_UNSEEN
 from nongauss.io.user_maps import (
     OUTPUT_SUFFIXES,
     InputError,
@@ -29,6 +32,15 @@ from nongauss.io.user_maps import (
     write_user_map,
     write_user_table,
 )
+from nongauss.limits import MemoryLimitError
+from nongauss.masks import observed_pixels
+from nongauss.registry import COMPONENTS, transform_instances
+from nongauss.seeds import generator, spawn_key
+from nongauss.settings import ConfigError, config_digest, load_config_file, settings_from_config
+from nongauss.sims.spectrum import CACHE_VARIABLE, cache_folder, cached_cmb_spectrum
+from nongauss.sky import analyse_patches
+from nongauss.study import simulate
+from nongauss.workers import WorkerError
 
 __all__ = ["main"]
 
@@ -62,7 +74,6 @@ def progress(items: Iterable[T], total: int, label: str, stream=None) -> Iterato
 
 
 def _settings(config_path: str | None, image_shape: tuple[int, int] | None = None):
-    from nongauss.settings import load_config_file, settings_from_config
 
     config = load_config_file(config_path, check_map_size=False) if config_path else {}
     if image_shape is not None:
@@ -150,7 +161,6 @@ def check_analysis_cost(
 ) -> None:
     """Say what a large analysis will cost before it starts; refuse it above the
     machine's available memory unless --ignore-memory-limit."""
-    from nongauss.analysis import check_cost, estimate_cost
 
     if not ignore_limit:
         remedy = "pass --ignore-memory-limit to go on anyway"
@@ -166,7 +176,6 @@ def check_analysis_cost(
 
 def _map_and_mask(args: argparse.Namespace):
     """The map (float64, its masked pixels 0) and its observed pixels (None: no mask)."""
-    from nongauss.masks import observed_pixels
 
     if args.mask is None:
         return read_user_map(args.map, args.dataset, args.hdu), None
@@ -190,7 +199,6 @@ def _map_and_mask(args: argparse.Namespace):
 
 def _binary_sky_mask(values: np.ndarray, name: str) -> np.ndarray:
     """A sky mask of 0 and 1 (NaN/UNSEEN: 0), or a one-line refusal naming it."""
-    from nongauss.flatsky import HEALPIX_UNSEEN
 
     values = np.where(np.isfinite(values) & (values != HEALPIX_UNSEEN), values, 0.0)
     strange = ~np.isin(values, (0.0, 1.0))
@@ -247,7 +255,6 @@ def _car_image(hdu, name: str):
 
 def _sky_patches(args: argparse.Namespace, settings_for) -> list:
     """The flat patches of a HEALPix (--healpix) or CAR/WCS (--car) sky map."""
-    from nongauss import sky
 
     if args.centre and not -90 <= args.centre[1] <= 90:
         raise InputError(
@@ -317,13 +324,10 @@ def _sky_patches(args: argparse.Namespace, settings_for) -> list:
 
 def sky_command(args: argparse.Namespace, out: Path | None) -> int:
     """``nongauss analyse SKY --healpix|--car``: every patch, and the patches combined."""
-    from nongauss.seeds import generator
-    from nongauss.sky import analyse_patches
 
     chosen: dict = {}
 
     def settings_for(n_pixels: int) -> None:
-        from nongauss.registry import transform_instances
 
         settings = _settings(args.config, (n_pixels, n_pixels))
         instances = transform_instances(settings.transforms)
@@ -377,9 +381,6 @@ def sky_command(args: argparse.Namespace, out: Path | None) -> int:
 
 
 def analyse_command(args: argparse.Namespace) -> int:
-    from nongauss.analysis import analyse_against_twins
-    from nongauss.registry import transform_instances
-    from nongauss.seeds import generator
 
     out = Path(args.out) if args.out else None
     if out is not None and file_suffix(out) not in OUTPUT_SUFFIXES:
@@ -452,8 +453,6 @@ def analyse_command(args: argparse.Namespace) -> int:
 
 
 def simulate_command(args: argparse.Namespace) -> int:
-    from nongauss.registry import COMPONENTS
-    from nongauss.sims import simulate
 
     if args.component not in COMPONENTS:
         raise InputError(
@@ -464,7 +463,6 @@ def simulate_command(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if file_suffix(out) not in {".npy", ".h5", ".hdf5", ".fits"}:
         raise InputError(f"--out {args.out!r}: expected a .npy, .h5, .hdf5 or .fits file")
-    from nongauss.settings import load_config_file, settings_from_config
 
     settings = settings_from_config(
         load_config_file(args.config, check_map_size=False) if args.config else None,
@@ -474,8 +472,6 @@ def simulate_command(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     spectrum = None
     if args.component == "cmb":  # CAMB's C_ℓ: computed once per cosmology, then from disk
-        from nongauss.sims.spectrum import CACHE_VARIABLE, cache_folder, cached_cmb_spectrum
-
         spectrum, cache, hit = cached_cmb_spectrum(settings.cosmology)
         if cache is None:
             said = (
@@ -495,8 +491,6 @@ def simulate_command(args: argparse.Namespace) -> int:
 
 
 def _map_attributes(component: str, seed: int, settings) -> dict:
-    from nongauss.seeds import spawn_key
-    from nongauss.settings import config_digest
 
     return {
         "component": component,
@@ -633,9 +627,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``nongauss``; returns the exit status."""
-    from nongauss.limits import MemoryLimitError
-    from nongauss.settings import ConfigError
-    from nongauss.workers import WorkerError
 
     args = build_parser().parse_args(argv)
     try:

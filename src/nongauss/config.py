@@ -20,6 +20,11 @@ from functools import cache
 from importlib import resources
 from typing import Any
 
+from nongauss.datasets import alpha_label
+from nongauss.parameters import KSZParameters
+from nongauss.registry import TRANSFORMS, import_plugins
+from nongauss.transforms.owt import check_wavelet
+
 __all__ = [
     "ConfigError",
     "complete_config",
@@ -211,7 +216,6 @@ def complete_config(
 
 def _load_plugins(config: dict[str, Any]) -> None:
     """Import the config's ``plugins`` (each registers transforms or components)."""
-    from nongauss.registry import import_plugins
 
     modules = config.get("plugins", [])
     if not isinstance(modules, list) or not all(isinstance(m, str) for m in modules):
@@ -223,7 +227,6 @@ def _load_plugins(config: dict[str, Any]) -> None:
 
 
 def _fill_plugin_defaults(config: dict[str, Any]) -> None:
-    from nongauss.registry import TRANSFORMS
 
     sections = config.get("transforms", {})
     for name, section in sections.items():
@@ -235,8 +238,6 @@ def _fill_plugin_defaults(config: dict[str, Any]) -> None:
 def _check_transform_sections(config: dict[str, Any]) -> None:
     """Every ``transforms`` section names a registered transform and fits its schema."""
     import jsonschema
-
-    from nongauss.registry import TRANSFORMS
 
     for name, section in config["transforms"].items():
         if name not in TRANSFORMS:
@@ -325,7 +326,6 @@ def min_map_pixels(config: dict[str, Any]) -> tuple[int, str]:
 
     Each transform's own size rule (:mod:`nongauss.registry`).
     """
-    from nongauss.registry import TRANSFORMS
 
     sections = config["transforms"]
     return max(
@@ -336,7 +336,6 @@ def min_map_pixels(config: dict[str, Any]) -> tuple[int, str]:
 
 
 def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
-    from nongauss.datasets import alpha_label
 
     _check_transform_sections(config)
     check_results_dir(config["results_dir"])
@@ -355,7 +354,6 @@ def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
                 f"config key 'alphas[{index}]' = {alpha!r} has more digits than the 6 "
                 f"significant ones its file names keep: expected {alpha_label(alpha)}"
             )
-    from nongauss.settings import KSZParameters
 
     try:
         KSZParameters(**config["ksz"])
@@ -368,7 +366,6 @@ def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
             f"config key 'map.n_pixels' = {n_pixels} is too small for the largest "
             f"transform scale (set by {setting}): expected >= {needed}"
         )
-    from nongauss.transforms.owt import check_wavelet
 
     try:
         check_wavelet(config["transforms"]["owt"]["wavelet"])
@@ -462,8 +459,11 @@ def config_digest(section: Any) -> str:
 def sections_used(config: dict[str, Any], *keys: str) -> dict[str, Any]:
     """The ``keys`` sections of a complete ``config`` as a job uses them: a disabled
     mask is ``{"enabled": False}`` alone, so that editing its other keys (holes, fill)
-    reruns nothing and changes no digest (docs/outputs.md, what reruns)."""
+    reruns nothing and changes no digest (docs/outputs.md, what reruns); the config's
+    ``plugins``, when it has any, go with every job's sections."""
     used = {key: config[key] for key in keys}
     if "mask" in used and not used["mask"]["enabled"]:
         used["mask"] = {"enabled": False}
+    if config.get("plugins"):  # a job's settings import them, as the Snakefile did
+        used["plugins"] = config["plugins"]
     return used

@@ -25,8 +25,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from nongauss.flatsky import HEALPIX_UNSEEN
+from nongauss.seeds import generator
+
 if TYPE_CHECKING:
-    from nongauss.settings import Settings
+    from nongauss.parameters import Settings
 
 __all__ = [
     "FILL_METHODS",
@@ -154,7 +157,6 @@ def observed_pixels(image: Any, mask: Any = None) -> tuple[np.ndarray, np.ndarra
     "unseen" (the map's own NaN, infinite and HEALPix UNSEEN pixels), and a numpy masked
     array's own mask, combined. A map without a mask is returned as it is.
     """
-    from nongauss.flatsky import HEALPIX_UNSEEN
 
     observed = None
     if isinstance(image, np.ma.MaskedArray):
@@ -183,7 +185,6 @@ def observed_pixels(image: Any, mask: Any = None) -> tuple[np.ndarray, np.ndarra
 
 def study_mask(settings: Settings) -> np.ndarray | None:
     """The study's mask (``mask`` section), fixed by the root seed; None when off."""
-    from nongauss.seeds import generator
 
     rule = settings.mask
     if not rule.enabled:

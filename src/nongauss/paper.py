@@ -21,6 +21,8 @@ from importlib import resources
 import numpy as np
 import pandas as pd
 
+from nongauss.markdown import markdown_table
+
 __all__ = [
     "KEY_COLUMNS",
     "PAPER_ALPHA",
@@ -123,7 +125,6 @@ def paper_comparison(
 
 def render_comparison(comparison: pd.DataFrame, alpha_label: str) -> str:
     """``paper_comparison.md``: one table per paper table, ours beside each value."""
-    from nongauss.markdown import markdown_table
 
     def number(value: float, digits: str = ".4g") -> str:
         return "" if value != value else format(value, digits)

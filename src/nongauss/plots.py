@@ -8,6 +8,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from nongauss.flatsky import band_average, mean_band_power, pixel_averaged_power
+from nongauss.registry import TRANSFORMS, transform_of
+from nongauss.sims.cmb import pixel_averaged_cmb_power
+from nongauss.sims.ksz import map_solid_angle, one_halo_spectrum
+
 if TYPE_CHECKING:
     import pandas as pd
 
@@ -364,7 +369,6 @@ def plot_study_comparison(
     D2 and D3, columns the transforms of the first study (in its order) and the
     products of :data:`COMPARED_PRODUCTS` present in it.
     """
-    from nongauss.registry import TRANSFORMS, transform_of
 
     plt = _pyplot()
     first = next(iter(studies.values()))
@@ -429,9 +433,6 @@ def component_spectra_figure(
     pixel window (CAMB's C_ℓ; the KSZ's one-halo Limber sum,
     :func:`nongauss.sims.ksz.one_halo_spectrum`): a model and its maps must agree.
     """
-    from nongauss.flatsky import band_average, mean_band_power, pixel_averaged_power
-    from nongauss.sims.cmb import pixel_averaged_cmb_power
-    from nongauss.sims.ksz import map_solid_angle, one_halo_spectrum
 
     n, pixel = settings.map.n_pixels, settings.map.pixel_arcmin
     nyquist = np.pi / np.radians(pixel / 60)

@@ -22,17 +22,22 @@ registry.
 from __future__ import annotations
 
 import importlib
-import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from nongauss import geometry
+from nongauss.seeds import COMPONENT_STREAM_CODES, add_component_stream
+from nongauss.sims.cmb import synthesise_cmb
+from nongauss.sims.ksz import synthesise_ksz
+from nongauss.sims.spectrum import compute_cmb_spectrum
+from nongauss.sims.strings import synthesise_strings
+from nongauss.transforms import atrous, curvelet, owt, ridgelet
+from nongauss.transforms.radon import n_ridgelet_scales
 
 __all__ = [
     "COMPONENTS",
     "IMPORTED_PLUGINS",
-    "PLUGINS_VARIABLE",
     "TRANSFORMS",
     "Component",
     "Transform",
@@ -150,19 +155,9 @@ def register_component(component: Component, replace: bool = False) -> Component
     """Add a sky component (its seed stream code must be new)."""
     if component.name in COMPONENTS and not replace:
         raise ValueError(f"a component named {component.name!r} is already registered")
-    used = {c.stream_code: c.name for c in COMPONENTS.values() if c.name != component.name}
-    if component.stream_code in used:
-        raise ValueError(
-            f"stream code {component.stream_code} of {component.name!r} is taken by "
-            f"{used[component.stream_code]!r}"
-        )
+    add_component_stream(component.name, component.stream_code)
     COMPONENTS[component.name] = component
     return component
-
-
-#: Environment variable with the plugin modules of the running study (comma-separated):
-#: the Snakefile sets it, so that every job's interpreter imports the same plugins.
-PLUGINS_VARIABLE = "NONGAUSS_PLUGINS"
 
 
 #: The plugin modules imported in this process, in order: worker processes import them too.
@@ -241,45 +236,15 @@ _PRODUCT_ORDER = {"atrous": 0, "owt": 1, "curvelet": 0, "ridgelet": 1}
 # The built-in transforms, in the order of the paper's tables.
 
 
-def _owt(image, boundary="mirror", **options):
-    from nongauss.transforms import owt
-
-    return owt(image, boundary=boundary, **options)
-
-
-def _atrous(image, boundary="mirror", planes=None, **options):
-    from nongauss.transforms import atrous
-
-    return atrous(image, boundary=boundary, planes=planes, **options)
-
-
-def _ridgelet(image, boundary="mirror", workspace=None, **options):
-    from nongauss.transforms import ridgelet
-
-    return ridgelet(image, boundary=boundary, workspace=workspace, **options)
-
-
-def _curvelet(image, boundary="mirror", planes=None, workspace=None, **options):
-    from nongauss.transforms import curvelet
-
-    return curvelet(image, boundary=boundary, planes=planes, workspace=workspace, **options)
-
-
 def _ridgelet_instances(name: str, options: Options) -> list[tuple[str, dict]]:
     shared = {k: v for k, v in options.items() if k != "block_sizes"}
     return [(f"{name}{size}", shared | {"block_size": size}) for size in options["block_sizes"]]
 
 
-def _ridgelet_scales(block_size: int) -> int:
-    from nongauss.transforms.radon import n_ridgelet_scales
-
-    return n_ridgelet_scales(block_size)
-
-
 def _curvelet_labels(options: Options) -> list[str]:
     sizes = geometry.curvelet_block_sizes(options["n_scales"], options["min_block_size"])
     return [
-        f"{j},{r}" for j, size in enumerate(sizes, 1) for r in range(1, _ridgelet_scales(size) + 1)
+        f"{j},{r}" for j, size in enumerate(sizes, 1) for r in range(1, n_ridgelet_scales(size) + 1)
     ]
 
 
@@ -292,7 +257,7 @@ def _curvelet_pixels(options: Options) -> tuple[int, str]:
 register_transform(
     Transform(
         name="owt",
-        function=_owt,
+        function=owt,
         band_labels=lambda o: [f"{j},{d}" for j in range(1, o["n_scales"] + 1) for d in (1, 2, 3)],
         min_pixels=lambda o: (geometry.min_pixels_owt(o["n_scales"]), "transforms.owt.n_scales"),
         title=lambda name: "Bi-orthogonal Wavelet",
@@ -303,7 +268,7 @@ register_transform(
 register_transform(
     Transform(
         name="atrous",
-        function=_atrous,
+        function=atrous,
         band_labels=lambda o: [str(j) for j in range(1, o["n_scales"] + 1)],
         min_pixels=lambda o: (
             geometry.min_pixels_atrous(o["n_scales"]),
@@ -318,8 +283,8 @@ register_transform(
 register_transform(
     Transform(
         name="ridgelet",
-        function=_ridgelet,
-        band_labels=lambda o: [str(r) for r in range(1, _ridgelet_scales(o["block_size"]))],
+        function=ridgelet,
+        band_labels=lambda o: [str(r) for r in range(1, n_ridgelet_scales(o["block_size"]))],
         min_pixels=lambda o: (
             max(geometry.min_pixels_blocks(size, o["overlap"]) for size in o["block_sizes"]),
             "transforms.ridgelet.block_sizes",
@@ -335,7 +300,7 @@ register_transform(
 register_transform(
     Transform(
         name="curvelet",
-        function=_curvelet,
+        function=curvelet,
         band_labels=_curvelet_labels,
         min_pixels=_curvelet_pixels,
         title=lambda name: "Curvelets",
@@ -351,16 +316,11 @@ register_transform(
 
 
 def _simulate_cmb(settings, rng, context):
-    from nongauss.sims.cmb import synthesise_cmb
-    from nongauss.sims.spectrum import compute_cmb_spectrum
-
     spectrum = context.get("spectrum") or compute_cmb_spectrum(settings.cosmology)
     return synthesise_cmb(spectrum, settings.map.n_pixels, settings.map.pixel_arcmin, rng)
 
 
 def _simulate_ksz(settings, rng, context):
-    from nongauss.sims.ksz import synthesise_ksz
-
     geometry_ = (settings.map.n_pixels, settings.map.pixel_arcmin)
     return synthesise_ksz(
         settings.cosmology, settings.ksz, *geometry_, rng, context.get("cluster_model")
@@ -368,20 +328,23 @@ def _simulate_ksz(settings, rng, context):
 
 
 def _simulate_strings(settings, rng, context):
-    from nongauss.sims.strings import synthesise_strings
-
     geometry_ = (settings.map.n_pixels, settings.map.pixel_arcmin)
     return synthesise_strings(settings.cosmology, settings.strings, *geometry_, rng)
 
 
 _SKY = ("map", "root_seed", "cosmology")
-register_component(Component("cmb", "CMB", 1, _simulate_cmb, config_sections=_SKY))
-register_component(Component("ksz", "KSZ", 2, _simulate_ksz, config_sections=(*_SKY, "ksz")))
+_CODE = COMPONENT_STREAM_CODES
+register_component(Component("cmb", "CMB", _CODE["cmb"], _simulate_cmb, config_sections=_SKY))
+register_component(
+    Component("ksz", "KSZ", _CODE["ksz"], _simulate_ksz, config_sections=(*_SKY, "ksz"))
+)
 register_component(
     Component(
-        "cs", "CS", 3, _simulate_strings, per_realisation=False, config_sections=(*_SKY, "strings")
+        "cs",
+        "CS",
+        _CODE["cs"],
+        _simulate_strings,
+        per_realisation=False,
+        config_sections=(*_SKY, "strings"),
     )
 )
-
-
-import_plugins(m for m in os.environ.get(PLUGINS_VARIABLE, "").split(",") if m)

@@ -10,11 +10,18 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["STREAM_CODES", "bootstrap_generator", "generator", "spawn_key", "stream_codes"]
+__all__ = [
+    "COMPONENT_STREAM_CODES",
+    "STREAM_CODES",
+    "add_component_stream",
+    "bootstrap_generator",
+    "generator",
+    "spawn_key",
+    "stream_codes",
+]
 
-#: Integer code of each random stream but the components' (their codes are in
-#: :data:`nongauss.registry.COMPONENTS`); a twin's key also carries the code of the
-#: dataset it is the twin of. Never renumber: it would change every map.
+#: Integer code of each random stream but the components'; a twin's key also carries
+#: the code of the dataset it is the twin of. Never renumber: it would change every map.
 STREAM_CODES: dict[str, int] = {
     "d1": 11,
     "d2": 12,
@@ -24,6 +31,27 @@ STREAM_CODES: dict[str, int] = {
     "noise": 300,
     "mask": 400,
 }
+#: The code of each built-in sky component's stream (its entry in
+#: :data:`nongauss.registry.COMPONENTS` carries it). Never renumber.
+COMPONENT_STREAM_CODES: dict[str, int] = {"cmb": 1, "ksz": 2, "cs": 3}
+#: Components added by a plugin (:func:`nongauss.registry.register_component`).
+_ADDED_STREAM_CODES: dict[str, int] = {}
+
+
+def add_component_stream(name: str, code: int) -> None:
+    """Give a registered component ``name`` its stream ``code``, refused when another
+    stream has it (two components would draw the same numbers)."""
+    taken = {c: n for n, c in stream_codes().items() if n != name}
+    if code in taken:
+        raise ValueError(f"stream code {code} of {name!r} is taken by {taken[code]!r}")
+    if name in STREAM_CODES:
+        raise ValueError(f"{name!r} is the name of a stream that is not a component's")
+    if COMPONENT_STREAM_CODES.get(name, code) != code:
+        raise ValueError(
+            f"{name!r} is a built-in component of stream code {COMPONENT_STREAM_CODES[name]}"
+        )
+    if name not in COMPONENT_STREAM_CODES:
+        _ADDED_STREAM_CODES[name] = code
 
 
 def spawn_key(stream: str, *indices: int) -> tuple[int, ...]:
@@ -44,10 +72,8 @@ def spawn_key(stream: str, *indices: int) -> tuple[int, ...]:
 
 
 def stream_codes() -> dict[str, int]:
-    """Every stream's code: the registered components' and :data:`STREAM_CODES`."""
-    from nongauss.registry import COMPONENTS
-
-    return {name: c.stream_code for name, c in COMPONENTS.items()} | STREAM_CODES
+    """Every stream's code: the components' and :data:`STREAM_CODES`."""
+    return COMPONENT_STREAM_CODES | _ADDED_STREAM_CODES | STREAM_CODES
 
 
 def generator(root_seed: int, stream: str, *indices: int) -> np.random.Generator:

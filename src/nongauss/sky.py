@@ -27,6 +27,9 @@ from typing import Any
 
 import numpy as np
 
+from nongauss.analysis import analyse_against_twins
+from nongauss.flatsky import HEALPIX_UNSEEN
+
 __all__ = [
     "MAX_SIDE_DEG",
     "MIN_PATCH_PIXELS",
@@ -138,7 +141,6 @@ def _directions(lon: float, lat: float, n_pixels: int, pixel_arcmin: float) -> n
 
 
 def _unobserved(values: np.ndarray) -> np.ndarray:
-    from nongauss.flatsky import HEALPIX_UNSEEN
 
     with np.errstate(invalid="ignore"):
         return ~np.isfinite(values) | np.isclose(values, HEALPIX_UNSEEN, rtol=1e-6)
@@ -381,8 +383,6 @@ def analyse_patches(
     standard normal for a Gaussian sky).
     """
     import pandas as pd
-
-    from nongauss.analysis import analyse_against_twins
 
     frames = []
     patches = list(patches)

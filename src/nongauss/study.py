@@ -9,14 +9,21 @@ What the workflow's simulation and analysis jobs compute for one realisation
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
 from nongauss.analysis import band_columns
 from nongauss.datasets import TWIN_OF
-from nongauss.io import concat_columns, stats_rows
-from nongauss.seeds import generator, stream_codes
-from nongauss.settings import Settings
+from nongauss.io import concat_columns, read_cluster_model, read_spectrum, stats_rows
+from nongauss.masks import fill_masked, study_mask
+from nongauss.registry import COMPONENTS
+from nongauss.seeds import generator, spawn_key, stream_codes
+from nongauss.settings import Settings, settings_from_config
+from nongauss.sims.instrument import observe
+from nongauss.sims.ksz import ClusterModel
+from nongauss.sims.mixtures import gaussian_twin, mix
+from nongauss.sims.spectrum import CMBSpectrum
 
 __all__ = [
     "MAX_BATCHES",
@@ -28,6 +35,7 @@ __all__ = [
     "read_sky_context",
     "regenerate_command",
     "rerun_command",
+    "simulate",
     "stats_identity",
     "stored_component",
 ]
@@ -41,8 +49,6 @@ def _with_twin(
     rng: np.random.Generator,
     settings: Settings,
 ) -> dict[str, list]:
-    from nongauss.masks import fill_masked, study_mask
-    from nongauss.sims.mixtures import gaussian_twin
 
     observed = study_mask(settings)
     # with a mask, the twin has the spectrum of the map as observed (its fill), and goes
@@ -64,8 +70,6 @@ def component_statistics(
     ``statistics.component_twins`` option, "twin" stream of the component); through
     the study's mask when it has one (``mask.enabled``)."""
     if not twin:
-        from nongauss.masks import study_mask
-
         columns = band_columns(image, settings, None, study_mask(settings))
         return stats_rows(component, None, realisation, columns)
     code = stream_codes()[component]
@@ -88,8 +92,6 @@ def mixture_statistics(
     given its Gaussian twin (the "twin" stream) and both go through every transform.
     Returns the columns of :func:`nongauss.io.write_stats`, D's rows then the twin's.
     """
-    from nongauss.sims.instrument import observe
-    from nongauss.sims.mixtures import mix
 
     instrument = settings.config["instrument"]
     code = stream_codes()[mixture]
@@ -118,8 +120,6 @@ def stored_component(
     The map is returned in float64 holding the float32 values that are written, so
     that it is analysed exactly as the mixture jobs will read it.
     """
-    from nongauss.sims import simulate
-
     image = simulate(component, realisation, settings, spectrum, cluster_model)
     image = image.astype(np.float32).astype(np.float64)
     attributes = {
@@ -134,8 +134,6 @@ def map_identity(
 ) -> dict[str, object]:
     """What a stored component map says it is (its provenance attributes), and what a
     reader checks it against (:func:`nongauss.io.read_map`'s ``expected``)."""
-    from nongauss.seeds import spawn_key
-
     return {
         "component": component,
         "realisation": int(realisation),
@@ -207,7 +205,6 @@ def read_sky_context(paths: Mapping[str, str], rerun: str | None = None) -> dict
     """
 
     rerun = rerun or rerun_command()
-    from nongauss.io import read_cluster_model, read_spectrum
 
     readers = {
         "spectrum": (read_spectrum, "cmb_spectrum"),
@@ -217,3 +214,33 @@ def read_sky_context(paths: Mapping[str, str], rerun: str | None = None) -> dict
         name: reader(paths[name], remedy=f"{rerun} --forcerun {rule}") if name in paths else None
         for name, (reader, rule) in readers.items()
     }
+
+
+def simulate(
+    component: str,
+    seed: int,
+    config: Settings | dict[str, Any] | None = None,
+    spectrum: CMBSpectrum | None = None,
+    cluster_model: ClusterModel | None = None,
+) -> np.ndarray:
+    """One map of ``component`` (a name of :data:`nongauss.registry.COMPONENTS`: "cmb",
+    "ksz", "cs") in μK (float64), realisation ``seed``.
+
+    The generator is ``SeedSequence(root_seed, spawn_key=(component, seed))``
+    (see :mod:`nongauss.seeds`), so a map is fixed by the config and its number.
+    ``config`` overrides the study's settings. For "cmb", ``spectrum`` is a CAMB
+    spectrum to use (otherwise CAMB runs, ~5 s, once per cosmology in a process).
+    A "cs" map is in μK for the configured ``strings.g_mu``; the study's default
+    normalisation (one factor for the whole string ensemble,
+    :func:`string_normalisation`) is applied when the mixtures are made. For "ksz",
+    ``cluster_model`` reuses the cluster population model of these settings
+    (:func:`nongauss.sims.ksz.cluster_model`, ~0.6 s to build).
+    """
+    if not isinstance(config, Settings):
+        config = settings_from_config(config, check_map_size=False)
+    settings = config
+    if component not in COMPONENTS:
+        raise ValueError(f"component must be one of {tuple(COMPONENTS)}, got {component!r}")
+    rng = generator(settings.root_seed, component, seed)
+    context = {"spectrum": spectrum, "cluster_model": cluster_model}
+    return COMPONENTS[component].simulate(settings, rng, context)

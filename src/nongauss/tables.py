@@ -14,7 +14,9 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from nongauss.datasets import split_group
+from nongauss.datasets import TITLES, paper_table_names, split_group
+from nongauss.markdown import markdown_table
+from nongauss.registry import COMPONENTS, transform_of
 
 __all__ = [
     "mask_comparison",
@@ -37,7 +39,6 @@ TABLE7_CURVELET_ROWS: tuple[tuple[str, str], ...] = (
 
 def table7_rows(products: pd.DataFrame) -> pd.DataFrame:
     """The (product, band_a, band_b) keys of Table 7 among ``products``' à trous rows."""
-    from nongauss.registry import transform_of
 
     keys = []
     for product in dict.fromkeys(products["product"]):
@@ -54,7 +55,6 @@ def table7_rows(products: pd.DataFrame) -> pd.DataFrame:
 
 def transform_title(name: str) -> str:
     """The paper's row name of a table ("Local ridgelets (B = 16)"), from the registry."""
-    from nongauss.registry import transform_of
 
     try:
         return transform_of(name).title(name)
@@ -63,7 +63,6 @@ def transform_title(name: str) -> str:
 
 
 def _significance_column(rows: pd.DataFrame) -> str:
-    from nongauss.registry import COMPONENTS
 
     dataset, _ = split_group(rows["group"].iloc[0])
     if dataset in COMPONENTS and rows["normalised_kurtosis"].isna().all():
@@ -153,7 +152,6 @@ def products_table(
 
 
 def _short(transform: str) -> str:
-    from nongauss.registry import transform_of
 
     try:
         return transform_of(transform).short(transform)
@@ -188,8 +186,6 @@ def to_markdown(table: pd.DataFrame, title: str, digits: int = 3) -> str:
             )
         return str(value)
 
-    from nongauss.markdown import markdown_table
-
     columns = [c for c in table.columns if c != "transform"]
     headers = [HEADERS.get(c, c) for c in columns]
     rows = ([cell(v) for v in row] for row in table[columns].itertuples(index=False))
@@ -200,7 +196,6 @@ def paper_tables(
     summary: pd.DataFrame, products: pd.DataFrame, alpha_labels: list[str]
 ) -> dict[str, tuple[str, pd.DataFrame]]:
     """Every rendered table: {base name: (title, table)}, names from ``paper_table_names``."""
-    from nongauss.datasets import TITLES, paper_table_names
 
     tables: dict[str, tuple[str, pd.DataFrame]] = {}
     for name in paper_table_names(alpha_labels):

@@ -6,10 +6,11 @@ them fill N cores without oversubscribing them. Unlike :mod:`multiprocessing`'s 
 a worker never imports the caller's script again: a script without an
 ``if __name__ == "__main__":`` guard, a notebook or an interactive session work alike.
 
-Protocol: the parent writes one pickle (the function's "module:name", the shared
-argument, and the items with their positions); the worker writes one pickle per item
-as it finishes it: ``(position, result)``, or ``(position, None, message)`` when the
-function raised. Results come back in the items' order, whatever the number of workers.
+Protocol: the parent writes one pickle (the plugin modules it imported, the function's
+"module:name", the shared argument, and the items with their positions); the worker
+writes one pickle per item as it finishes it: ``(position, result)``, or
+``(position, None, message)`` when the function raised. Results come back in the
+items' order, whatever the number of workers.
 """
 
 from __future__ import annotations
@@ -23,6 +24,9 @@ import sys
 import threading
 from collections.abc import Iterator, Sequence
 from typing import Any
+
+from nongauss.registry import IMPORTED_PLUGINS, import_plugins
+from nongauss.runtime import JOB_ENVIRONMENT
 
 __all__ = ["WorkerError", "WorkerPool"]
 
@@ -45,13 +49,10 @@ class WorkerPool:
         self.jobs = int(jobs)
 
     def __enter__(self) -> WorkerPool:
-        from nongauss.registry import IMPORTED_PLUGINS, PLUGINS_VARIABLE
-        from nongauss.runtime import JOB_ENVIRONMENT
 
         environment = {**os.environ, **JOB_ENVIRONMENT}
-        if IMPORTED_PLUGINS:  # a config's plugins: the workers register them as well,
-            # found where this process found them (its script's folder, a notebook's cwd)
-            environment[PLUGINS_VARIABLE] = ",".join(IMPORTED_PLUGINS)
+        if IMPORTED_PLUGINS:  # a config's plugins (sent with the job): the workers find
+            # them where this process found them (its script's folder, a notebook's cwd)
             path = [entry or os.getcwd() for entry in sys.path]
             environment["PYTHONPATH"] = os.pathsep.join(path)
         self._processes = [
@@ -79,7 +80,7 @@ class WorkerPool:
         results: queue.Queue = queue.Queue()
         shares = [list(range(w, len(items), self.jobs)) for w in range(self.jobs)]
         for process, share in zip(self._processes, shares, strict=True):
-            job = (function, shared, [(i, items[i]) for i in share])
+            job = (list(IMPORTED_PLUGINS), function, shared, [(i, items[i]) for i in share])
             threading.Thread(target=_feed, args=(process, job, len(share), results)).start()
         done: dict[int, Any] = {}
         following = 0
@@ -107,7 +108,8 @@ def _feed(process: subprocess.Popen, job: tuple, count: int, results: queue.Queu
 
 
 def _serve(source: Any, sink: Any) -> None:
-    function, shared, items = pickle.load(source)
+    plugins, function, shared, items = pickle.load(source)
+    import_plugins(plugins)  # they register their transforms, as in the parent
     function = _resolve(function)
     for position, item in items:
         try:

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from nongauss.analysis import run_transforms
 from nongauss.settings import settings_from_config
-from nongauss.transforms import run_transforms
 
 HERE = Path(__file__).resolve().parent
 

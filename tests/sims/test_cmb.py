@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
+from nongauss import simulate
 from nongauss.flatsky import binned_power_spectrum, ell_modulus
 from nongauss.seeds import generator
-from nongauss.sims import expected_pixel_variance, simulate, synthesise_cmb
+from nongauss.sims import expected_pixel_variance, synthesise_cmb
 from nongauss.sims.cmb import pixel_averaged_cmb_power
 
 N_MAPS = 24

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
+from nongauss import simulate
 from nongauss.flatsky import binned_power_spectrum, ell_modulus, pixel_averaged_power
 from nongauss.seeds import generator
 from nongauss.settings import KSZParameters, settings_from_config
-from nongauss.sims import simulate
 from nongauss.sims.ksz import (
     _offset_count,
     cluster_model,

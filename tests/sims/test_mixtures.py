@@ -5,8 +5,9 @@ import math
 import numpy as np
 import pytest
 
+from nongauss import simulate
 from nongauss.settings import ConfigError, settings_from_config
-from nongauss.sims import gaussian_twin, mix, simulate, string_map_index, string_normalisation
+from nongauss.sims import gaussian_twin, mix, string_map_index, string_normalisation
 from nongauss.transforms import atrous
 
 

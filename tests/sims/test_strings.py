@@ -5,9 +5,10 @@ import math
 import numpy as np
 import pytest
 
+from nongauss import simulate
 from nongauss.flatsky import binned_power_spectrum
 from nongauss.settings import ConfigError, settings_from_config
-from nongauss.sims import gaussian_twin, simulate
+from nongauss.sims import gaussian_twin
 from nongauss.sims.cosmo import MPC_PER_GYR_C
 from nongauss.sims.strings import _paint_batch, string_slices
 from nongauss.stats import excess_kurtosis, moments

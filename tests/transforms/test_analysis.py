@@ -83,7 +83,7 @@ def test_bad_maps_are_refused(image, message):
 
 
 def test_a_map_against_its_twins_is_the_map_and_gaussian_twins():
-    from nongauss.sims import simulate
+    from nongauss import simulate
 
     config = {"map": {"n_pixels": 256}}
     image = simulate("cs", 0, config)
@@ -99,8 +99,9 @@ def test_a_map_against_its_twins_is_the_map_and_gaussian_twins():
 def test_shared_starlet_planes_give_the_bands_of_each_transform_alone(curvelet_scales):
     # run_transforms makes the starlet planes once for the a trous wavelet and the
     # curvelets when their n_scales agree (and not otherwise): the same bands as alone.
+    from nongauss.analysis import run_transforms
     from nongauss.settings import settings_from_config
-    from nongauss.transforms import atrous, curvelet, run_transforms
+    from nongauss.transforms import atrous, curvelet
 
     settings = settings_from_config(
         {"map": {"n_pixels": 256}, "transforms": {"curvelet": {"n_scales": curvelet_scales}}}

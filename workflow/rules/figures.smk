@@ -76,5 +76,7 @@ rule band_figures:
         smk_benchmark("band_figures", "alpha")
     conda:
         ENV
+    params:
+        plugins=STUDY["plugins"],
     script:
         "../scripts/band_figures.py"

@@ -13,6 +13,7 @@ rule kurtosis_table:
     conda:
         ENV
     params:
+        plugins=STUDY["plugins"],
         root_seed=STUDY["root_seed"],
         n_bootstrap=STUDY["statistics"]["n_bootstrap"],
         n_string_maps=STUDY["strings"]["n_maps"],
@@ -44,6 +45,7 @@ rule paper_tables:
     conda:
         ENV
     params:
+        plugins=STUDY["plugins"],
         alphas=ALPHAS,
         paper_alpha=PAPER_ALPHA if PAPER_ALPHA in ALPHAS else ALPHAS[0],
     script:
@@ -65,6 +67,7 @@ rule summary:
     conda:
         ENV
     params:
+        plugins=STUDY["plugins"],
         alpha=ALPHAS[0],
         digest=STUDY_DIGEST,
     script:
@@ -101,6 +104,7 @@ rule detection:
     conda:
         ENV
     params:
+        plugins=STUDY["plugins"],
         alphas=ALPHAS,
         g_mu=STUDY["strings"]["g_mu"],
         root_seed=STUDY["root_seed"],

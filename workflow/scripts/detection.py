@@ -4,6 +4,10 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the job
 
+from nongauss.registry import import_plugins
+
+import_plugins(snakemake.params.plugins)  # the config's transforms, before any table
+
 from nongauss.io import (
     CorruptFileError,
     read_kurtosis_table,

@@ -4,10 +4,10 @@
   the kurtosis and products tables, spectrum, cluster model, scalars, frames);
 - :mod:`nongauss.io.user_maps`: the maps users bring (``.npy``, FITS, HDF5) and the
   tables and maps the command line writes;
-- :mod:`nongauss.io.atomic`: files that appear only once complete.
+- :mod:`nongauss.atomic`: files that appear only once complete.
 """
 
-from nongauss.io.atomic import CorruptFileError, atomic_h5, atomic_path
+from nongauss.atomic import CorruptFileError, atomic_h5, atomic_path
 from nongauss.io.study_files import *  # noqa: F403 - the study's readers and writers
 from nongauss.io.study_files import __all__ as _study_files
 from nongauss.io.user_maps import (

@@ -31,7 +31,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from nongauss import __version__
-from nongauss.io.atomic import CorruptFileError, atomic_h5, verify_checksum
+from nongauss.atomic import CorruptFileError, atomic_h5, verify_checksum
+from nongauss.sims.ksz import ClusterModel
+from nongauss.sims.spectrum import CMBSpectrum
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -387,7 +389,6 @@ def write_spectrum(path: str | os.PathLike[str], spectrum: Any, attrs: Mapping[s
 
 def read_spectrum(path: str | os.PathLike[str], remedy: str | None = None) -> Any:
     """A cached CMB spectrum written by :func:`write_spectrum`."""
-    from nongauss.sims.spectrum import CMBSpectrum
 
     with _open_for_reading(path, "spectrum file", remedy) as handle:
         return CMBSpectrum(
@@ -415,8 +416,6 @@ def write_cluster_model(path: str | os.PathLike[str], model: Any, attrs: Mapping
 def read_cluster_model(path: str | os.PathLike[str], remedy: str | None = None) -> Any:
     """A cluster model written by :func:`write_cluster_model` (float64, bit for bit)."""
     import dataclasses
-
-    from nongauss.sims.ksz import ClusterModel
 
     values = {}
     with _open_for_reading(path, "cluster model", remedy) as handle:

@@ -3,7 +3,7 @@
 ``read_user_map`` reads ``.npy``, FITS (the first image HDU) and HDF5 maps and refuses,
 with a message naming the problem, what no analysis should see (NaN, HEALPix UNSEEN
 placeholders, absurd magnitudes). The writers put a table or a map in place only once
-it is complete (:func:`nongauss.io.atomic.atomic_path`).
+it is complete (:func:`nongauss.atomic.atomic_path`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from nongauss.io.atomic import atomic_h5, atomic_path
+from nongauss.atomic import atomic_h5, atomic_path
+from nongauss.flatsky import check_map
+from nongauss.io.study_files import write_map
 
 __all__ = [
     "MAP_SUFFIXES",
@@ -176,7 +178,6 @@ def check_user_map(data: Any, name: str = "map") -> np.ndarray:
     """Validate a user's map and return it as float64: :func:`nongauss.flatsky.check_map`,
     the library's own check, its ValueError an :class:`InputError`. Any finite values are
     analysed, in any units and with any offset (docs/transforms.md, "Numerics")."""
-    from nongauss.flatsky import check_map
 
     try:
         return check_map(data, name)
@@ -223,8 +224,6 @@ def write_user_map(out: Path, image: np.ndarray, attrs: dict[str, Any]) -> None:
     """A simulated map as ``.npy``, FITS (header from ``attrs``) or the study's HDF5."""
     suffix = file_suffix(out)
     if suffix in {".h5", ".hdf5"}:
-        from nongauss.io.study_files import write_map
-
         write_map(out, image, attrs)
         return
     with atomic_path(out, suffix) as temporary:

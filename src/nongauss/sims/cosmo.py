@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from functools import cache
 
-from nongauss.settings import Cosmology
+from nongauss.parameters import Cosmology
 
 __all__ = ["C_KM_S", "G_MPC_KMS2_MSUN", "colossus_cosmology"]
 

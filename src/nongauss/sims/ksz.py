@@ -19,7 +19,7 @@ from functools import cache
 
 import numpy as np
 
-from nongauss.settings import Cosmology, KSZParameters
+from nongauss.parameters import Cosmology, KSZParameters
 from nongauss.sims import cosmo as constants
 from nongauss.sims.cosmo import colossus_cosmology
 

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from nongauss.settings import Cosmology
+from nongauss.atomic import atomic_path
+from nongauss.parameters import Cosmology
 
 __all__ = [
     "CACHE_VARIABLE",
@@ -137,8 +138,6 @@ def cached_cmb_spectrum(
         pass
     spectrum = compute_cmb_spectrum(cosmology)
     try:
-        from nongauss.io.atomic import atomic_path
-
         folder.mkdir(parents=True, exist_ok=True)
         with atomic_path(path, suffix=".npz") as temporary, open(temporary, "wb") as handle:
             np.savez(

@@ -20,7 +20,7 @@ from functools import cache
 
 import numpy as np
 
-from nongauss.settings import Cosmology, StringParameters
+from nongauss.parameters import Cosmology, StringParameters
 from nongauss.sims import cosmo as constants
 from nongauss.sims.cosmo import colossus_cosmology
 

@@ -17,7 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from nongauss.datasets import split_group
+from nongauss.datasets import TITLES, alpha_label, group_path, split_group, twin_group
+from nongauss.markdown import markdown_table
+from nongauss.seeds import bootstrap_generator
+from nongauss.stats.reduce import add_string_tension, bootstrap_indices, replicate_scatter
 
 __all__ = [
     "DETECTION_SIGMA",
@@ -269,9 +272,6 @@ def paired_null_curves(
     Columns: estimator, band, alpha, string_fraction, paired_value, paired_error,
     paired_significance. Empty when the sweep has no α = 1.
     """
-    from nongauss.datasets import alpha_label, group_path, twin_group
-    from nongauss.seeds import bootstrap_generator
-    from nongauss.stats.reduce import bootstrap_indices, replicate_scatter
 
     columns = [
         "estimator",
@@ -384,7 +384,6 @@ def render_comparison(limits: pd.DataFrame, folders: Mapping[str, str]) -> str:
         "A dash: no fraction of that study's sweep is detected.",
         "",
     ]
-    from nongauss.markdown import markdown_table
 
     for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
         rows = limits[limits["mixture"] == mixture]
@@ -424,8 +423,6 @@ def detection_study(
     every curve is also judged against the paired null (:func:`paired_null_curves`,
     frames ``paired_null/<mixture>``; limits ``smallest_detected_fraction_paired``).
     """
-    from nongauss.datasets import TITLES, group_path, twin_group
-    from nongauss.stats.reduce import add_string_tension
 
     frames, curves, rocs, rates = {}, {}, {}, {}
     for mixture in ("d2", "d3"):
@@ -462,7 +459,6 @@ def detection_study(
 
 def detection_groups(alpha_labels: Sequence[str]) -> list[str]:
     """The groups whose per-map kurtosis :func:`detection_study` needs, twins included."""
-    from nongauss.datasets import group_path, twin_group
 
     groups = ["d1"] + [group_path(m, float(a)) for m in ("d2", "d3") for a in alpha_labels]
     return [*groups, *map(twin_group, groups)]

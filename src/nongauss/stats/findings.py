@@ -23,6 +23,8 @@ import numpy as np
 import pandas as pd
 
 from nongauss.markdown import markdown_table
+from nongauss.paper import KEY_COLUMNS, paper_comparison
+from nongauss.registry import transform_of
 from nongauss.stats.reduce import band_scale
 
 __all__ = ["Finding", "judge_findings", "render_summary"]
@@ -103,7 +105,6 @@ def _shown(row: pd.Series) -> str:
 
 def _tables_of(summary: pd.DataFrame, transform: str) -> list[str]:
     """The table names of a registered transform in ``summary`` ("ridgelet16", ...)."""
-    from nongauss.registry import transform_of
 
     names = []
     for name in dict.fromkeys(summary["transform"]):
@@ -318,7 +319,6 @@ def judge_findings(
 
 def _quoted_lines(finding: Finding, comparison: pd.DataFrame) -> list[str]:
     """The paper's values a finding rests on, ours beside them (a Markdown table)."""
-    from nongauss.paper import KEY_COLUMNS
 
     picked = []
     for table, dataset, quantity, transform in finding.paper_rows:
@@ -539,7 +539,6 @@ def summary_document(
     d1 = summary[(summary["group"] == "d1") & (summary["transform"] == "atrous")]
     n_realisations = int(d1["n_realisations"].iloc[0])
     provenance = f"{n_realisations} realisations; config digest {config_digest}."
-    from nongauss.paper import paper_comparison
 
     findings = judge_findings(summary, products, alpha_label)
     comparison = paper_comparison(summary, products, alpha_label)

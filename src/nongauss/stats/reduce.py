@@ -9,7 +9,9 @@ import pandas as pd
 
 from nongauss.blas import one_blas_thread
 from nongauss.datasets import TWIN_OF, group_path, split_group, twin_group
+from nongauss.registry import COMPONENTS, product_pairs
 from nongauss.seeds import bootstrap_generator
+from nongauss.sims.mixtures import string_tension
 
 __all__ = [
     "add_group_column",
@@ -198,7 +200,6 @@ def kurtosis_products(
     Signed values; ``error`` is the bootstrap scatter of the product (NaN without
     replicates). Columns: product, band_a, band_b, value, error.
     """
-    from nongauss.registry import product_pairs
 
     rows = []
     index = {(t, b): i for i, (t, b) in enumerate(bands.itertuples(index=False))}
@@ -227,7 +228,6 @@ def add_string_tension(table: pd.DataFrame, factor: float, g_mu: float) -> pd.Da
     and ``g_mu`` are the string normalisation and ``strings.g_mu``
     (:func:`nongauss.sims.mixtures.string_tension`).
     """
-    from nongauss.sims.mixtures import string_tension
 
     if "alpha" in table:
         alpha = table["alpha"].to_numpy(dtype=np.float64)
@@ -322,7 +322,6 @@ def study_tables(
     summary["kurtosis_over_sigma_gaussian"] = np.nan
     if "cmb" in groups:
         gaussian = summary[summary["group"] == "cmb"].set_index(["transform", "band"])
-        from nongauss.registry import COMPONENTS
 
         for component in COMPONENTS:
             rows = summary["group"] == component
