@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 from scipy import stats
 
-
 ROOT = Path(__file__).resolve().parents[1]
 PAGE = ROOT / "docs" / "extending.md"
 PLUGIN = ROOT / "tests" / "workflow" / "plugins" / "toy_laplacian.py"
