@@ -19,7 +19,7 @@ from nongauss.flatsky import check_map
 from nongauss.geometry import min_pixels_atrous
 from nongauss.limits import Estimate, analysis_estimate, check_memory
 from nongauss.masks import MIN_COEFFICIENTS, MaskRule, fill_masked, observed_pixels
-from nongauss.registry import transform_instances
+from nongauss.registry import transform_cost, transform_instances
 from nongauss.settings import Settings, settings_from_config
 from nongauss.sims.mixtures import gaussian_twin
 from nongauss.stats.moments import band_moments
@@ -152,7 +152,7 @@ def estimate_cost(
     (:mod:`nongauss.limits`)."""
 
     instances = transform_instances(_settings(settings).transforms, transforms)
-    return analysis_estimate(shape, [i.transform.name for i in instances], n_maps)
+    return analysis_estimate(shape, [transform_cost(i.transform) for i in instances], n_maps)
 
 
 def check_cost(

@@ -23,7 +23,6 @@ from typing import Any
 from nongauss.datasets import alpha_label
 from nongauss.parameters import KSZParameters
 from nongauss.registry import TRANSFORMS, import_plugins
-from nongauss.transforms.owt import check_wavelet
 
 __all__ = [
     "ConfigError",
@@ -367,10 +366,13 @@ def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
             f"transform scale (set by {setting}): expected >= {needed}"
         )
 
-    try:
-        check_wavelet(config["transforms"]["owt"]["wavelet"])
-    except ValueError as error:
-        raise ConfigError(f"config key 'transforms.owt.wavelet': {error}") from None
+    for name, transform in TRANSFORMS.items():
+        if transform.check_options is not None and name in config["transforms"]:
+            try:
+                transform.check_options(config["transforms"][name])
+            except ValueError as error:  # "<key>: <what is wrong>"
+                key, _, reason = str(error).partition(": ")
+                raise ConfigError(f"config key 'transforms.{name}.{key}': {reason}") from None
     nyquist = math.pi / math.radians(config["map"]["pixel_arcmin"] / 60.0)
     lmax = config["cosmology"]["lmax"]
     largest = _parsed_schema()["properties"]["cosmology"]["properties"]["lmax"]["maximum"]

@@ -1,11 +1,11 @@
 """What a map's analysis will cost, said before it starts (docs/costs.md, "Limits").
 
-The transforms' peak memory and time grow with the number of pixels. The figures
-below were measured on the reference machine (2 cores, one job a core) with
-``tracemalloc`` and ``perf_counter`` over a 1000² map, each transform alone
-(docs/costs.md gives the measurement): they give an estimate, said
-before the work, and a refusal when the estimate exceeds the memory the machine has,
-rather than a MemoryError a minute into the work.
+The transforms' peak memory and time grow with the number of pixels. Each registry
+entry carries its transform's figures (:class:`TransformCost`), measured on the
+reference machine (2 cores, one job a core) with ``tracemalloc`` and ``perf_counter``
+over a 1000² map, each transform alone (docs/costs.md gives the measurement): they
+give an estimate, said before the work, and a refusal when the estimate exceeds the
+memory the machine has, rather than a MemoryError a minute into the work.
 """
 
 from __future__ import annotations
@@ -16,44 +16,31 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 __all__ = [
-    "BYTES_PER_PIXEL",
     "MEMORY_VARIABLE",
-    "NANOSECONDS_PER_PIXEL",
-    "RETAINED_BYTES_PER_PIXEL",
     "Estimate",
     "MemoryLimitError",
+    "TransformCost",
     "analysis_estimate",
     "available_memory",
     "check_memory",
     "study_estimate",
 ]
 
-#: Peak bytes a pixel of each transform alone (measured over a 1000² map, tracemalloc).
-BYTES_PER_PIXEL: dict[str, float] = {
-    "owt": 30.0,
-    "atrous": 95.0,
-    "ridgelet": 180.0,
-    "curvelet": 520.0,
-}
-#: Bytes a pixel of the bands each transform leaves behind (kept until their moments):
-#: the transforms run one after the other, so the peak of several is that of one of them
-#: with the others' bands beside it (the five measured: 603 B a pixel, estimated 680).
-RETAINED_BYTES_PER_PIXEL: dict[str, float] = {
-    "owt": 8.0,
-    "atrous": 40.0,
-    "ridgelet": 62.0,
-    "curvelet": 256.0,
-}
-#: Time a pixel of each transform alone with the moments of its bands, one core, ns
-#: (a 1000² map, rounded up: 37, 110, 103-125 and 694 measured; less on smaller maps).
-NANOSECONDS_PER_PIXEL: dict[str, float] = {
-    "owt": 40.0,
-    "atrous": 120.0,
-    "ridgelet": 130.0,
-    "curvelet": 700.0,
-}
-#: For a transform of no measured cost (a plugin): the costliest measured one's.
-_UNKNOWN = "curvelet"
+
+@dataclass(frozen=True)
+class TransformCost:
+    """What a pixel of one transform costs, alone with the moments of its bands, one core:
+    measured over a 1000² map with ``tracemalloc`` and ``perf_counter`` (docs/costs.md).
+    Each transform's own is in its registry entry (:mod:`nongauss.registry`)."""
+
+    #: Peak bytes a pixel while it runs.
+    peak_bytes: float
+    #: Bytes a pixel of the bands it leaves behind (kept until their moments): the
+    #: transforms run one after the other, so the peak of several is that of one of
+    #: them with the others' bands beside it (the five measured: 603 B, estimated 680).
+    retained_bytes: float
+    #: Nanoseconds a pixel.
+    nanoseconds: float
 
 
 class MemoryLimitError(MemoryError):
@@ -72,20 +59,21 @@ class Estimate:
 
 
 def analysis_estimate(
-    shape: tuple[int, ...], transforms: Iterable[str], n_maps: int = 1
+    shape: tuple[int, ...], costs: Iterable[TransformCost], n_maps: int = 1
 ) -> Estimate:
-    """Estimated peak memory and one-core time of the ``transforms`` (registry names:
-    "owt", "atrous", "ridgelet", "curvelet") of ``n_maps`` maps of ``shape``, one at a time.
+    """Estimated peak memory and one-core time of transforms of ``costs`` (one each, from
+    their registry entries) of ``n_maps`` maps of ``shape``, one map at a time.
 
-    >>> analysis_estimate((1000, 1000), ["owt"]).bytes
+    >>> analysis_estimate((1000, 1000), [TransformCost(30.0, 8.0, 40.0)]).bytes
     54000000.0
     """
     pixels = float(shape[0]) * float(shape[1])
-    names = list(transforms)
-    peaks = [BYTES_PER_PIXEL.get(n, BYTES_PER_PIXEL[_UNKNOWN]) for n in names]
-    kept = [RETAINED_BYTES_PER_PIXEL.get(n, RETAINED_BYTES_PER_PIXEL[_UNKNOWN]) for n in names]
-    per_pixel = max((p + sum(kept) - k for p, k in zip(peaks, kept, strict=True)), default=0.0)
-    per_pixel_ns = sum(NANOSECONDS_PER_PIXEL.get(n, NANOSECONDS_PER_PIXEL[_UNKNOWN]) for n in names)
+    costs = list(costs)
+    kept = [cost.retained_bytes for cost in costs]
+    per_pixel = max(
+        (cost.peak_bytes + sum(kept) - cost.retained_bytes for cost in costs), default=0.0
+    )
+    per_pixel_ns = sum(cost.nanoseconds for cost in costs)
     # the map itself, its float64 copy and the twin (8 B each)
     return Estimate(pixels * (per_pixel + 24.0), n_maps * pixels * per_pixel_ns * 1e-9)
 
@@ -95,12 +83,15 @@ def analysis_estimate(
 JOB_BASELINE_BYTES = 4e8
 
 
-def study_estimate(shape: tuple[int, int], n_maps: int) -> tuple[Estimate, Estimate]:
+def study_estimate(
+    shape: tuple[int, int], n_maps: int, costs: Iterable[TransformCost]
+) -> tuple[Estimate, Estimate]:
     """(one job, the whole study) of a study analysing ``n_maps`` maps of ``shape`` with
-    the five transforms: a job's peak memory, and the study's CPU time."""
-    transforms = list(BYTES_PER_PIXEL)
-    one = analysis_estimate(shape, transforms + ["ridgelet"])  # two ridgelet block sizes
-    whole = analysis_estimate(shape, transforms + ["ridgelet"], n_maps)
+    the transforms of ``costs`` (one a table: two ridgelet block sizes, two): a job's
+    peak memory, and the study's CPU time."""
+    costs = list(costs)
+    one = analysis_estimate(shape, costs)
+    whole = analysis_estimate(shape, costs, n_maps)
     return Estimate(one.bytes + JOB_BASELINE_BYTES, one.seconds), whole
 
 

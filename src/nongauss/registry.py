@@ -27,12 +27,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from nongauss import geometry
+from nongauss.limits import TransformCost
 from nongauss.seeds import COMPONENT_STREAM_CODES, add_component_stream
 from nongauss.sims.cmb import synthesise_cmb
 from nongauss.sims.ksz import synthesise_ksz
 from nongauss.sims.spectrum import compute_cmb_spectrum
 from nongauss.sims.strings import synthesise_strings
 from nongauss.transforms import atrous, curvelet, owt, ridgelet
+from nongauss.transforms.owt import check_wavelet
 from nongauss.transforms.radon import n_ridgelet_scales
 
 __all__ = [
@@ -46,6 +48,7 @@ __all__ = [
     "product_pairs",
     "register_component",
     "register_transform",
+    "transform_cost",
     "transform_instances",
     "transform_of",
 ]
@@ -87,6 +90,12 @@ class Transform:
     #: The smallest map side of one instance (of ``expand``), from its own options;
     #: default ``min_pixels`` of the options.
     instance_min_pixels: Callable[[Options], int] | None = None
+    #: Its measured cost a pixel (:mod:`nongauss.limits`); None (a plugin's, unmeasured):
+    #: planned as the costliest measured transform, :func:`transform_cost`.
+    cost: TransformCost | None = None
+    #: Checks of its config section beyond the schema, run by the config check before
+    #: any work: raise ValueError("<key>: <what is wrong>").
+    check_options: Callable[[Options], None] | None = None
 
     def instances(self, options: Options) -> list[tuple[str, dict]]:
         if self.expand is None:
@@ -198,6 +207,19 @@ def transform_instances(
     return [instance for instance in instances if instance.table_name in names]
 
 
+def transform_cost(transform: Transform) -> TransformCost:
+    """The cost a pixel of ``transform``: its own, or for one of no measured cost the
+    largest figures of the measured ones (an estimate errs on the safe side)."""
+    if transform.cost is not None:
+        return transform.cost
+    measured = [t.cost for t in TRANSFORMS.values() if t.cost is not None]
+    return TransformCost(
+        max(c.peak_bytes for c in measured),
+        max(c.retained_bytes for c in measured),
+        max(c.nanoseconds for c in measured),
+    )
+
+
 def transform_of(table_name: str) -> Transform:
     """The registered transform a table name belongs to ("ridgelet32" → ridgelet)."""
     for transform in TRANSFORMS.values():
@@ -241,6 +263,13 @@ def _ridgelet_instances(name: str, options: Options) -> list[tuple[str, dict]]:
     return [(f"{name}{size}", shared | {"block_size": size}) for size in options["block_sizes"]]
 
 
+def _check_owt_options(options: Options) -> None:
+    try:
+        check_wavelet(options["wavelet"])
+    except ValueError as error:
+        raise ValueError(f"wavelet: {error}") from None
+
+
 def _curvelet_labels(options: Options) -> list[str]:
     sizes = geometry.curvelet_block_sizes(options["n_scales"], options["min_block_size"])
     return [
@@ -263,6 +292,8 @@ register_transform(
         title=lambda name: "Bi-orthogonal Wavelet",
         short=lambda name: "OWT",
         product_role="wavelet",
+        cost=TransformCost(peak_bytes=30.0, retained_bytes=8.0, nanoseconds=40.0),
+        check_options=_check_owt_options,
     )
 )
 register_transform(
@@ -278,6 +309,7 @@ register_transform(
         short=lambda name: "AT",
         product_role="wavelet",
         shares_planes=True,
+        cost=TransformCost(peak_bytes=95.0, retained_bytes=40.0, nanoseconds=120.0),
     )
 )
 register_transform(
@@ -295,6 +327,7 @@ register_transform(
         product_role="directional",
         takes_workspace=True,
         instance_min_pixels=lambda o: geometry.min_pixels_blocks(o["block_size"], o["overlap"]),
+        cost=TransformCost(peak_bytes=180.0, retained_bytes=62.0, nanoseconds=130.0),
     )
 )
 register_transform(
@@ -308,6 +341,7 @@ register_transform(
         product_role="directional",
         shares_planes=True,
         takes_workspace=True,
+        cost=TransformCost(peak_bytes=520.0, retained_bytes=256.0, nanoseconds=700.0),
     )
 )
 

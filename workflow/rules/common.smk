@@ -17,7 +17,7 @@ from nongauss.config import (
 )
 from nongauss.limits import MemoryLimitError, check_memory, study_estimate
 from nongauss.paper import PAPER_ALPHA
-from nongauss.registry import COMPONENTS
+from nongauss.registry import COMPONENTS, transform_cost, transform_instances
 from nongauss.study import RERUN_VARIABLE, batch_digits, stats_identity
 from nongauss.sims.mixtures import string_map_index
 
@@ -191,6 +191,8 @@ MIXTURE_CONFIG = smk_section(
     "map", "root_seed", "boundary", "transforms", "instrument", "mask"
 )
 COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
+# The config's plugin modules: the jobs that read no settings import them themselves.
+PLUGINS = STUDY.get("plugins", [])
 
 
 def smk_sky_configs(components):
@@ -364,7 +366,10 @@ def smk_check_memory():
     would exceed this machine's available memory (unless ignore_memory_limit)."""
     side = STUDY["map"]["n_pixels"]
     n_maps = STUDY["realisations"] * (3 + 2 * (1 + 2 * len(STUDY["alphas"])))
-    job, total = study_estimate((side, side), n_maps)
+    costs = [
+        transform_cost(i.transform) for i in transform_instances(STUDY["transforms"])
+    ]
+    job, total = study_estimate((side, side), n_maps, costs)
     if side >= 1024 or STUDY["realisations"] >= 1000:
         print(
             f"nongauss: {n_maps} maps of {side}×{side}: about {total.seconds / 3600:.2g} "

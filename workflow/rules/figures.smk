@@ -77,6 +77,6 @@ rule band_figures:
     conda:
         ENV
     params:
-        plugins=STUDY["plugins"],
+        plugins=PLUGINS,
     script:
         "../scripts/band_figures.py"

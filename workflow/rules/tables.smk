@@ -13,7 +13,7 @@ rule kurtosis_table:
     conda:
         ENV
     params:
-        plugins=STUDY["plugins"],
+        plugins=PLUGINS,
         root_seed=STUDY["root_seed"],
         n_bootstrap=STUDY["statistics"]["n_bootstrap"],
         n_string_maps=STUDY["strings"]["n_maps"],
@@ -45,7 +45,7 @@ rule paper_tables:
     conda:
         ENV
     params:
-        plugins=STUDY["plugins"],
+        plugins=PLUGINS,
         alphas=ALPHAS,
         paper_alpha=PAPER_ALPHA if PAPER_ALPHA in ALPHAS else ALPHAS[0],
     script:
@@ -67,7 +67,7 @@ rule summary:
     conda:
         ENV
     params:
-        plugins=STUDY["plugins"],
+        plugins=PLUGINS,
         alpha=ALPHAS[0],
         digest=STUDY_DIGEST,
     script:
@@ -104,7 +104,7 @@ rule detection:
     conda:
         ENV
     params:
-        plugins=STUDY["plugins"],
+        plugins=PLUGINS,
         alphas=ALPHAS,
         g_mu=STUDY["strings"]["g_mu"],
         root_seed=STUDY["root_seed"],
