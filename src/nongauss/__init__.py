@@ -52,6 +52,7 @@ _MODULES = (
     "parameters",
     "plots",
     "registry",
+    "report",
     "seeds",
     "settings",
     "sims",

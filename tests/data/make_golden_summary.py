@@ -19,13 +19,9 @@ import pandas as pd
 
 from nongauss.config import default_config
 from nongauss.registry import transform_instances
-from nongauss.stats.detection import (
-    compare_limits,
-    detection_groups,
-    detection_study,
-    render_comparison,
-)
-from nongauss.stats.findings import summary_document
+from nongauss.report import render_study_comparison as render_comparison
+from nongauss.report import summary_document
+from nongauss.stats.detection import compare_limits, detection_groups, detection_study
 from nongauss.stats.reduce import add_group_column, study_tables
 
 HERE = Path(__file__).resolve().parent

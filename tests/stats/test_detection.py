@@ -71,7 +71,8 @@ def _limits(values):
 
 
 def test_studies_are_compared_estimator_by_estimator():
-    from nongauss.stats.detection import compare_limits, render_comparison
+    from nongauss.report import render_study_comparison as render_comparison
+    from nongauss.stats.detection import compare_limits
 
     studies = {
         "no instrument": {"limits/d2": _limits([0.02, 0.05]), "limits/d3": _limits([0.02, 0.1])},

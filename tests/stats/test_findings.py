@@ -3,7 +3,8 @@
 import pandas as pd
 import pytest
 
-from nongauss.stats.findings import judge_findings, render_summary
+from nongauss.report import render_summary
+from nongauss.stats.findings import judge_findings
 
 ALPHA = "0.82"
 MIX = {"d1": "d1", "d2": f"d2/alpha_{ALPHA}", "d3": f"d3/alpha_{ALPHA}"}
@@ -266,3 +267,21 @@ def test_a_d1_compatible_with_zero_table_fails_f_and_g_whatever_the_ratios():
     findings = _judge(edit)
     assert findings["f"].holds is False and findings["g"].holds is False
     assert "lower bound" in findings["f"].evidence
+
+
+def test_the_findings_range_over_the_papers_transforms_whatever_plugins_add():
+    # issue 30: a toy transform entered finding (a)'s ranking and changed the golden
+    # summary by 245 lines
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parents[1] / "workflow" / "plugins"))
+    import toy_laplacian  # noqa: F401 - registers "laplacian"
+
+    summary, products = paper_like()
+    plain = judge_findings(summary, products, ALPHA)
+    toy = summary[summary["transform"] == "atrous"].assign(transform="laplacian")
+    toy["kurtosis_mean"] *= 100.0  # it would win (a), (c), (d) by far
+    toy["normalised_kurtosis"] *= 100.0
+    with_toy = judge_findings(pd.concat([summary, toy]), products, ALPHA)
+    assert with_toy == plain

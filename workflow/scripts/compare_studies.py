@@ -6,7 +6,8 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: SIM115 - lives as long as the 
 
 from nongauss.io import CorruptFileError, read_frames, write_frames
 from nongauss.plots import plot_study_comparison
-from nongauss.stats.detection import compare_limits, render_comparison
+from nongauss.report import render_study_comparison
+from nongauss.stats.detection import compare_limits
 
 try:
     studies = {
@@ -18,5 +19,5 @@ except CorruptFileError as error:
 limits = compare_limits(studies)
 write_frames(snakemake.output.table, {"limits": limits}, {"studies": list(studies)})
 with open(snakemake.output.markdown, "w") as handle:
-    handle.write(render_comparison(limits, dict(snakemake.params.folders)))
+    handle.write(render_study_comparison(limits, dict(snakemake.params.folders)))
 plot_study_comparison(studies, snakemake.output.figure)

@@ -11,7 +11,7 @@ import_plugins(snakemake.params.plugins)  # the config's transforms, before any 
 from pathlib import Path
 
 from nongauss.io import CorruptFileError, read_frames, read_kurtosis_table, read_products_table
-from nongauss.stats.findings import summary_document
+from nongauss.report import summary_document
 from nongauss.study import regenerate_command
 
 remedy = regenerate_command("kurtosis_table")

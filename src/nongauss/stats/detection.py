@@ -18,7 +18,6 @@ import numpy as np
 import pandas as pd
 
 from nongauss.datasets import TITLES, alpha_label, group_path, split_group, twin_group
-from nongauss.markdown import markdown_table
 from nongauss.seeds import bootstrap_generator
 from nongauss.stats.reduce import add_string_tension, bootstrap_indices, replicate_scatter
 
@@ -31,7 +30,6 @@ __all__ = [
     "detection_groups",
     "detection_study",
     "compare_limits",
-    "render_comparison",
     "single_map_by_fraction",
     "detection_curves",
     "detection_limits",
@@ -372,27 +370,6 @@ def compare_limits(studies: Mapping[str, Mapping[str, pd.DataFrame]]) -> pd.Data
         [{"mixture": m, "estimator": e, **values} for (m, e), values in rows.items()]
     )
     return table.reindex(columns=["mixture", "estimator", *studies])
-
-
-def render_comparison(limits: pd.DataFrame, folders: Mapping[str, str]) -> str:
-    """Markdown of :func:`compare_limits`: one table per mixture, a column per study."""
-    labels = list(folders)
-    lines = [
-        "# Smallest string power fraction 1 − α detected at 3σ, study by study",
-        "",
-        "Studies: " + "; ".join(f"{label} ({folders[label]})" for label in labels) + ".",
-        "A dash: no fraction of that study's sweep is detected.",
-        "",
-    ]
-
-    for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
-        rows = limits[limits["mixture"] == mixture]
-        cells = [
-            [row["estimator"], *("—" if row[x] != row[x] else f"{row[x]:.3g}" for x in labels)]
-            for _, row in rows.iterrows()
-        ]
-        lines += [f"## {title}", "", *markdown_table(["estimator", *labels], cells), ""]
-    return "\n".join(lines)
 
 
 @dataclass(frozen=True)

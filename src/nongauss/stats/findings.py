@@ -1,7 +1,8 @@
 """The paper's findings a-g, judged from a study's own tables (paper §4-5).
 
 Each :class:`Finding` states the claim, the numbers behind it and whether this run
-reproduces it. The rules, and their thresholds, are spelt out here once:
+reproduces it; one judge a finding (:data:`JUDGES`). :mod:`nongauss.report` renders
+them into summary.md. The rules, and their thresholds, are spelt out here once:
 
 - "compatible with 0": |𝒦| ≤ ``COMPATIBLE_SIGMA`` bootstrap errors;
 - "clearly non-zero": |𝒦| > ``COMPATIBLE_SIGMA`` errors;
@@ -17,17 +18,16 @@ reproduces it. The rules, and their thresholds, are spelt out here once:
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
-from nongauss.markdown import markdown_table
-from nongauss.paper import KEY_COLUMNS, paper_comparison
 from nongauss.registry import transform_of
 from nongauss.stats.reduce import band_scale
 
-__all__ = ["Finding", "judge_findings", "render_summary"]
+__all__ = ["JUDGES", "PAPER_TRANSFORMS", "Finding", "judge_findings"]
 
 COMPATIBLE_SIGMA = 3.0
 #: A band "detects" where 𝒦 exceeds this many bootstrap errors.
@@ -38,6 +38,8 @@ SAME_SIGMA = 3.0
 SAME_FRACTION = 0.25
 MUCH_SMALLER = 5.0
 ORDERS_OF_MAGNITUDE = 10.0
+#: {"D1": "d1", "D2": "d2/alpha_0.82", "D3": ...}: the mixtures' groups in the tables.
+Mixtures = dict[str, str]
 
 
 @dataclass(frozen=True)
@@ -116,41 +118,35 @@ def _tables_of(summary: pd.DataFrame, transform: str) -> list[str]:
     return names
 
 
-def judge_findings(
-    summary: pd.DataFrame, products: pd.DataFrame, alpha_label: str
-) -> list[Finding]:
-    """Judge findings a-g for the mixtures at α = ``alpha_label`` ("0.82").
+#: The paper's transforms (registry names): the findings rank these, whatever plugins
+#: a run adds (a toy transform must not win finding (a)).
+PAPER_TRANSFORMS = ("owt", "atrous", "ridgelet", "curvelet")
 
-    The rules (module docstring) are the decisions: a best band counts only where it is
-    a detection (𝒦 > 3σ); (d) asks both the OWT's own bands and the transforms against
-    each other; (f) and (g) count a separation only when D1's own value is measured
-    (not compatible with 0): a ratio to noise is a lower bound, not the paper's finding.
-    """
-    d1, d2, d3 = "d1", f"d2/alpha_{alpha_label}", f"d3/alpha_{alpha_label}"
-    mixtures = {"D1": d1, "D2": d2, "D3": d3}
-    findings = []
 
+def _paper_transforms_only(summary: pd.DataFrame) -> pd.DataFrame:
+    def papers(name: str) -> bool:
+        try:
+            return transform_of(name).name in PAPER_TRANSFORMS
+        except ValueError:  # a table of no registered transform
+            return False
+
+    keep = {name: papers(name) for name in dict.fromkeys(summary["transform"])}
+    return summary[summary["transform"].map(keep)]
+
+
+def _judge_a(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) -> Finding:
     best, evidence = _best_transform_by_kurtosis(summary, "ksz")
-    findings.append(
-        Finding(
-            "a",
-            "For KSZ alone the à trous transform gives the largest kurtosis.",
-            evidence,
-            best == "atrous",
-            (("2", "ksz", "kurtosis_mean", ""),),
-        )
-    )
-    best, evidence = _best_transform_by_kurtosis(summary, "cs")
-    findings.append(
-        Finding(
-            "b",
-            "For strings alone the bi-orthogonal wavelet gives the largest kurtosis.",
-            evidence,
-            best == "owt",
-            (("3", "cs", "kurtosis_mean", ""),),
-        )
-    )
+    claim = "For KSZ alone the à trous transform gives the largest kurtosis."
+    return Finding("a", claim, evidence, best == "atrous", (("2", "ksz", "kurtosis_mean", ""),))
 
+
+def _judge_b(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) -> Finding:
+    best, evidence = _best_transform_by_kurtosis(summary, "cs")
+    claim = "For strings alone the bi-orthogonal wavelet gives the largest kurtosis."
+    return Finding("b", claim, evidence, best == "owt", (("3", "cs", "kurtosis_mean", ""),))
+
+
+def _judge_c(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) -> Finding:
     first_scale, detected_per_mixture, notes = True, dict.fromkeys(mixtures, 0), []
     for name, group in mixtures.items():
         for transform, rows in _rows(summary, group).groupby("transform", sort=False):
@@ -164,19 +160,19 @@ def judge_findings(
             notes.append(f"{name} {transform} {row['band']} ({_shown(row)})")
             first_scale &= band_scale(row["band"]) == 1
     every_mixture = all(count > 0 for count in detected_per_mixture.values())
-    findings.append(
-        Finding(
-            "c",
-            "In D1-D3 every transform detects best at its first scale.",
-            "band of largest 𝒦 where it is a detection (> 3σ): "
-            + "; ".join(notes)
-            + f" (detected bands at the first scale: {first_scale}; a detection in every "
-            f"mixture: {every_mixture})",
-            first_scale and every_mixture,
-            tuple((t, d, "normalised_kurtosis", "") for t, d in _MAXIMA_TABLES),
-        )
+    return Finding(
+        "c",
+        "In D1-D3 every transform detects best at its first scale.",
+        "band of largest 𝒦 where it is a detection (> 3σ): "
+        + "; ".join(notes)
+        + f" (detected bands at the first scale: {first_scale}; a detection in every "
+        f"mixture: {every_mixture})",
+        first_scale and every_mixture,
+        tuple((t, d, "normalised_kurtosis", "") for t, d in _MAXIMA_TABLES),
     )
 
+
+def _judge_d(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) -> Finding:
     diagonal, leading, notes, across = 0, 0, [], []
     for name, group in mixtures.items():
         owt = _best_normalised(summary, group, "owt")
@@ -189,20 +185,22 @@ def judge_findings(
         winner = max(tops, key=lambda t: tops[t]["normalised_kurtosis"])
         leading += winner == "owt"
         across.append(f"{name} {winner} ({_shown(tops[winner])})")
-    findings.append(
-        Finding(
-            "d",
-            "The OWT diagonal band (1,3) is the most sensitive in the mixtures, and the OWT "
-            "the most powerful detector (the paper's conclusion).",
-            f"OWT band of largest 𝒦: {', '.join(notes)} ({diagonal} of 3 are 1,3); transform "
-            f"of largest 𝒦: {', '.join(across)} ({leading} of 3 are the OWT; both need 2 of 3)",
-            diagonal >= 2 and leading >= 2,
-            tuple((t, d, "normalised_kurtosis", "") for t, d in _MAXIMA_TABLES),
-        )
+    return Finding(
+        "d",
+        "The OWT diagonal band (1,3) is the most sensitive in the mixtures, and the OWT "
+        "the most powerful detector (the paper's conclusion).",
+        f"OWT band of largest 𝒦: {', '.join(notes)} ({diagonal} of 3 are 1,3); transform "
+        f"of largest 𝒦: {', '.join(across)} ({leading} of 3 are the OWT; both need 2 of 3)",
+        diagonal >= 2 and leading >= 2,
+        tuple((t, d, "normalised_kurtosis", "") for t, d in _MAXIMA_TABLES),
     )
 
+
+def _ridgelet_first_bands(
+    summary: pd.DataFrame, mixtures: Mixtures, blocks: list[str]
+) -> tuple[dict[tuple[str, str], tuple[float, float]], dict[str, float]]:
+    """({(mixture, block): (𝒦, error)} of ridgelet band 1, {block: D3 − D2 paired error})."""
     ridgelet, paired = {}, {}
-    blocks = _tables_of(summary, "ridgelet")
     for name, group in mixtures.items():
         for block in blocks:
             row = _rows(summary, group, block)
@@ -210,16 +208,15 @@ def judge_findings(
             ridgelet[name, block] = (row["normalised_kurtosis"], row["normalised_kurtosis_error"])
             if name == "D3":
                 paired[block] = row.get("paired_d2_difference_error", np.nan)
-    compatible = all(
-        abs(value) <= COMPATIBLE_SIGMA * error
-        for (name, _), (value, error) in ridgelet.items()
-        if name == "D1"
-    )
-    nonzero = all(
-        abs(value) > COMPATIBLE_SIGMA * error
-        for (name, _), (value, error) in ridgelet.items()
-        if name == "D2"
-    )
+    return ridgelet, paired
+
+
+def _judge_e(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) -> Finding:
+    blocks = _tables_of(summary, "ridgelet")
+    ridgelet, paired = _ridgelet_first_bands(summary, mixtures, blocks)
+    of = {n: [v for (m, _), v in ridgelet.items() if m == n] for n in ("D1", "D2")}
+    compatible = all(abs(value) <= COMPATIBLE_SIGMA * error for value, error in of["D1"])
+    nonzero = all(abs(value) > COMPATIBLE_SIGMA * error for value, error in of["D2"])
 
     def difference_error(block: str) -> float:
         # D2 and D3 share their CMB and strings: the paired bootstrap's error of the
@@ -241,21 +238,19 @@ def judge_findings(
     evidence = "; ".join(
         f"{n} {b} band 1: 𝒦 = {v:.3g} ± {e:.2g}" for (n, b), (v, e) in ridgelet.items()
     )
-    findings.append(
-        Finding(
-            "e",
-            "The ridgelet 𝒦 is compatible with 0 for D1, clearly non-zero for D2, "
-            "and about the same for D3 as for D2.",
-            f"{evidence}; {differences} (compatible with 0 for D1: {compatible}; non-zero "
-            f"for D2: {nonzero}; D3 as D2: {same})",
-            compatible and nonzero and same,
-            tuple((t, d, "normalised_kurtosis", "ridgelet") for t, d in _ANNEX_TABLES),
-        )
+    return Finding(
+        "e",
+        "The ridgelet 𝒦 is compatible with 0 for D1, clearly non-zero for D2, "
+        "and about the same for D3 as for D2.",
+        f"{evidence}; {differences} (compatible with 0 for D1: {compatible}; non-zero "
+        f"for D2: {nonzero}; D3 as D2: {same})",
+        compatible and nonzero and same,
+        tuple((t, d, "normalised_kurtosis", "ridgelet") for t, d in _ANNEX_TABLES),
     )
 
-    curvelet = {
-        name: _best_normalised(summary, group, "curvelet") for name, group in mixtures.items()
-    }
+
+def _judge_f(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) -> Finding:
+    curvelet = {n: _best_normalised(summary, g, "curvelet") for n, g in mixtures.items()}
     values = {name: row["normalised_kurtosis"] for name, row in curvelet.items()}
     d1_error = curvelet["D1"]["normalised_kurtosis_error"]
     d1_measured = _detected(curvelet["D1"])
@@ -268,29 +263,31 @@ def judge_findings(
             f"D1's curvelet 𝒦 is compatible with 0: the ratios ({ratios[0]:.3g}, "
             f"{ratios[1]:.3g}) measure noise; only a lower bound, > {bound:.3g}, is known"
         )
-    findings.append(
-        Finding(
-            "f",
-            "The curvelet 𝒦 is much smaller for D1 than for D2 and D3 (the paper: about 20 "
-            "times), D1's own being non-zero.",
-            "largest curvelet 𝒦: "
-            + ", ".join(f"{n} {_shown(curvelet[n])} (band {curvelet[n]['band']})" for n in mixtures)
-            + f"; {judged}",
-            d1_measured and min(ratios) >= MUCH_SMALLER,
-            tuple((t, d, "normalised_kurtosis", "curvelet") for t, d in _MAXIMA_TABLES),
-        )
+    return Finding(
+        "f",
+        "The curvelet 𝒦 is much smaller for D1 than for D2 and D3 (the paper: about 20 "
+        "times), D1's own being non-zero.",
+        "largest curvelet 𝒦: "
+        + ", ".join(f"{n} {_shown(curvelet[n])} (band {curvelet[n]['band']})" for n in mixtures)
+        + f"; {judged}",
+        d1_measured and min(ratios) >= MUCH_SMALLER,
+        tuple((t, d, "normalised_kurtosis", "curvelet") for t, d in _MAXIMA_TABLES),
     )
 
+
+def _largest_product(products: pd.DataFrame, group: str, scale: int) -> pd.Series:
+    rows = products[
+        (products["group"] == group)
+        & (products["product"] == "atrous_x_curvelet")
+        & (products["band_a"] == str(scale))
+    ]
+    return rows.loc[rows["value"].abs().idxmax()]
+
+
+def _judge_g(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) -> Finding:
     separated, measured, notes = True, True, []
     for j in (1, 2):
-        best = {}
-        for name in ("D1", "D3"):
-            rows = products[
-                (products["group"] == mixtures[name])
-                & (products["product"] == "atrous_x_curvelet")
-                & (products["band_a"] == str(j))
-            ]
-            best[name] = rows.loc[rows["value"].abs().idxmax()]
+        best = {name: _largest_product(products, mixtures[name], j) for name in ("D1", "D3")}
         d1_value, d1_error = abs(best["D1"]["value"]), best["D1"]["error"]
         d1_known = d1_value > COMPATIBLE_SIGMA * d1_error
         ratio = abs(best["D3"]["value"]) / d1_value if d1_value > 0 else np.inf
@@ -301,246 +298,42 @@ def judge_findings(
         )
         separated &= ratio >= ORDERS_OF_MAGNITUDE
         measured &= d1_known
-    findings.append(
-        Finding(
-            "g",
-            "𝒦_AT·𝒦_CUR separates D1 from D3 by orders of magnitude at scales 1 and 2, "
-            "D1's own being non-zero.",
-            "; ".join(notes),
-            separated and measured,
-            (
-                ("7", "d1", "product", "atrous_x_curvelet"),
-                ("7", "d3", "product", "atrous_x_curvelet"),
-            ),
-        )
+    return Finding(
+        "g",
+        "𝒦_AT·𝒦_CUR separates D1 from D3 by orders of magnitude at scales 1 and 2, "
+        "D1's own being non-zero.",
+        "; ".join(notes),
+        separated and measured,
+        (
+            ("7", "d1", "product", "atrous_x_curvelet"),
+            ("7", "d3", "product", "atrous_x_curvelet"),
+        ),
     )
-    return findings
 
 
-def _quoted_lines(finding: Finding, comparison: pd.DataFrame) -> list[str]:
-    """The paper's values a finding rests on, ours beside them (a Markdown table)."""
-
-    picked = []
-    for table, dataset, quantity, transform in finding.paper_rows:
-        rows = comparison[
-            (comparison["table"] == table)
-            & (comparison["dataset"] == dataset)
-            & (comparison["quantity"] == quantity)
-            & comparison["transform"].str.startswith(transform)
-        ]
-        if transform == "ridgelet":
-            rows = rows[rows["band"] == "1"]
-        picked.append(rows)
-    rows = pd.concat(picked) if picked else comparison.iloc[0:0]
-    if rows.empty:
-        return []
-    cells = [
-        [
-            f"Table {r.table}",
-            r.dataset.upper(),
-            r.transform,
-            r.band,
-            r.quantity,
-            f"{r.paper:.4g}",
-            "" if r.ours != r.ours else f"{r.ours:.4g} ± {r.error:.2g}",
-            "" if r.ratio != r.ratio else f"{r.ratio:.3g}",
-        ]
-        for r in rows.itertuples(index=False)
-    ]
-    headers = ["paper's table", *KEY_COLUMNS[1:], "paper", "ours", "ours/paper"]
-    return [
-        "The paper's values it rests on, ours beside them:",
-        "",
-        *markdown_table(headers, cells),
-        "",
-    ]
+#: One judge a finding, in the paper's order: (summary, products, mixtures) → Finding.
+JUDGES: tuple[Callable[[pd.DataFrame, pd.DataFrame, Mixtures], Finding], ...] = (
+    _judge_a,
+    _judge_b,
+    _judge_c,
+    _judge_d,
+    _judge_e,
+    _judge_f,
+    _judge_g,
+)
 
 
-def render_summary(
-    findings: list[Finding],
-    alpha_label: str,
-    provenance: str,
-    comparison: pd.DataFrame | None = None,
-) -> str:
-    """``results/summary.md``: each finding, its numbers and whether this run reproduces it.
+def judge_findings(
+    summary: pd.DataFrame, products: pd.DataFrame, alpha_label: str
+) -> list[Finding]:
+    """Judge findings a-g for the mixtures at α = ``alpha_label`` ("0.82"), over the
+    paper's transforms (:data:`PAPER_TRANSFORMS`) whatever others the run has.
 
-    With ``comparison`` (:func:`nongauss.paper.paper_comparison`) each finding also
-    quotes the paper's values it rests on, ours beside them.
+    The rules (module docstring) are the decisions: a best band counts only where it is
+    a detection (𝒦 > 3σ); (d) asks both the OWT's own bands and the transforms against
+    each other; (f) and (g) count a separation only when D1's own value is measured
+    (not compatible with 0): a ratio to noise is a lower bound, not the paper's finding.
     """
-    held = sum(f.holds for f in findings)
-    lines = [
-        "# Summary of findings",
-        "",
-        f"The paper's findings (Starck, Aghanim & Forni 2004, §4-5), judged from this run's "
-        f"tables for α = {alpha_label}. {held} of {len(findings)} reproduced. {provenance}",
-        "",
-        "Rules: compatible with 0 = |𝒦| ≤ "
-        f"{COMPATIBLE_SIGMA:g} bootstrap errors; a detection = 𝒦 > {DETECTION_SIGMA:g} errors "
-        f"(a best band that is none does not count); much smaller = ≥ {MUCH_SMALLER:g}×; "
-        f"orders of magnitude = ratio ≥ {ORDERS_OF_MAGNITUDE:g}; a ratio to a D1 value "
-        "compatible with 0 is a lower bound, not a separation. The paper's values are "
-        "compared at the band it printed; its Annex prints magnitudes (compared with |ours|).",
-        "",
-    ]
-    for finding in findings:
-        verdict = "reproduced" if finding.holds else "not reproduced"
-        lines += [
-            f"## ({finding.key}) {finding.claim}",
-            "",
-            f"**{verdict}** — {finding.evidence}",
-            "",
-        ]
-        if comparison is not None:
-            lines += _quoted_lines(finding, comparison)
-    return "\n".join(lines)
-
-
-def _rate(row: object, key: str) -> str:
-    """A detection fraction with its Wilson interval, where the table has one."""
-    value = getattr(row, key)
-    low, high = getattr(row, f"{key}_low", None), getattr(row, f"{key}_high", None)
-    if low is None or low != low:
-        return f"{value:.2f}"
-    return f"{value:.2f} [{low:.2f}, {high:.2f}]"
-
-
-def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
-    """The summary's section beyond the paper: string-fraction limits and single-map rates."""
-    lines = ["# Beyond the paper: detection power", ""]
-    curves = frames.get("curves/d2")
-    if curves is not None and "g_mu" in curves:
-        tension = curves.drop_duplicates("alpha").sort_values("alpha")
-        lines += [
-            "## The string tension of each α",
-            "",
-            "The normalised string maps of a mixture of ratio α are those of "
-            "Gμ = √(1 − α)·factor·strings.g_mu, to set beside published limits on Gμ.",
-            "",
-            *markdown_table(
-                ["α", "1 − α", "Gμ"],
-                [
-                    [f"{row.alpha:g}", f"{row.string_fraction:.3g}", f"{row.g_mu:.3g}"]
-                    for row in tension.itertuples(index=False)
-                ],
-            ),
-            "",
-        ]
-    for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
-        limits = frames.get(f"limits/{mixture}")
-        if limits is None:
-            continue
-        with_tension = "smallest_detected_g_mu" in limits
-        with_paired = "smallest_detected_fraction_paired" in limits
-        cells = []
-        for row in limits.itertuples(index=False):
-            fraction = row.smallest_detected_fraction
-            shown = "none in the sweep" if fraction != fraction else f"{fraction:.3g}"
-            g_mu = row.smallest_detected_g_mu if with_tension else float("nan")
-            shown_g_mu = "–" if g_mu != g_mu else f"{g_mu:.3g}"
-            paired = row.smallest_detected_fraction_paired if with_paired else float("nan")
-            shown_paired = "–" if paired != paired else f"{paired:.3g}"
-            null = row.null_significance
-            cells.append(
-                [
-                    row.estimator,
-                    row.band,
-                    shown,
-                    shown_g_mu,
-                    shown_paired if with_paired else "(no α = 1 in the sweep)",
-                    "–" if null != null else f"{null:.2f}",
-                ]
-            )
-        headers = ["estimator", "band", "smallest detected 1 − α (twins)", "its Gμ"]
-        headers += ["… against D at α = 1 (paired)", "significance at α = 1 (twins)"]
-        lines += [
-            f"## Smallest string power fraction 1 − α detected at 3σ, {title}",
-            "",
-            "Against the twins (is anything non-Gaussian?) and against the same mixture at "
-            "α = 1, realisation by realisation (are strings there?): "
-            + (
-                "for D3 only the second asks the question, the clusters pass the first."
-                if mixture == "d3"
-                else "in D2, whose only non-Gaussian component is the strings, both do."
-            ),
-            "",
-            *markdown_table(headers, cells),
-            "",
-        ]
-    scored = [
-        frame for name, frame in frames.items() if name.startswith("single_map/") and len(frame)
-    ]
-    n_twins = min((int(frame["n_twins"].min()) for frame in scored), default=0)
-    floor = (
-        f"with {n_twins} scored twins a rate below 1/{n_twins + 1} ≈ {1 / (n_twins + 1):.1%} "
-        'is "above every twin"'
-        if n_twins
-        else "no twins were scored"
-    )
-    lines += [
-        f"## Single-map detection rates, α = {alpha_label}",
-        "",
-        "One observed sky: a map is detected when its statistic exceeds the twins' "
-        "(1 − rate) quantile. Each transform's band is chosen on the even realisations and "
-        "the rates measured on the odd ones (maps against their own twins), with 95 % "
-        f"Wilson intervals; {floor}.",
-        "",
-    ]
-    cells = []
-    for mixture in ("d1", "d2", "d3"):
-        group = mixture if mixture == "d1" else f"{mixture}/alpha_{alpha_label}"
-        table = frames.get(f"single_map/{group}")
-        if table is None:
-            continue
-        cells += [
-            [
-                mixture.upper(),
-                row.estimator,
-                row.band,
-                _rate(row, "detected_at_5pc"),
-                _rate(row, "detected_at_1pc"),
-                f"{row.roc_auc:.3f}",
-            ]
-            for row in table.itertuples(index=False)
-        ]
-    headers = ["mixture", "estimator", "band", "detected at 5 %", "detected at 1 %", "ROC area"]
-    lines += markdown_table(headers, cells)
-    for mixture, title in (("d2", "D2 = CMB+CS"), ("d3", "D3 = CMB+KSZ+CS")):
-        rates = frames.get(f"single_map_by_fraction/{mixture}")
-        if rates is None or rates["alpha"].nunique() < 2:
-            continue
-        fractions = sorted(rates["string_fraction"].unique())
-        cells = []
-        for estimator, rows in rates.groupby("estimator", sort=False):
-            by_fraction = dict(zip(rows["string_fraction"], rows["detected_at_1pc"], strict=True))
-            cells.append(
-                [
-                    estimator,
-                    *(f"{by_fraction[f]:.2f}" if f in by_fraction else "—" for f in fractions),
-                ]
-            )
-        lines += [
-            "",
-            f"## Single maps of {title} detected at 1 % false alarm, against 1 − α",
-            "",
-            *markdown_table(["estimator", *(f"1 − α = {f:.3g}" for f in fractions)], cells),
-        ]
-    return "\n".join(lines) + "\n"
-
-
-def summary_document(
-    summary: pd.DataFrame,
-    products: pd.DataFrame,
-    detection: dict[str, pd.DataFrame],
-    alpha_label: str,
-    config_digest: str,
-) -> str:
-    """The whole ``summary.md``: the findings (:func:`render_summary`) and the detection
-    power (:func:`render_detection`), with the run's provenance."""
-    d1 = summary[(summary["group"] == "d1") & (summary["transform"] == "atrous")]
-    n_realisations = int(d1["n_realisations"].iloc[0])
-    provenance = f"{n_realisations} realisations; config digest {config_digest}."
-
-    findings = judge_findings(summary, products, alpha_label)
-    comparison = paper_comparison(summary, products, alpha_label)
-    text = render_summary(findings, alpha_label, provenance, comparison)
-    return text + "\n" + render_detection(detection, alpha_label)
+    mixtures = {"D1": "d1", "D2": f"d2/alpha_{alpha_label}", "D3": f"d3/alpha_{alpha_label}"}
+    summary = _paper_transforms_only(summary)
+    return [judge(summary, products, mixtures) for judge in JUDGES]
