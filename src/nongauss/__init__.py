@@ -4,6 +4,7 @@ A reproduction and extension of Starck, Aghanim & Forni (2004, A&A 416, 9).
 
 The public API is flat: ``nongauss.analyse_map`` (every band of one map),
 ``nongauss.analyse_against_twins`` (one map against Gaussian twins of its own),
+``nongauss.reading`` (its verdict: Gaussian, string-like or cluster-like),
 ``nongauss.simulate`` (one map of a sky component), the transforms (``owt``,
 ``atrous``, ``ridgelet``, ``curvelet``), ``Band`` and ``MapGeometry``; the
 subpackages (``nongauss.sims``, ``nongauss.sky``, ``nongauss.masks``, …) hold the rest.
@@ -26,6 +27,7 @@ _API = {
     "estimate_cost": "nongauss.analysis",
     "run_transforms": "nongauss.analysis",
     "simulate": "nongauss.study",
+    "reading": "nongauss.reading",
     "owt": "nongauss.transforms",
     "atrous": "nongauss.transforms",
     "ridgelet": "nongauss.transforms",
@@ -51,6 +53,7 @@ _MODULES = (
     "paper",
     "parameters",
     "plots",
+    "reading",
     "registry",
     "report",
     "seeds",

@@ -295,4 +295,5 @@ def analyse_against_twins(
     )
     if n_twins < 2:
         products = products.iloc[0:0]
+    table.attrs["n_twins"] = n_twins  # for nongauss.reading
     return table, products.drop(columns="error")

@@ -34,6 +34,7 @@ from nongauss.io.user_maps import (
 )
 from nongauss.limits import MemoryLimitError
 from nongauss.masks import observed_pixels
+from nongauss.reading import reading
 from nongauss.registry import COMPONENTS, transform_instances
 from nongauss.seeds import generator, spawn_key
 from nongauss.settings import ConfigError, config_digest, load_config_file, settings_from_config
@@ -449,6 +450,9 @@ def analyse_command(args: argparse.Namespace) -> int:
             print(products.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     if out is not None:
         write_user_table(out, table, products)
+    if args.twins >= 2:
+        print()
+        print("\n".join(reading(table).lines()))
     return 0
 
 
