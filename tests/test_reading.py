@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from nongauss.cli import main
-from nongauss.reading import detection_threshold, reading
+from nongauss.verdict import detection_threshold, reading
 
 
 @pytest.mark.parametrize(("n_bands", "n_twins"), [(44, 20), (44, 10), (10, 50)])

@@ -27,7 +27,7 @@ _API = {
     "estimate_cost": "nongauss.analysis",
     "run_transforms": "nongauss.analysis",
     "simulate": "nongauss.study",
-    "reading": "nongauss.reading",
+    "reading": "nongauss.verdict",
     "owt": "nongauss.transforms",
     "atrous": "nongauss.transforms",
     "ridgelet": "nongauss.transforms",
@@ -53,7 +53,6 @@ _MODULES = (
     "paper",
     "parameters",
     "plots",
-    "reading",
     "registry",
     "report",
     "seeds",
@@ -64,6 +63,7 @@ _MODULES = (
     "study",
     "tables",
     "transforms",
+    "verdict",
 )
 
 __all__ = ["__version__", *sorted(_API)]

@@ -34,13 +34,13 @@ from nongauss.io.user_maps import (
 )
 from nongauss.limits import MemoryLimitError
 from nongauss.masks import observed_pixels
-from nongauss.reading import reading
 from nongauss.registry import COMPONENTS, transform_instances
 from nongauss.seeds import generator, spawn_key
 from nongauss.settings import ConfigError, config_digest, load_config_file, settings_from_config
 from nongauss.sims.spectrum import CACHE_VARIABLE, cache_folder, cached_cmb_spectrum
 from nongauss.sky import analyse_patches
 from nongauss.study import simulate
+from nongauss.verdict import reading
 from nongauss.workers import WorkerError
 
 __all__ = ["main"]
