@@ -150,96 +150,147 @@ def plot_spectra(
     plt.close(figure)
 
 
-def _band_panels(
+#: What a band label means, written under every band figure.
+BAND_LABELS = (
+    "band: à trous and ridgelets j = scale (1 finest); OWT j,d = scale, direction (d = 1 "
+    "horizontal, 2 vertical, 3 diagonal); curvelets j,r = block scale, ridgelet scale"
+)
+
+
+def _band_series(
+    axis: Any,
     summary: pd.DataFrame,
+    transform: str,
     groups: Mapping[str, str],
     value: str,
     error: str,
-    ylabel: str,
-    path: str | os.PathLike[str],
-    title: str,
-) -> None:
-    """One panel per transform; each group's ``value`` per band with ``error`` bars."""
-    plt = _pyplot()
-    transforms = list(dict.fromkeys(summary["transform"]))
-    figure, axes = plt.subplots(
-        len(transforms), 1, figsize=(11, 2.6 * len(transforms)), squeeze=False
+    first_style: int = 0,
+) -> tuple[float, float]:
+    """Each group's ``value`` per band of ``transform`` with ``error`` bars, side by side
+    within a band; the (lowest, highest) reach of the bars."""
+    top, bottom = 0.0, 0.0
+    for offset, (label, group) in enumerate(groups.items()):
+        rows = summary[(summary["group"] == group) & (summary["transform"] == transform)]
+        if rows.empty or rows[value].isna().all():
+            continue
+        # Side by side within a band: the groups span 80 % of the band spacing.
+        x = np.arange(len(rows)) + 0.8 / len(groups) * (offset - (len(groups) - 1) / 2)
+        style = _style(first_style + offset)
+        axis.errorbar(
+            x,
+            rows[value],
+            yerr=rows[error],
+            ls="none",
+            ms=4,
+            capsize=2,
+            label=label,
+            color=style["color"],
+            marker=style["marker"],
+        )
+        axis.set_xticks(np.arange(len(rows)), rows["band"], fontsize=8)
+        spread = rows[error].fillna(0)
+        top = max(top, np.nanmax((rows[value] + spread).to_numpy(dtype=float)))
+        bottom = min(bottom, np.nanmin((rows[value] - spread).to_numpy(dtype=float)))
+    return bottom, top
+
+
+def _twin_range(axis: Any, summary: pd.DataFrame, transform: str, twins: Sequence[str]) -> None:
+    """The twins' K̄ ± σ_K, all of them, as one grey band behind the mixtures."""
+    rows = summary[summary["group"].isin(twins) & (summary["transform"] == transform)]
+    if rows.empty:
+        return
+    by_band = rows.groupby("band", sort=False)
+    low = by_band.apply(lambda r: (r["kurtosis_mean"] - r["kurtosis_std"]).min())
+    high = by_band.apply(lambda r: (r["kurtosis_mean"] + r["kurtosis_std"]).max())
+    x = np.arange(len(low))
+    axis.fill_between(
+        x,
+        low.to_numpy(float),
+        high.to_numpy(float),
+        color="0.85",
+        step="mid",
+        lw=0,
+        label="Gaussian twins (K̄ ± σ_K)",
     )
-    for axis, transform in zip(axes[:, 0], transforms, strict=True):
-        top, bottom = 0.0, 0.0
-        for offset, (label, group) in enumerate(groups.items()):
-            rows = summary[(summary["group"] == group) & (summary["transform"] == transform)]
-            if rows.empty or rows[value].isna().all():
-                continue
-            # Side by side within a band: the groups span 80 % of the band spacing.
-            x = np.arange(len(rows)) + 0.8 / len(groups) * (offset - (len(groups) - 1) / 2)
-            style = _style(offset)
-            axis.errorbar(
-                x,
-                rows[value],
-                yerr=rows[error],
-                ls="none",
-                ms=4,
-                capsize=2,
-                label=label,
-                color=style["color"],
-                marker=style["marker"],
-            )
-            axis.set_xticks(np.arange(len(rows)), rows["band"], fontsize=9)
-            reach = (rows[value] + rows[error].fillna(0)).to_numpy(dtype=float)
-            top = max(top, np.nanmax(reach))
-            bottom = min(bottom, np.nanmin((rows[value] - rows[error].fillna(0)).to_numpy(float)))
-        axis.axhline(0, color="k", lw=0.6)
-        axis.set_yscale("symlog", linthresh=0.1)
-        # Head room above the largest point and its error bar: nothing is clipped.
-        axis.set_ylim(bottom * 3 if bottom < -0.1 else -0.3, max(top * 3, 1.0))
-        axis.set_ylabel(_tex(ylabel), fontsize=10)
-        axis.set_title(transform, fontsize=11, loc="left")
-        axis.grid(True, alpha=0.3)
-    handles, labels = axes[0, 0].get_legend_handles_labels()
-    figure.legend(
-        handles,
-        labels,
-        ncol=min(len(labels), 5),
-        fontsize=9,
-        loc="upper center",
-        bbox_to_anchor=(0.5, 0.985),
-    )
-    axes[-1, 0].set_xlabel("band (scale j, or j,d / j,r)", fontsize=10)
-    figure.suptitle(_tex(title), y=0.999, fontsize=12)
-    figure.tight_layout(rect=(0, 0, 1, 0.95))
+
+
+def _finish_axis(axis: Any, bottom: float, top: float, ylabel: str, title: str) -> None:
+    axis.axhline(0, color="k", lw=0.6)
+    axis.set_yscale("symlog", linthresh=0.1)
+    # Head room above the largest point and its error bar: nothing is clipped.
+    axis.set_ylim(bottom * 3 if bottom < -0.1 else -0.3, max(top * 3, 1.0))
+    axis.set_ylabel(_tex(ylabel), fontsize=10)
+    axis.set_title(title, fontsize=10, loc="left")
+    axis.grid(True, alpha=0.3)
+
+
+def _save_with_legends(figure: Any, axes: Any, path: str | os.PathLike[str], title: str) -> None:
+    for column in range(axes.shape[1]):  # above the panels: no point hidden under it
+        axes[0, column].legend(
+            fontsize=8, ncol=4, loc="lower right", bbox_to_anchor=(1.0, 1.1), frameon=False
+        )
+    figure.supxlabel(BAND_LABELS, fontsize=9)
+    figure.suptitle(_tex(title), fontsize=12)
+    figure.tight_layout()
     figure.savefig(path, dpi=100)
-    plt.close(figure)
+    _pyplot().close(figure)
 
 
 def plot_band_kurtosis(
-    summary: pd.DataFrame, groups: Mapping[str, str], path: str | os.PathLike[str]
+    summary: pd.DataFrame,
+    components: Mapping[str, str],
+    mixtures: Mapping[str, str],
+    twins: Sequence[str],
+    path: str | os.PathLike[str],
 ) -> None:
-    """Mean excess kurtosis K̄ per band with its scatter σ_K, every dataset and transform."""
-    _band_panels(
-        summary,
-        groups,
-        "kurtosis_mean",
-        "kurtosis_std",
-        "K̄ ± σ_K",
-        path,
-        "Mean excess kurtosis per band (error bars: scatter over realisations)",
+    """Mean excess kurtosis K̄ per band with its scatter σ_K: a row per transform, the
+    components ({title: group}) on the left, the mixtures on the right over the range
+    of their Gaussian twins (``twins``: groups), so that no panel has more than three
+    series."""
+    plt = _pyplot()
+    transforms = list(dict.fromkeys(summary["transform"]))
+    figure, axes = plt.subplots(
+        len(transforms), 2, figsize=(16, 2.7 * len(transforms)), squeeze=False
     )
+    for row, transform in enumerate(transforms):
+        low, high = _band_series(
+            axes[row, 0], summary, transform, components, "kurtosis_mean", "kurtosis_std"
+        )
+        _finish_axis(axes[row, 0], low, high, "K̄ ± σ_K", f"{transform}: components")
+        _twin_range(axes[row, 1], summary, transform, twins)
+        low, high = _band_series(
+            axes[row, 1], summary, transform, mixtures, "kurtosis_mean", "kurtosis_std", 3
+        )
+        _finish_axis(axes[row, 1], low, high, "K̄ ± σ_K", f"{transform}: mixtures")
+    title = "Mean excess kurtosis per band (error bars: scatter over realisations)"
+    _save_with_legends(figure, axes, path, title)
 
 
 def plot_normalised_kurtosis(
     summary: pd.DataFrame, groups: Mapping[str, str], path: str | os.PathLike[str]
 ) -> None:
-    """Normalised kurtosis 𝒦 per band of the mixtures, with bootstrap errors."""
-    _band_panels(
-        summary,
-        groups,
-        "normalised_kurtosis",
-        "normalised_kurtosis_error",
-        "𝒦",
-        path,
-        "Normalised kurtosis 𝒦 = (K̄_D − K̄_G)/σ_K,G per band (bootstrap errors)",
+    """Normalised kurtosis 𝒦 per band of the mixtures ({title: group}), with bootstrap
+    errors: a panel per transform."""
+    plt = _pyplot()
+    transforms = list(dict.fromkeys(summary["transform"]))
+    figure, axes = plt.subplots(
+        len(transforms), 1, figsize=(11, 2.6 * len(transforms)), squeeze=False
     )
+    for row, transform in enumerate(transforms):
+        low, high = _band_series(
+            axes[row, 0],
+            summary,
+            transform,
+            groups,
+            "normalised_kurtosis",
+            "normalised_kurtosis_error",
+        )
+        _finish_axis(axes[row, 0], low, high, "𝒦", transform)
+    title = (
+        r"Normalised kurtosis $\mathcal{K} = (\bar K_D - \bar K_G)/\sigma_{K,G}$ per band "
+        "(bootstrap errors)"
+    )
+    _save_with_legends(figure, axes, path, title)
 
 
 def plot_products(
@@ -276,8 +327,37 @@ def plot_products(
     plt.close(figure)
 
 
+#: A ROC curve of fewer held-out maps than this is drawn as a note instead.
+MIN_ROC_MAPS = 5
+
+
+def _note_figure(path: str | os.PathLike[str], title: str, note: str) -> None:
+    """A figure that says why there is nothing to draw (a degenerate run)."""
+    plt = _pyplot()
+    figure, axis = plt.subplots(figsize=(7, 2.6))
+    axis.axis("off")
+    axis.set_title(title)
+    axis.text(0.5, 0.5, note, ha="center", va="center", wrap=True, fontsize=11)
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
+def _one_fraction(tables: Iterable[pd.DataFrame]) -> float | None:
+    """The string fraction of a run that has only one, else None."""
+    fractions = {float(f) for t in tables for f in t["string_fraction"].dropna()}
+    return fractions.pop() if len(fractions) == 1 else None
+
+
 def plot_detection(curves: Mapping[str, pd.DataFrame], path: str | os.PathLike[str]) -> None:
     """Significance 𝒦/error of each estimator against the string power fraction 1 − α."""
+    only = _one_fraction(curves.values())
+    if only is not None:
+        note = (
+            f"This run has one string fraction, 1 − α = {only:.3g}: a curve needs two or "
+            "more α (config/sweep.yaml runs a sweep)."
+        )
+        _note_figure(path, "Detection against the string power fraction", note)
+        return
     plt = _pyplot()
     figure, axes = plt.subplots(1, len(curves), figsize=(6.5 * len(curves), 6.0), squeeze=False)
     for axis, (title, table) in zip(axes[0], curves.items(), strict=True):
@@ -305,8 +385,27 @@ def plot_detection(curves: Mapping[str, pd.DataFrame], path: str | os.PathLike[s
     plt.close(figure)
 
 
+def _held_out_maps(detection: np.ndarray) -> int:
+    """The number of maps a ROC curve's detection rates are fractions of (its step)."""
+    steps = np.diff(np.unique(np.asarray(detection, dtype=float)))
+    steps = steps[steps > 1e-12]
+    return int(round(1.0 / steps.min())) if steps.size else 1
+
+
 def plot_roc(curves: Mapping[str, Mapping[str, tuple]], path: str | os.PathLike[str]) -> None:
-    """ROC curves of the single-map test of each estimator, one panel per mixture."""
+    """ROC curves of the single-map test of each estimator, one panel per mixture; a
+    note instead when the run holds out fewer than :data:`MIN_ROC_MAPS` maps."""
+    held_out = min(
+        (_held_out_maps(d) for estimators in curves.values() for _, d in estimators.values()),
+        default=0,
+    )
+    if held_out < MIN_ROC_MAPS:
+        note = (
+            f"This run scores {held_out} held-out map(s) a mixture (the odd realisations): "
+            f"a ROC curve needs {MIN_ROC_MAPS} or more; run more realisations."
+        )
+        _note_figure(path, "Single-map ROC curves", note)
+        return
     plt = _pyplot()
     figure, axes = plt.subplots(1, len(curves), figsize=(5 * len(curves), 4.5), squeeze=False)
     for axis, (title, estimators) in zip(axes[0], curves.items(), strict=True):
@@ -336,6 +435,14 @@ def plot_single_map_rates(
     rates: Mapping[str, pd.DataFrame], path: str | os.PathLike[str], false_alarm: str = "1pc"
 ) -> None:
     """Fraction of single maps detected at a fixed false-alarm rate against 1 − α."""
+    only = _one_fraction(rates.values())
+    if only is not None:
+        note = (
+            f"This run has one string fraction, 1 − α = {only:.3g}: the rates are in "
+            "tables/detection.h5; a curve needs two or more α (config/sweep.yaml)."
+        )
+        _note_figure(path, "Single maps detected against the string power fraction", note)
+        return
     plt = _pyplot()
     figure, axes = plt.subplots(1, len(rates), figsize=(6.5 * len(rates), 5.5), squeeze=False)
     column = f"detected_at_{false_alarm}"

@@ -22,16 +22,11 @@ try:
 except CorruptFileError as error:
     sys.exit(f"band_figures: {error}")  # the message, without a traceback
 mixtures = {"d1": "d1", "d2": f"d2/alpha_{alpha}", "d3": f"d3/alpha_{alpha}"}
-groups = {TITLES[c]: c for c in ("cmb", "ksz", "cs")}
-groups |= {TITLES[d]: g for d, g in mixtures.items()}
-groups |= {
-    TITLES[t]: g.replace("d", "g", 1)
-    for t, g in zip(("g1", "g2", "g3"), mixtures.values(), strict=True)
-}
-plot_band_kurtosis(summary, groups, snakemake.output.kurtosis_bands)
-plot_normalised_kurtosis(
-    summary, {TITLES[d]: g for d, g in mixtures.items()}, snakemake.output.normalised
-)
+components = {TITLES[c]: c for c in ("cmb", "ksz", "cs")}
+mixture_titles = {TITLES[d]: g for d, g in mixtures.items()}
+twins = [g.replace("d", "g", 1) for g in mixtures.values()]
+plot_band_kurtosis(summary, components, mixture_titles, twins, snakemake.output.kurtosis_bands)
+plot_normalised_kurtosis(summary, mixture_titles, snakemake.output.normalised)
 columns = {"CMB+SZ": "d1", "CMB+CS": mixtures["d2"], "CMB+SZ+CS": mixtures["d3"]}
 table = products_table(products[products["product"].str.startswith("atrous_")], columns)
 plot_products(table, list(columns), snakemake.output.products)
