@@ -236,6 +236,15 @@ def _save_with_legends(figure: Any, axes: Any, path: str | os.PathLike[str], tit
     _pyplot().close(figure)
 
 
+def _transform_rows(summary: pd.DataFrame, columns: int, width: float) -> tuple:
+    """(the transforms of ``summary``, a figure, its axes): a row of panels each."""
+    transforms = list(dict.fromkeys(summary["transform"]))
+    figure, axes = _pyplot().subplots(
+        len(transforms), columns, figsize=(width, 2.7 * len(transforms)), squeeze=False
+    )
+    return transforms, figure, axes
+
+
 def plot_band_kurtosis(
     summary: pd.DataFrame,
     components: Mapping[str, str],
@@ -247,11 +256,7 @@ def plot_band_kurtosis(
     components ({title: group}) on the left, the mixtures on the right over the range
     of their Gaussian twins (``twins``: groups), so that no panel has more than three
     series."""
-    plt = _pyplot()
-    transforms = list(dict.fromkeys(summary["transform"]))
-    figure, axes = plt.subplots(
-        len(transforms), 2, figsize=(16, 2.7 * len(transforms)), squeeze=False
-    )
+    transforms, figure, axes = _transform_rows(summary, 2, 16)
     for row, transform in enumerate(transforms):
         low, high = _band_series(
             axes[row, 0], summary, transform, components, "kurtosis_mean", "kurtosis_std"
@@ -271,11 +276,7 @@ def plot_normalised_kurtosis(
 ) -> None:
     """Normalised kurtosis 𝒦 per band of the mixtures ({title: group}), with bootstrap
     errors: a panel per transform."""
-    plt = _pyplot()
-    transforms = list(dict.fromkeys(summary["transform"]))
-    figure, axes = plt.subplots(
-        len(transforms), 1, figsize=(11, 2.6 * len(transforms)), squeeze=False
-    )
+    transforms, figure, axes = _transform_rows(summary, 1, 11)
     for row, transform in enumerate(transforms):
         low, high = _band_series(
             axes[row, 0],
