@@ -305,3 +305,48 @@ def test_a_gaussian_car_sky_far_from_the_equator_is_gaussian_patch_by_patch(tmp_
     combined = pd.read_csv(tmp_path / "car_combined.csv")
     valid = combined["combined_normalised_kurtosis"].dropna()
     assert len(valid) >= 14 and np.abs(valid).max() < 4, combined
+
+
+@pytest.mark.slow
+def test_strings_painted_on_a_gaussian_healpix_sky_are_detected_where_they_are(tmp_path):
+    """Issue 29: the harmonic patches that keep a Gaussian sky quiet still see a signal:
+    a string map painted on a 15° square of an nside-512 Gaussian sky."""
+    from nongauss import simulate
+    from nongauss.settings import settings_from_config
+    from nongauss.sims.spectrum import compute_cmb_spectrum
+
+    nside, pixel = 512, healpy.nside2resol(512, arcmin=True)
+    spectrum = compute_cmb_spectrum(settings_from_config().cosmology)
+    np.random.seed(21)  # noqa: NPY002 - healpy's synfast draws from numpy's global generator
+    values = healpy.synfast(spectrum.cl_tt[: 3 * nside], nside, lmax=3 * nside - 1)
+    # the strings, on a flat map of the sky's own pixel, painted at their gnomonic place
+    n = 130  # 130 pixels of 6.9′: 15°
+    strings = simulate("cs", 0, {"map": {"n_pixels": n, "pixel_arcmin": pixel}})
+    strings *= 2.0 * values.std() / strings.std()
+    projector = healpy.projector.GnomonicProj(rot=(0.0, 90.0, 0.0), xsize=n, ysize=n, reso=pixel)
+    inside = healpy.query_disc(nside, healpy.ang2vec(0.0, 0.0), np.radians(12.0))
+    x, y = projector.vec2xy(np.stack(healpy.pix2vec(nside, inside)))
+    i, j = projector.xy2ij(x, y)
+    on = (i >= 0) & (i < n) & (j >= 0) & (j < n)
+    values[inside[on]] += strings[i[on].astype(int), j[on].astype(int)]
+    theta, _ = healpy.pix2ang(nside, np.arange(values.size))
+    healpy.write_map(tmp_path / "sky.fits", values, dtype=np.float64)
+    healpy.write_map(tmp_path / "cap.fits", (theta < np.radians(40.0)) * 1.0, dtype=np.float64)
+    argv = [
+        "analyse",
+        str(tmp_path / "sky.fits"),
+        "--healpix",
+        "--mask",
+        str(tmp_path / "cap.fits"),
+    ]
+    out = tmp_path / "sky.csv"
+    assert main([*argv, "--twins", "10", "--jobs", "2", "--out", str(out)]) == 0
+    per_patch = pd.read_csv(out)
+    strongest = per_patch.loc[per_patch["normalised_kurtosis"].abs().idxmax()]
+    # the strings reach 79° of latitude: the ten largest |𝒦| are all in patches up there
+    # (one band of a Gaussian patch far away can reach 14.6: a coarse band's kurtosis has
+    # a heavy tail, docs/reading.md; the strings' patches reach 160)
+    assert strongest["normalised_kurtosis"] > 50, strongest
+    largest = per_patch.dropna(subset="normalised_kurtosis")
+    largest = largest.loc[largest["normalised_kurtosis"].abs().nlargest(10).index]
+    assert (largest["lat"] > 70).all(), largest

@@ -10,7 +10,9 @@ verdict, both stated in the reading:
   band is significant beyond the threshold whose two-sided probability is
   ``false_alarm`` / (the number of bands): the chance that a Gaussian map has any band
   beyond it is at most ``false_alarm`` (Bonferroni). With 44 bands and 20 twins at 5 %
-  the threshold is |𝒦| = 3.9; with 10 twins 4.9, with 100 twins 3.4.
+  the threshold is |𝒦| = 3.9; with 10 twins 4.9, with 100 twins 3.4. Measured on
+  Gaussian CMB maps the rate is higher (12 ± 5 %, docs/reading.md): a coarse band's
+  kurtosis has a heavier tail than a normal law.
 - **Strings or clusters.** In the study (paper §4.2, findings (e) and (f);
   docs/science.md) the directional transforms (the ridgelets and curvelets: registry
   ``product_role`` "directional") respond to the strings of D2 and D3 more than the
@@ -72,8 +74,9 @@ class Reading:
     def lines(self) -> list[str]:
         """The reading in words, its thresholds stated."""
         rule = (
-            f"|𝒦| > {self.threshold:.2g}: {FALSE_ALARM:.0%} false alarms over "
-            f"{self.n_bands} bands with {self.n_twins} twins"
+            f"|𝒦| > {self.threshold:.2g}: Bonferroni at {FALSE_ALARM:.0%} over "
+            f"{self.n_bands} bands with {self.n_twins} twins, a normal null; Gaussian maps "
+            "exceed it more often, docs/reading.md"
         )
         if self.gaussian:
             return [f"reading: Gaussian (no band with {rule})"]
