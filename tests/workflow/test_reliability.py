@@ -137,8 +137,9 @@ def test_a_corrupt_table_names_the_runs_own_command_as_its_remedy(repo, tiny_run
     for name in ("results", ".snakemake"):
         subprocess.run(["cp", "-a", str(tiny_run / name), str(folder / name)], check=True)
     _truncate(folder / "results" / "tiny" / "tables" / "kurtosis.h5")
+    # only paper_tables runs (its siblings that read kurtosis.h5 would race it to fail)
     args = ["--cores", "2", "--configfile", "config/tiny.yaml", "--forcerun", "paper_tables"]
-    result = run_snakemake(folder, *args, check=False)
+    result = run_snakemake(folder, *args, "--until", "paper_tables", check=False)
     assert result.returncode != 0
     log = next((folder / "results" / "tiny" / "logs" / "paper_tables").rglob("*.log")).read_text()
     command = "snakemake --cores 2 --configfile config/tiny.yaml --forcerun kurtosis_table"
