@@ -46,3 +46,19 @@ DEVELOPERS_FOLDER = "shared" + "/"
 @pytest.mark.parametrize("page", sorted(p.name for p in DOCS.glob("*.md")))
 def test_no_page_cites_the_developers_specs(page):
     assert DEVELOPERS_FOLDER not in (DOCS / page).read_text()
+
+
+def test_the_api_page_is_made_from_the_current_docstrings():
+    page = (DOCS / "api.md").read_text()
+    assert page == _module("make_api").render(), "docs/api.md is stale: run python docs/make_api.py"
+
+
+def test_every_public_name_has_a_docstring_with_an_example():
+    import nongauss
+
+    missing = [
+        name
+        for name in nongauss.__all__
+        if name != "__version__" and ">>>" not in (getattr(nongauss, name).__doc__ or "")
+    ]
+    assert missing == []

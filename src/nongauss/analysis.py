@@ -53,6 +53,14 @@ def run_transforms(
     :class:`~nongauss.masks.MaskRule`, goes to every transform (the map already filled).
     ``workspace`` (:mod:`nongauss.transforms.workspace`) goes to the transforms that take
     one: their bands are then views of its arrays, valid until its next use.
+
+    >>> import numpy as np
+    >>> from nongauss.settings import settings_from_config
+    >>> settings = settings_from_config()
+    >>> image = np.random.default_rng(1).standard_normal((256, 256))
+    >>> bands = run_transforms(image, settings.transforms, settings.boundary, ["atrous"])
+    >>> list(bands), len(bands["atrous"])
+    (['atrous'], 5)
     """
     instances = transform_instances(sections, names)
     sharing = [i for i in instances if i.transform.shares_planes]
@@ -149,7 +157,11 @@ def estimate_cost(
     n_maps: int = 1,
 ) -> Estimate:
     """Peak memory and one-core time of analysing ``n_maps`` maps of ``shape``
-    (:mod:`nongauss.limits`)."""
+    (:mod:`nongauss.limits`).
+
+    >>> estimate_cost((500, 500), transforms=["owt"]).bytes
+    13500000.0
+    """
 
     instances = transform_instances(_settings(settings).transforms, transforms)
     return analysis_estimate(shape, [transform_cost(i.transform) for i in instances], n_maps)
@@ -264,6 +276,14 @@ def analyse_against_twins(
     Twin i is drawn from the i-th of ``rng.spawn(n_twins)``, so the result is the same
     whatever ``jobs``: the number of processes that analyse the twins (each with one
     BLAS thread, :mod:`nongauss.runtime`).
+
+    >>> import numpy as np
+    >>> image = np.random.default_rng(1).standard_normal((256, 256))
+    >>> bands, products = analyse_against_twins(
+    ...     image, 3, np.random.default_rng(0), transforms=["atrous"]
+    ... )
+    >>> list(bands.columns[-3:]), bands.attrs["n_twins"]
+    (['twin_kurtosis_mean', 'twin_kurtosis_std', 'normalised_kurtosis'], 3)
     """
     import pandas as pd
 

@@ -24,7 +24,11 @@ __all__ = [
 
 @dataclass(frozen=True)
 class MapGeometry:
-    """A square periodic flat-sky map: side in pixels and pixel size."""
+    """A square periodic flat-sky map: side in pixels and pixel size.
+
+    >>> MapGeometry(n_pixels=500, pixel_arcmin=1.5)
+    MapGeometry(n_pixels=500, pixel_arcmin=1.5)
+    """
 
     n_pixels: int
     pixel_arcmin: float

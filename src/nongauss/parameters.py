@@ -123,6 +123,10 @@ class Settings:
 
     Build it with :func:`settings_from_config`; ``config`` keeps the completed
     dict so that sections can be digested or passed on unchanged.
+
+    >>> from nongauss.settings import settings_from_config
+    >>> settings_from_config({"alphas": [0.9]}).alphas
+    (0.9,)
     """
 
     map: MapGeometry

@@ -53,6 +53,10 @@ def settings_from_config(
 
     ``check_map_size=False`` skips the check that the map fits every transform;
     ``validate=False`` trusts an already validated config (workflow jobs).
+
+    >>> settings = settings_from_config({"map": {"n_pixels": 256}})
+    >>> settings.map, settings.boundary
+    (MapGeometry(n_pixels=256, pixel_arcmin=1.5), 'mirror')
     """
     full = complete_config(config, check_map_size, validate)
     strings = {k: v for k, v in full["strings"].items() if k not in {"n_maps", "normalisation"}}

@@ -235,6 +235,9 @@ def simulate(
     :func:`string_normalisation`) is applied when the mixtures are made. For "ksz",
     ``cluster_model`` reuses the cluster population model of these settings
     (:func:`nongauss.sims.ksz.cluster_model`, ~0.6 s to build).
+
+    >>> simulate("ksz", 0, {"map": {"n_pixels": 64}}).shape
+    (64, 64)
     """
     if not isinstance(config, Settings):
         config = settings_from_config(config, check_map_size=False)

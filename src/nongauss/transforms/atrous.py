@@ -91,6 +91,10 @@ def atrous(
     mask : a :class:`~nongauss.masks.MaskRule` (the map already filled): scale j keeps
         the coefficients whose smoothing kernel c_j puts at most ``max_masked_weight``
         of its weight on masked pixels (w_j's support is c_j's)
+
+    >>> import numpy as np
+    >>> [band.label for band in atrous(np.random.default_rng(1).standard_normal((256, 256)))]
+    ['1', '2', '3', '4', '5']
     """
     image = centre(check_map(image, min_shape=min_pixels_atrous(n_scales)))
     if planes is None:

@@ -32,6 +32,10 @@ class Band:
     and the flat copy :attr:`coefficients` is made only when asked for (then kept).
     ``masked_out``: coefficients the border rule kept but a mask took away
     (:mod:`nongauss.masks`).
+
+    >>> import numpy as np
+    >>> Band("1", np.arange(6.0).reshape(2, 3))
+    Band(label='1', size=6, masked_out=0)
     """
 
     __slots__ = ("label", "values", "masked_out", "_flat")

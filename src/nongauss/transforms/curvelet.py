@@ -58,6 +58,11 @@ def curvelet(
     observed when the masked pixels cannot reach it
     (:func:`~nongauss.transforms.atrous.valid_planes`); ``workspace`` as for ridgelets
     (the bands are views of its arrays, valid until its next use).
+
+    >>> import numpy as np
+    >>> bands = curvelet(np.random.default_rng(1).standard_normal((256, 256)))
+    >>> len(bands), bands[0].label
+    (19, '1,1')
     """
     image = centre(check_map(image))
     sizes = curvelet_block_sizes(n_scales, min_block_size)

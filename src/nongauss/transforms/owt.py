@@ -129,6 +129,11 @@ def owt(
     mask : a :class:`~nongauss.masks.MaskRule` (the map already filled): each band keeps
         the coefficients with at most ``max_masked_weight`` of their filters' weight on
         masked pixels (:func:`owt_reach`)
+
+    >>> import numpy as np
+    >>> bands = owt(np.random.default_rng(1).standard_normal((256, 256)))
+    >>> len(bands), [band.label for band in bands[:4]]
+    (15, ['1,1', '1,2', '1,3', '2,1'])
     """
     image = centre(check_map(image))
     if n_scales < 1:

@@ -293,6 +293,11 @@ def ridgelet(
     workspace : a :class:`~nongauss.transforms.workspace.Workspace` to hold the
         coefficients: the bands are views of its arrays, valid until the next transform
         with it (``analyse_map`` reuses them map after map; default fresh arrays)
+
+    >>> import numpy as np
+    >>> image = np.random.default_rng(1).standard_normal((256, 256))
+    >>> [band.label for band in ridgelet(image, block_size=16)]
+    ['1', '2']
     """
     image = check_map(image)
     keep = (
