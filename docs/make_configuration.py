@@ -9,12 +9,13 @@ page is made from it, and tests/test_docs.py fails when the page is not current.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 from typing import Any
 
 import yaml
+
+from nongauss.markdown import markdown_table, page_command
 
 DOCS = Path(__file__).resolve().parent
 SCHEMA = DOCS.parent / "src" / "nongauss" / "config.schema.yaml"
@@ -91,24 +92,10 @@ def _rows(node: dict[str, Any], prefix: str = "") -> list[list[str]]:
 
 def render() -> str:
     """The page's text from the schema."""
-    from nongauss.markdown import markdown_table
 
     schema = yaml.safe_load(SCHEMA.read_text())
     return HEADER + "\n".join(markdown_table(COLUMNS, _rows(schema))) + "\n"
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--check", action="store_true", help="only say whether it is current")
-    args = parser.parse_args()
-    text = render()
-    if args.check:
-        current = PAGE.exists() and PAGE.read_text() == text
-        print("docs/configuration.md is current" if current else "docs/configuration.md is stale")
-        sys.exit(0 if current else 1)
-    PAGE.write_text(text)
-    print(f"wrote {PAGE.relative_to(DOCS.parent)}")
-
-
 if __name__ == "__main__":
-    main()
+    sys.exit(page_command(PAGE, render, __doc__.splitlines()[0]))
