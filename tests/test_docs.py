@@ -62,3 +62,31 @@ def test_every_public_name_has_a_docstring_with_an_example():
         if name != "__version__" and ">>>" not in (getattr(nongauss, name).__doc__ or "")
     ]
     assert missing == []
+
+
+def _headline_row(title: str, first_cell: str) -> list[float]:
+    """The numbers of the row of docs/headline.md's table ``title`` that starts so."""
+    text = (DOCS / "headline.md").read_text()
+    table = text[text.index(title) :]
+    line = next(row for row in table.splitlines() if row.startswith(f"| {first_cell} |"))
+    cells = [cell.strip() for cell in line.strip("|").split("|")]
+    return [float(c) for c in cells if c.replace(".", "", 1).replace("-", "", 1).isdigit()]
+
+
+def test_the_readmes_headline_numbers_are_those_of_the_generated_page():
+    # issue 30: every number the README quotes comes from a generated page
+    readme = (DOCS.parent / "README.md").read_text()
+    product = _headline_row("Table 7:", "𝒦_AT × 𝒦_CUR")
+    shown = " | ".join(
+        f"{value:,.0f} ± {error:,.0f}".replace(",", " ") if value > 1 else f"{value} ± {error}"
+        for value, error in zip(product[0:6:2], product[1:6:2], strict=True)
+    )
+    assert f"| this study | {shown} |" in readme
+    curvelet, owt = (
+        _headline_row("Table 5:", "Curvelets"),
+        _headline_row("Table 5:", "Bi-orthogonal Wavelet"),
+    )
+    assert (
+        f"𝒦 = {curvelet[-1 - 1]:.0f} ± {curvelet[-1]:.0f} against {owt[-2]:.0f} ± {owt[-1]:.0f}"
+        in (readme)
+    )
