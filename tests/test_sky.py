@@ -158,6 +158,19 @@ def test_a_gaussian_healpix_sky_with_a_galactic_cut_is_gaussian_patch_by_patch(t
     assert np.abs(valid["combined_normalised_kurtosis"]).max() < 4, combined
 
 
+def _analyse_polar_cap(tmp_path, values, radius):
+    """``nongauss analyse --healpix`` of HEALPix ``values`` seen in a cap of ``radius``°
+    around the north pole (10 twins, 2 jobs): (per patch, combined) tables."""
+    nside = healpy.npix2nside(values.size)
+    theta, _ = healpy.pix2ang(nside, np.arange(values.size))
+    healpy.write_map(tmp_path / "sky.fits", values, dtype=np.float64)
+    healpy.write_map(tmp_path / "cap.fits", (theta < np.radians(radius)) * 1.0, dtype=np.float64)
+    argv = ["analyse", str(tmp_path / "sky.fits"), "--healpix"]
+    argv += ["--mask", str(tmp_path / "cap.fits"), "--twins", "10", "--jobs", "2"]
+    assert main([*argv, "--out", str(tmp_path / "sky.csv")]) == 0
+    return pd.read_csv(tmp_path / "sky.csv"), pd.read_csv(tmp_path / "sky_combined.csv")
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(("nside", "radius"), [(512, 30.0), (2048, 15.0)])
 def test_a_gaussian_healpix_sky_with_the_defaults_is_gaussian_in_every_band(
@@ -172,19 +185,7 @@ def test_a_gaussian_healpix_sky_with_the_defaults_is_gaussian_in_every_band(
     spectrum = compute_cmb_spectrum(settings_from_config().cosmology)
     np.random.seed(nside)  # noqa: NPY002 - healpy's synfast draws from numpy's global generator
     values = healpy.synfast(spectrum.cl_tt[: 3 * nside], nside, lmax=3 * nside - 1)
-    theta, _ = healpy.pix2ang(nside, np.arange(values.size))
-    healpy.write_map(tmp_path / "sky.fits", values, dtype=np.float64)
-    healpy.write_map(tmp_path / "cap.fits", (theta < np.radians(radius)) * 1.0, dtype=np.float64)
-    out = tmp_path / "sky.csv"
-    argv = [
-        "analyse",
-        str(tmp_path / "sky.fits"),
-        "--healpix",
-        "--mask",
-        str(tmp_path / "cap.fits"),
-    ]
-    assert main([*argv, "--twins", "10", "--jobs", "2", "--out", str(out)]) == 0
-    combined = pd.read_csv(tmp_path / "sky_combined.csv")
+    _, combined = _analyse_polar_cap(tmp_path, values, radius)
     valid = combined["combined_normalised_kurtosis"].dropna()
     assert len(valid) >= 8 and np.abs(valid).max() <= 4, combined
 
@@ -329,19 +330,7 @@ def test_strings_painted_on_a_gaussian_healpix_sky_are_detected_where_they_are(t
     i, j = projector.xy2ij(x, y)
     on = (i >= 0) & (i < n) & (j >= 0) & (j < n)
     values[inside[on]] += strings[i[on].astype(int), j[on].astype(int)]
-    theta, _ = healpy.pix2ang(nside, np.arange(values.size))
-    healpy.write_map(tmp_path / "sky.fits", values, dtype=np.float64)
-    healpy.write_map(tmp_path / "cap.fits", (theta < np.radians(40.0)) * 1.0, dtype=np.float64)
-    argv = [
-        "analyse",
-        str(tmp_path / "sky.fits"),
-        "--healpix",
-        "--mask",
-        str(tmp_path / "cap.fits"),
-    ]
-    out = tmp_path / "sky.csv"
-    assert main([*argv, "--twins", "10", "--jobs", "2", "--out", str(out)]) == 0
-    per_patch = pd.read_csv(out)
+    per_patch, _ = _analyse_polar_cap(tmp_path, values, 40.0)
     strongest = per_patch.loc[per_patch["normalised_kurtosis"].abs().idxmax()]
     # the strings reach 79° of latitude: the ten largest |𝒦| are all in patches up there
     # (one band of a Gaussian patch far away can reach 14.6: a coarse band's kurtosis has

@@ -343,21 +343,24 @@ def _note_figure(path: str | os.PathLike[str], title: str, note: str) -> None:
     plt.close(figure)
 
 
-def _one_fraction(tables: Iterable[pd.DataFrame]) -> float | None:
-    """The string fraction of a run that has only one, else None."""
+def _noted_one_fraction(
+    tables: Iterable[pd.DataFrame], path: str | os.PathLike[str], title: str, where: str = ""
+) -> bool:
+    """For a run of one string fraction, a note figure instead of a one-point curve."""
     fractions = {float(f) for t in tables for f in t["string_fraction"].dropna()}
-    return fractions.pop() if len(fractions) == 1 else None
+    if len(fractions) != 1:
+        return False
+    note = (
+        f"This run has one string fraction, 1 − α = {fractions.pop():.3g}{where}: a curve "
+        "needs two or more α (config/sweep.yaml runs a sweep)."
+    )
+    _note_figure(path, title, note)
+    return True
 
 
 def plot_detection(curves: Mapping[str, pd.DataFrame], path: str | os.PathLike[str]) -> None:
     """Significance 𝒦/error of each estimator against the string power fraction 1 − α."""
-    only = _one_fraction(curves.values())
-    if only is not None:
-        note = (
-            f"This run has one string fraction, 1 − α = {only:.3g}: a curve needs two or "
-            "more α (config/sweep.yaml runs a sweep)."
-        )
-        _note_figure(path, "Detection against the string power fraction", note)
+    if _noted_one_fraction(curves.values(), path, "Detection against the string fraction"):
         return
     plt = _pyplot()
     figure, axes = plt.subplots(1, len(curves), figsize=(6.5 * len(curves), 6.0), squeeze=False)
@@ -436,13 +439,8 @@ def plot_single_map_rates(
     rates: Mapping[str, pd.DataFrame], path: str | os.PathLike[str], false_alarm: str = "1pc"
 ) -> None:
     """Fraction of single maps detected at a fixed false-alarm rate against 1 − α."""
-    only = _one_fraction(rates.values())
-    if only is not None:
-        note = (
-            f"This run has one string fraction, 1 − α = {only:.3g}: the rates are in "
-            "tables/detection.h5; a curve needs two or more α (config/sweep.yaml)."
-        )
-        _note_figure(path, "Single maps detected against the string power fraction", note)
+    title, where = "Single maps detected against the string fraction", " (its rates: detection.h5)"
+    if _noted_one_fraction(rates.values(), path, title, where):
         return
     plt = _pyplot()
     figure, axes = plt.subplots(1, len(rates), figsize=(6.5 * len(rates), 5.5), squeeze=False)

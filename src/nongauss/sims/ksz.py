@@ -19,8 +19,8 @@ from functools import cache
 
 import numpy as np
 
+import nongauss.sims.cosmo as constants
 from nongauss.parameters import Cosmology, KSZParameters
-from nongauss.sims import cosmo as constants
 from nongauss.sims.cosmo import colossus_cosmology
 
 __all__ = [

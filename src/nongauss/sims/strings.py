@@ -20,8 +20,8 @@ from functools import cache
 
 import numpy as np
 
+import nongauss.sims.cosmo as constants
 from nongauss.parameters import Cosmology, StringParameters
-from nongauss.sims import cosmo as constants
 from nongauss.sims.cosmo import colossus_cosmology
 
 __all__ = ["StringParameters", "StringSlices", "string_slices", "synthesise_strings"]
