@@ -363,30 +363,49 @@ def plot_detection(curves: Mapping[str, pd.DataFrame], path: str | os.PathLike[s
     if _noted_one_fraction(curves.values(), path, "Detection against the string fraction"):
         return
     plt = _pyplot()
-    figure, axes = plt.subplots(1, len(curves), figsize=(6.5 * len(curves), 6.0), squeeze=False)
-    for axis, (title, table) in zip(axes[0], curves.items(), strict=True):
-        groups = table.groupby(["estimator", "band"], sort=False)
-        for index, ((estimator, band), rows) in enumerate(groups):
-            axis.errorbar(
-                rows["string_fraction"],
-                rows["value"],
-                yerr=rows["error"],
-                ms=4,
-                capsize=2,
-                label=f"{estimator} ({band})",
-                **_style(index),
-            )
-        _fraction_axis(axis, table["string_fraction"])
-        axis.set_yscale("symlog", linthresh=1)
-        _headroom(axis)
-        axis.set_ylabel(_tex("𝒦 or product (dimensionless, bootstrap errors)"))
-        axis.set_title(title)
-        axis.grid(True, alpha=0.3)
-        # The legend under the panel: it hides no point.
-        axis.legend(fontsize=8, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.13))
+    # a row per family of estimators (the bands alone; the products of each first
+    # factor): at most five series a panel
+    families = list(dict.fromkeys(_family(e) for t in curves.values() for e in t["estimator"]))
+    figure, axes = plt.subplots(
+        len(families),
+        len(curves),
+        figsize=(6.5 * len(curves), 3.6 * len(families)),
+        squeeze=False,
+        sharex=True,
+    )
+    for column, (title, table) in enumerate(curves.items()):
+        for row, family in enumerate(families):
+            axis = axes[row, column]
+            rows_of = table[table["estimator"].map(_family) == family]
+            for index, ((estimator, band), rows) in enumerate(
+                rows_of.groupby(["estimator", "band"], sort=False)
+            ):
+                axis.errorbar(
+                    rows["string_fraction"],
+                    rows["value"],
+                    yerr=rows["error"],
+                    ms=4,
+                    capsize=2,
+                    label=f"{estimator} ({band})",
+                    **_style(index),
+                )
+            _fraction_axis(axis, table["string_fraction"])
+            axis.set_yscale("symlog", linthresh=1)
+            _headroom(axis)
+            axis.set_ylabel(_tex("𝒦" if family == "bands" else "product of 𝒦"))
+            axis.set_title(f"{title}: {family}", fontsize=10, loc="left")
+            axis.grid(True, alpha=0.3)
+            axis.legend(fontsize=7, loc="upper left")
+    figure.suptitle("Detection against the string power fraction (bootstrap errors)")
     figure.tight_layout()
     figure.savefig(path, dpi=100)
     plt.close(figure)
+
+
+def _family(estimator: str) -> str:
+    """ "bands" for a transform's best band, "<first factor> products" for a product."""
+    first, product, _ = estimator.partition("_x_")
+    return f"{first} products" if product else "bands"
 
 
 def _held_out_maps(detection: np.ndarray) -> int:
