@@ -158,15 +158,15 @@ def test_a_gaussian_healpix_sky_with_a_galactic_cut_is_gaussian_patch_by_patch(t
     assert np.abs(valid["combined_normalised_kurtosis"]).max() < 4, combined
 
 
-def _analyse_polar_cap(tmp_path, values, radius):
+def _analyse_polar_cap(tmp_path, values, radius, twins=10):
     """``nongauss analyse --healpix`` of HEALPix ``values`` seen in a cap of ``radius``°
-    around the north pole (10 twins, 2 jobs): (per patch, combined) tables."""
+    around the north pole (2 jobs): (per patch, combined) tables."""
     nside = healpy.npix2nside(values.size)
     theta, _ = healpy.pix2ang(nside, np.arange(values.size))
     healpy.write_map(tmp_path / "sky.fits", values, dtype=np.float64)
     healpy.write_map(tmp_path / "cap.fits", (theta < np.radians(radius)) * 1.0, dtype=np.float64)
     argv = ["analyse", str(tmp_path / "sky.fits"), "--healpix"]
-    argv += ["--mask", str(tmp_path / "cap.fits"), "--twins", "10", "--jobs", "2"]
+    argv += ["--mask", str(tmp_path / "cap.fits"), "--twins", str(twins), "--jobs", "2"]
     assert main([*argv, "--out", str(tmp_path / "sky.csv")]) == 0
     return pd.read_csv(tmp_path / "sky.csv"), pd.read_csv(tmp_path / "sky_combined.csv")
 
@@ -330,7 +330,7 @@ def test_strings_painted_on_a_gaussian_healpix_sky_are_detected_where_they_are(t
     i, j = projector.xy2ij(x, y)
     on = (i >= 0) & (i < n) & (j >= 0) & (j < n)
     values[inside[on]] += strings[i[on].astype(int), j[on].astype(int)]
-    per_patch, _ = _analyse_polar_cap(tmp_path, values, 40.0)
+    per_patch, _ = _analyse_polar_cap(tmp_path, values, 40.0, twins=5)  # 𝒦 of ~100 to see
     strongest = per_patch.loc[per_patch["normalised_kurtosis"].abs().idxmax()]
     # the strings reach 79° of latitude: the ten largest |𝒦| are all in patches up there
     # (one band of a Gaussian patch far away can reach 14.6: a coarse band's kurtosis has
