@@ -31,7 +31,8 @@ def _patch_directions(lon, lat, n, pixel):
 def test_a_healpix_patch_samples_the_sky_at_its_pixels_directions():
     theta, phi = healpy.pix2ang(NSIDE, np.arange(healpy.nside2npix(NSIDE)))
     smooth = _z_of(np.degrees(phi), 90 - np.degrees(theta))
-    patch = sky.healpix_patch(smooth, 40.0, 30.0, 128, 6.0)
+    # the look-up (the harmonic default has its own test below, and costs a map2alm)
+    patch = sky.healpix_patch(smooth, 40.0, 30.0, 128, 6.0, interpolation="bilinear")
     lon, lat = _patch_directions(40.0, 30.0, 128, 6.0)
     # bilinear between pixels 3.4′ apart of a function varying on radians: ~1e-6
     np.testing.assert_allclose(patch.image, _z_of(lon, lat), atol=2e-5)
