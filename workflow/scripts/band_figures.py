@@ -9,7 +9,7 @@ from nongauss.registry import import_plugins
 import_plugins(snakemake.params.plugins)  # the config's transforms, before any table
 
 from nongauss.datasets import TITLES
-from nongauss.io import CorruptFileError, read_kurtosis_table, read_products_table
+from nongauss.io import CorruptFileError, read_study_tables
 from nongauss.plots import plot_band_kurtosis, plot_normalised_kurtosis, plot_products
 from nongauss.study import regenerate_command
 from nongauss.tables import products_table
@@ -17,8 +17,9 @@ from nongauss.tables import products_table
 alpha = snakemake.wildcards.alpha
 remedy = regenerate_command("kurtosis_table")
 try:
-    summary = read_kurtosis_table(snakemake.input.kurtosis, remedy)
-    products = read_products_table(snakemake.input.products, remedy)
+    summary, products = read_study_tables(
+        snakemake.input.kurtosis, snakemake.input.products, remedy
+    )
 except CorruptFileError as error:
     sys.exit(f"band_figures: {error}")  # the message, without a traceback
 mixtures = {"d1": "d1", "d2": f"d2/alpha_{alpha}", "d3": f"d3/alpha_{alpha}"}

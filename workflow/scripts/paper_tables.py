@@ -10,15 +10,16 @@ import_plugins(snakemake.params.plugins)  # the config's transforms, before any 
 
 from pathlib import Path
 
-from nongauss.io import CorruptFileError, read_kurtosis_table, read_products_table
+from nongauss.io import CorruptFileError, read_study_tables
 from nongauss.paper import paper_comparison, render_comparison
 from nongauss.study import regenerate_command
 from nongauss.tables import paper_tables, to_markdown
 
 remedy = regenerate_command("kurtosis_table")
 try:
-    summary = read_kurtosis_table(snakemake.input.kurtosis, remedy)
-    products = read_products_table(snakemake.input.products, remedy)
+    summary, products = read_study_tables(
+        snakemake.input.kurtosis, snakemake.input.products, remedy
+    )
 except CorruptFileError as error:
     sys.exit(f"paper_tables: {error}")  # the message, without a traceback
 folder = Path(snakemake.output.document).parent

@@ -10,14 +10,15 @@ import_plugins(snakemake.params.plugins)  # the config's transforms, before any 
 
 from pathlib import Path
 
-from nongauss.io import CorruptFileError, read_frames, read_kurtosis_table, read_products_table
+from nongauss.io import CorruptFileError, read_frames, read_study_tables
 from nongauss.report import summary_document
 from nongauss.study import regenerate_command
 
 remedy = regenerate_command("kurtosis_table")
 try:
-    summary = read_kurtosis_table(snakemake.input.kurtosis, remedy)
-    products = read_products_table(snakemake.input.products, remedy)
+    summary, products = read_study_tables(
+        snakemake.input.kurtosis, snakemake.input.products, remedy
+    )
     detection = read_frames(snakemake.input.detection, regenerate_command("detection"))
 except CorruptFileError as error:
     sys.exit(f"summary: {error}")  # the message, without a traceback

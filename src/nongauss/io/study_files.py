@@ -53,6 +53,7 @@ __all__ = [
     "write_kurtosis_table",
     "write_products_table",
     "read_products_table",
+    "read_study_tables",
     "write_map",
     "write_stats",
     "write_frames",
@@ -460,6 +461,14 @@ def write_products_table(
                 node.create_dataset(column, data=rows[column].to_numpy().astype("S"))
             for column in ("value", "error"):
                 node.create_dataset(column, data=rows[column].to_numpy(np.float64))
+
+
+def read_study_tables(
+    kurtosis: str | os.PathLike[str], products: str | os.PathLike[str], remedy: str | None = None
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(kurtosis table, products table): both tables of a study's reduction, read with the
+    same ``remedy`` (they are written by one job, kurtosis_table)."""
+    return read_kurtosis_table(kurtosis, remedy), read_products_table(products, remedy)
 
 
 def read_products_table(path: str | os.PathLike[str], remedy: str | None = None) -> pd.DataFrame:
