@@ -8,14 +8,22 @@ What the workflow's simulation and analysis jobs compute for one realisation
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 from nongauss.analysis import band_columns
+from nongauss.atomic import CorruptFileError
 from nongauss.datasets import TWIN_OF
-from nongauss.io import concat_columns, read_cluster_model, read_spectrum, stats_rows
+from nongauss.io import (
+    concat_columns,
+    read_cluster_model,
+    read_spectrum,
+    read_study_tables,
+    stats_rows,
+)
 from nongauss.masks import fill_masked, study_mask
 from nongauss.registry import COMPONENTS
 from nongauss.seeds import generator, spawn_key, stream_codes
@@ -33,6 +41,7 @@ __all__ = [
     "mixture_statistics",
     "RERUN_VARIABLE",
     "read_sky_context",
+    "read_study_tables_or_exit",
     "regenerate_command",
     "rerun_command",
     "simulate",
@@ -194,6 +203,15 @@ def regenerate_command(rule: str) -> str:
     """The command that regenerates the outputs of the workflow's ``rule`` (the study's
     own command, config files included, forced: a corrupt file's date is still new)."""
     return f"{rerun_command()} --forcerun {rule}"
+
+
+def read_study_tables_or_exit(job: str, kurtosis: str, products: str) -> tuple[Any, Any]:
+    """A table job's (kurtosis table, products table); a corrupt one ends the job with
+    its one-line message, the run's own command to regenerate it, and no traceback."""
+    try:
+        return read_study_tables(kurtosis, products, regenerate_command("kurtosis_table"))
+    except CorruptFileError as error:
+        sys.exit(f"{job}: {error}")
 
 
 def read_sky_context(paths: Mapping[str, str], rerun: str | None = None) -> dict[str, object]:

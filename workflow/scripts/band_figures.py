@@ -9,19 +9,14 @@ from nongauss.registry import import_plugins
 import_plugins(snakemake.params.plugins)  # the config's transforms, before any table
 
 from nongauss.datasets import TITLES
-from nongauss.io import CorruptFileError, read_study_tables
 from nongauss.plots import plot_band_kurtosis, plot_normalised_kurtosis, plot_products
-from nongauss.study import regenerate_command
+from nongauss.study import read_study_tables_or_exit
 from nongauss.tables import products_table
 
 alpha = snakemake.wildcards.alpha
-remedy = regenerate_command("kurtosis_table")
-try:
-    summary, products = read_study_tables(
-        snakemake.input.kurtosis, snakemake.input.products, remedy
-    )
-except CorruptFileError as error:
-    sys.exit(f"band_figures: {error}")  # the message, without a traceback
+summary, products = read_study_tables_or_exit(
+    "band_figures", snakemake.input.kurtosis, snakemake.input.products
+)
 mixtures = {"d1": "d1", "d2": f"d2/alpha_{alpha}", "d3": f"d3/alpha_{alpha}"}
 components = {TITLES[c]: c for c in ("cmb", "ksz", "cs")}
 mixture_titles = {TITLES[d]: g for d, g in mixtures.items()}

@@ -10,18 +10,13 @@ import_plugins(snakemake.params.plugins)  # the config's transforms, before any 
 
 from pathlib import Path
 
-from nongauss.io import CorruptFileError, read_study_tables
 from nongauss.paper import paper_comparison, render_comparison
-from nongauss.study import regenerate_command
+from nongauss.study import read_study_tables_or_exit
 from nongauss.tables import paper_tables, to_markdown
 
-remedy = regenerate_command("kurtosis_table")
-try:
-    summary, products = read_study_tables(
-        snakemake.input.kurtosis, snakemake.input.products, remedy
-    )
-except CorruptFileError as error:
-    sys.exit(f"paper_tables: {error}")  # the message, without a traceback
+summary, products = read_study_tables_or_exit(
+    "paper_tables", snakemake.input.kurtosis, snakemake.input.products
+)
 folder = Path(snakemake.output.document).parent
 sections = ["# The paper's tables, from this run", ""]
 for name, (title, table) in paper_tables(summary, products, snakemake.params.alphas).items():
