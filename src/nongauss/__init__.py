@@ -34,6 +34,8 @@ _API = {
     "curvelet": "nongauss.transforms",
     "Band": "nongauss.transforms",
     "MapGeometry": "nongauss.geometry",
+    "Registry": "nongauss.registry",
+    "default_registry": "nongauss.registry",
     "Settings": "nongauss.parameters",
     "settings_from_config": "nongauss.settings",
 }

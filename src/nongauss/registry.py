@@ -13,15 +13,19 @@ A **component** entry names a simulated sky (paper section 3): its seed stream, 
 simulator, whether its maps come one per realisation (CMB, KSZ) or from a small
 ensemble shared by the realisations (the strings) and its title.
 
-Extending (docs/extending.md): write the function in a module of its own, then
-``register_transform(Transform(...))``. A config can name modules to import before
-anything runs (``plugins: [my_module]``), so every workflow job sees the same
-registry.
+The registry is an object, :class:`Registry`: :func:`default_registry` makes one of
+the built-in entries, and :data:`REGISTRY` is the one this process's analysis reads.
+Nothing is read from the environment: plugins arrive only through a config's
+``plugins: [my_module]`` and the ``nongauss.plugins`` entry points of installed
+packages, both imported when a config is loaded, and sent with every job to the
+worker processes. Extending (docs/extending.md): write the function in a module of
+its own, then ``register_transform(Transform(...))`` in it.
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.metadata
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -38,12 +42,19 @@ from nongauss.transforms.owt import check_wavelet
 from nongauss.transforms.radon import n_ridgelet_scales
 
 __all__ = [
+    "BUILT_IN_COMPONENTS",
+    "BUILT_IN_TRANSFORMS",
     "COMPONENTS",
+    "ENTRY_POINT_GROUP",
     "IMPORTED_PLUGINS",
+    "REGISTRY",
     "TRANSFORMS",
     "Component",
+    "Registry",
     "Transform",
     "TransformInstance",
+    "default_registry",
+    "entry_point_plugins",
     "import_plugins",
     "product_pairs",
     "register_component",
@@ -144,111 +155,141 @@ class Component:
     config_sections: tuple[str, ...] = ("map", "root_seed", "cosmology")
 
 
-TRANSFORMS: dict[str, Transform] = {}
-COMPONENTS: dict[str, Component] = {}
+class Registry:
+    """The transforms and sky components of a study, and the plugins that added to them.
 
+    :func:`default_registry` makes one holding the paper's five transforms and three
+    components; :data:`REGISTRY` is this process's, which the analysis, the reduction,
+    the tables and the config checks read, and to which plugins add.
 
-def register_transform(transform: Transform, replace: bool = False) -> Transform:
-    """Add ``transform`` to the study (after the built-in ones, in the tables' order)."""
-    if transform.name in TRANSFORMS and not replace:
-        raise ValueError(f"a transform named {transform.name!r} is already registered")
-    if transform.product_role not in (None, "wavelet", "directional"):
-        raise ValueError(
-            f"product_role must be 'wavelet', 'directional' or None, got {transform.product_role!r}"
+    Examples
+    --------
+    >>> registry = default_registry()
+    >>> list(registry.transforms)
+    ['owt', 'atrous', 'ridgelet', 'curvelet']
+    >>> sections = {"ridgelet": {"block_sizes": [16, 32]}}
+    >>> [instance.table_name for instance in registry.transform_instances(sections)]
+    ['ridgelet16', 'ridgelet32']
+    """
+
+    def __init__(self) -> None:
+        self.transforms: dict[str, Transform] = {}
+        self.components: dict[str, Component] = {}
+        #: The plugin modules imported into it, in order (worker processes import them too).
+        self.plugins: list[str] = []
+
+    def register_transform(self, transform: Transform, replace: bool = False) -> Transform:
+        """Add ``transform`` (after the built-in ones, in the tables' order)."""
+        if transform.name in self.transforms and not replace:
+            raise ValueError(f"a transform named {transform.name!r} is already registered")
+        if transform.product_role not in (None, "wavelet", "directional"):
+            raise ValueError(
+                "product_role must be 'wavelet', 'directional' or None, "
+                f"got {transform.product_role!r}"
+            )
+        self.transforms[transform.name] = transform
+        return transform
+
+    def register_component(self, component: Component, replace: bool = False) -> Component:
+        """Add a sky component (its seed stream code must be new)."""
+        if component.name in self.components and not replace:
+            raise ValueError(f"a component named {component.name!r} is already registered")
+        add_component_stream(component.name, component.stream_code)
+        self.components[component.name] = component
+        return component
+
+    def transform_instances(
+        self, sections: Mapping[str, Options], names: Sequence[str] | None = None
+    ) -> list[TransformInstance]:
+        """The study's table names in order, each with its transform and arguments.
+
+        ``sections`` is the config's ``transforms`` mapping; a registered transform
+        without a section there is not run. ``names`` picks some table names (default:
+        all).
+        """
+        instances = [
+            TransformInstance(table_name, transform, options)
+            for transform in self.transforms.values()
+            if transform.name in sections
+            for table_name, options in transform.instances(sections[transform.name])
+        ]
+        if names is None:
+            return instances
+        known = [instance.table_name for instance in instances]
+        unknown = [name for name in names if name not in known]
+        if unknown:
+            raise ValueError(f"unknown transforms {unknown}: expected some of {known}")
+        return [instance for instance in instances if instance.table_name in names]
+
+    def transform_cost(self, transform: Transform) -> TransformCost:
+        """The cost a pixel of ``transform``: its own, or for one of no measured cost the
+        largest figures of the measured ones (an estimate errs on the safe side)."""
+        if transform.cost is not None:
+            return transform.cost
+        measured = [t.cost for t in self.transforms.values() if t.cost is not None]
+        return TransformCost(
+            max(c.peak_bytes for c in measured),
+            max(c.retained_bytes for c in measured),
+            max(c.nanoseconds for c in measured),
         )
-    TRANSFORMS[transform.name] = transform
-    return transform
+
+    def transform_of(self, table_name: str) -> Transform:
+        """The registered transform a table name belongs to ("ridgelet32" → ridgelet)."""
+        for transform in self.transforms.values():
+            if table_name == transform.name or (
+                transform.expand is not None and table_name.startswith(transform.name)
+            ):
+                return transform
+        raise ValueError(f"no registered transform makes the table {table_name!r}")
+
+    def product_pairs(self, table_names: Sequence[str]) -> list[tuple[str, str]]:
+        """The kurtosis products among ``table_names``: every wavelet × every directional.
+
+        In the paper's order (section 4.3): the à trous first, then the OWT; curvelets,
+        then ridgelets by block size.
+        """
+        roles = {}
+        for name in table_names:
+            try:
+                roles[name] = self.transform_of(name)
+            except ValueError:  # a table of no registered transform takes no part
+                continue
+
+        def factors(role: str) -> list[str]:
+            names = [n for n, t in roles.items() if t.product_role == role]
+            # A stable sort: the table order within a transform (block sizes) is kept.
+            last = len(_PRODUCT_ORDER)
+            return sorted(names, key=lambda n: _PRODUCT_ORDER.get(roles[n].name, last))
+
+        return [(a, b) for a in factors("wavelet") for b in factors("directional")]
+
+    def import_plugins(self, modules: Iterable[str], entry_points: bool = True) -> None:
+        """Import the modules a config names under ``plugins`` (each registers its
+        entries in :data:`REGISTRY`), after those installed packages declare as entry
+        points (:func:`entry_point_plugins`) unless ``entry_points`` is False."""
+        installed = entry_point_plugins() if entry_points else []
+        for module in [*installed, *modules]:
+            try:
+                importlib.import_module(module)
+            except ImportError as error:
+                origin = f" (an entry point of {ENTRY_POINT_GROUP!r})" * (module in installed)
+                raise ValueError(
+                    f"plugin module {module!r}{origin} cannot be imported: {error}"
+                ) from None
+            if module not in self.plugins:
+                self.plugins.append(module)
 
 
-def register_component(component: Component, replace: bool = False) -> Component:
-    """Add a sky component (its seed stream code must be new)."""
-    if component.name in COMPONENTS and not replace:
-        raise ValueError(f"a component named {component.name!r} is already registered")
-    add_component_stream(component.name, component.stream_code)
-    COMPONENTS[component.name] = component
-    return component
+#: The entry-point group an installed package names its plugin modules under
+#: (``[project.entry-points."nongauss.plugins"] toy = "toy_package.transform"``).
+ENTRY_POINT_GROUP = "nongauss.plugins"
 
 
-#: The plugin modules imported in this process, in order: worker processes import them too.
-IMPORTED_PLUGINS: list[str] = []
-
-
-def import_plugins(modules: Iterable[str]) -> None:
-    """Import the modules a config names under ``plugins`` (each registers its entries)."""
-    for module in modules:
-        try:
-            importlib.import_module(module)
-        except ImportError as error:
-            raise ValueError(f"plugin module {module!r} cannot be imported: {error}") from None
-        if module not in IMPORTED_PLUGINS:
-            IMPORTED_PLUGINS.append(module)
-
-
-def transform_instances(
-    sections: Mapping[str, Options], names: Sequence[str] | None = None
-) -> list[TransformInstance]:
-    """The study's table names in order, each with its transform and arguments.
-
-    ``sections`` is the config's ``transforms`` mapping; a registered transform without
-    a section there is not run. ``names`` picks some table names (default: all).
-    """
-    instances = [
-        TransformInstance(table_name, transform, options)
-        for transform in TRANSFORMS.values()
-        if transform.name in sections
-        for table_name, options in transform.instances(sections[transform.name])
-    ]
-    if names is None:
-        return instances
-    known = [instance.table_name for instance in instances]
-    unknown = [name for name in names if name not in known]
-    if unknown:
-        raise ValueError(f"unknown transforms {unknown}: expected some of {known}")
-    return [instance for instance in instances if instance.table_name in names]
-
-
-def transform_cost(transform: Transform) -> TransformCost:
-    """The cost a pixel of ``transform``: its own, or for one of no measured cost the
-    largest figures of the measured ones (an estimate errs on the safe side)."""
-    if transform.cost is not None:
-        return transform.cost
-    measured = [t.cost for t in TRANSFORMS.values() if t.cost is not None]
-    return TransformCost(
-        max(c.peak_bytes for c in measured),
-        max(c.retained_bytes for c in measured),
-        max(c.nanoseconds for c in measured),
-    )
-
-
-def transform_of(table_name: str) -> Transform:
-    """The registered transform a table name belongs to ("ridgelet32" → ridgelet)."""
-    for transform in TRANSFORMS.values():
-        if table_name == transform.name or (
-            transform.expand is not None and table_name.startswith(transform.name)
-        ):
-            return transform
-    raise ValueError(f"no registered transform makes the table {table_name!r}")
-
-
-def product_pairs(table_names: Sequence[str]) -> list[tuple[str, str]]:
-    """The kurtosis products among ``table_names``: every wavelet × every directional.
-
-    In the paper's order (section 4.3): the à trous first, then the OWT; curvelets,
-    then ridgelets by block size.
-    """
-    roles = {}
-    for name in table_names:
-        try:
-            roles[name] = transform_of(name)
-        except ValueError:  # a table of no registered transform takes no part
-            continue
-
-    def factors(role: str) -> list[str]:
-        names = [n for n, t in roles.items() if t.product_role == role]
-        # A stable sort: the table order within a transform (block sizes) is kept.
-        return sorted(names, key=lambda n: _PRODUCT_ORDER.get(roles[n].name, len(_PRODUCT_ORDER)))
-
-    return [(a, b) for a in factors("wavelet") for b in factors("directional")]
+def entry_point_plugins() -> list[str]:
+    """The plugin modules installed packages declare under :data:`ENTRY_POINT_GROUP`,
+    sorted by entry-point name (one order on every machine)."""
+    points = sorted(importlib.metadata.entry_points(group=ENTRY_POINT_GROUP), key=lambda p: p.name)
+    return [point.module for point in points]
 
 
 #: The paper lists the à trous products before the OWT's, curvelets before ridgelets.
@@ -283,7 +324,8 @@ def _curvelet_pixels(options: Options) -> tuple[int, str]:
     return max(blocks, geometry.min_pixels_atrous(options["n_scales"])), "transforms.curvelet"
 
 
-register_transform(
+#: The paper's transforms (section 2), in the order of its tables.
+BUILT_IN_TRANSFORMS: tuple[Transform, ...] = (
     Transform(
         name="owt",
         function=owt,
@@ -294,9 +336,7 @@ register_transform(
         product_role="wavelet",
         cost=TransformCost(peak_bytes=30.0, retained_bytes=8.0, nanoseconds=40.0),
         check_options=_check_owt_options,
-    )
-)
-register_transform(
+    ),
     Transform(
         name="atrous",
         function=atrous,
@@ -310,9 +350,7 @@ register_transform(
         product_role="wavelet",
         shares_planes=True,
         cost=TransformCost(peak_bytes=95.0, retained_bytes=40.0, nanoseconds=120.0),
-    )
-)
-register_transform(
+    ),
     Transform(
         name="ridgelet",
         function=ridgelet,
@@ -328,9 +366,7 @@ register_transform(
         takes_workspace=True,
         instance_min_pixels=lambda o: geometry.min_pixels_blocks(o["block_size"], o["overlap"]),
         cost=TransformCost(peak_bytes=180.0, retained_bytes=62.0, nanoseconds=130.0),
-    )
-)
-register_transform(
+    ),
     Transform(
         name="curvelet",
         function=curvelet,
@@ -342,7 +378,7 @@ register_transform(
         shares_planes=True,
         takes_workspace=True,
         cost=TransformCost(peak_bytes=520.0, retained_bytes=256.0, nanoseconds=700.0),
-    )
+    ),
 )
 
 
@@ -368,11 +404,10 @@ def _simulate_strings(settings, rng, context):
 
 _SKY = ("map", "root_seed", "cosmology")
 _CODE = COMPONENT_STREAM_CODES
-register_component(Component("cmb", "CMB", _CODE["cmb"], _simulate_cmb, config_sections=_SKY))
-register_component(
-    Component("ksz", "KSZ", _CODE["ksz"], _simulate_ksz, config_sections=(*_SKY, "ksz"))
-)
-register_component(
+#: The paper's sky components (section 3).
+BUILT_IN_COMPONENTS: tuple[Component, ...] = (
+    Component("cmb", "CMB", _CODE["cmb"], _simulate_cmb, config_sections=_SKY),
+    Component("ksz", "KSZ", _CODE["ksz"], _simulate_ksz, config_sections=(*_SKY, "ksz")),
     Component(
         "cs",
         "CS",
@@ -380,5 +415,40 @@ register_component(
         _simulate_strings,
         per_realisation=False,
         config_sections=(*_SKY, "strings"),
-    )
+    ),
 )
+
+
+def default_registry() -> Registry:
+    """A new registry of the paper's five transforms (four entries: the ridgelet's block
+    sizes are instances of one) and its three sky components, and no plugin.
+
+    Examples
+    --------
+    >>> registry = default_registry()
+    >>> sorted(registry.components)
+    ['cmb', 'cs', 'ksz']
+    >>> registry.transform_of("ridgelet32").name
+    'ridgelet'
+    """
+    registry = Registry()
+    for transform in BUILT_IN_TRANSFORMS:
+        registry.register_transform(transform)
+    for component in BUILT_IN_COMPONENTS:
+        registry.register_component(component)
+    return registry
+
+
+#: This process's registry: the built-ins and what the imported plugins added.
+REGISTRY: Registry = default_registry()
+TRANSFORMS: dict[str, Transform] = REGISTRY.transforms
+COMPONENTS: dict[str, Component] = REGISTRY.components
+IMPORTED_PLUGINS: list[str] = REGISTRY.plugins
+# What a plugin module calls (docs/extending.md): the process registry's methods.
+register_transform = REGISTRY.register_transform
+register_component = REGISTRY.register_component
+import_plugins = REGISTRY.import_plugins
+transform_instances = REGISTRY.transform_instances
+transform_cost = REGISTRY.transform_cost
+transform_of = REGISTRY.transform_of
+product_pairs = REGISTRY.product_pairs
