@@ -285,3 +285,70 @@ def test_the_findings_range_over_the_papers_transforms_whatever_plugins_add():
     toy["normalised_kurtosis"] *= 100.0
     with_toy = judge_findings(pd.concat([summary, toy]), products, ALPHA)
     assert with_toy == plain
+
+
+# The quantifiers: which mixtures and blocks a finding ranges over, all against any.
+
+
+@pytest.mark.parametrize("mixture", ["d1", "d2", "d3"])
+def test_c_needs_a_detection_in_every_mixture(mixture):
+    # Every transform of one mixture below 3σ: no detected band fails the first-scale
+    # rule, but that mixture has no detection at all, which (c) needs.
+    def edit(summary, products):
+        summary.loc[summary["group"] == MIX[mixture], "normalised_kurtosis"] = 0.1
+
+    finding = _judge(edit)["c"]
+    assert finding.holds is False
+    assert "a detection in every mixture: False" in finding.evidence
+
+
+@pytest.mark.parametrize("mixture", ["d1", "d2", "d3"])
+def test_c_asks_the_first_scale_of_every_mixture(mixture):
+    def edit(summary, products):
+        _set(summary, MIX[mixture], "atrous", "2", "normalised_kurtosis", 900.0)
+
+    assert _judge(edit)["c"].holds is False
+
+
+@pytest.mark.parametrize(
+    ("moved", "holds"),
+    [(("d2", "d3"), False), (("d1", "d3"), False), (("d3",), True), (("d2",), True)],
+)
+def test_d_counts_the_diagonal_band_over_all_three_mixtures(moved, holds):
+    def edit(summary, products):
+        for mixture in moved:
+            _set(summary, MIX[mixture], "owt", "1,1", "normalised_kurtosis", 1900.0)
+
+    assert _judge(edit)["d"].holds is holds
+
+
+@pytest.mark.parametrize("block", ["ridgelet16", "ridgelet32"])
+@pytest.mark.parametrize(("group", "value"), [("d1", 5.0), ("d2", 0.1)])
+def test_e_asks_every_block_size(block, group, value):
+    # One block of D1 non-zero (or one of D2 compatible with 0) fails (e): all, not any.
+    def edit(summary, products):
+        _set(summary, MIX[group], block, "1", "normalised_kurtosis", value)
+        if group == "d2":
+            _set(summary, MIX["d3"], block, "1", "normalised_kurtosis", value)
+
+    assert _judge(edit)["e"].holds is False
+
+
+@pytest.mark.parametrize(("paired_error", "holds"), [(None, True), (0.1, False), (0.34, True)])
+def test_e_judges_d3_as_d2_with_the_paired_error_where_the_table_has_it(paired_error, holds):
+    # D2 = 2.0 ± 0.3 and D3 = 3.0 ± 0.3 in both blocks: a difference of 1.0 is within 3
+    # errors in quadrature (1.27) but not within 3 paired errors of 0.1 (0.3) nor a
+    # quarter of D2 (0.5); a paired error of 0.34 (1.02) takes it back.
+    def edit(summary, products):
+        for block in ("ridgelet16", "ridgelet32"):
+            _set(summary, MIX["d2"], block, "1", "normalised_kurtosis", 2.0)
+            _set(summary, MIX["d3"], block, "1", "normalised_kurtosis", 3.0)
+        if paired_error is not None:  # the D3 rows carry it (D3 − D2, paired bootstrap)
+            summary["paired_d2_difference_error"] = float("nan")
+            rows = summary["group"] == MIX["d3"]
+            summary.loc[rows, "paired_d2_difference_error"] = paired_error
+
+    finding = _judge(edit)["e"]
+    assert finding.holds is holds
+    shown = 0.42 if paired_error is None else paired_error
+    assert f"D3 − D2 ridgelet16: 1 ± {shown:.2g}" in finding.evidence
