@@ -84,6 +84,7 @@ def curvelet(
             overlap,
             boundary,
             normalise,
+            dtype=working.dtype.type,  # the working copy's precision, decided once
             keep=keep,
             workspace=workspace,
             name=f"curvelet plane {j} coefficients",

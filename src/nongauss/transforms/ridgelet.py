@@ -311,6 +311,7 @@ def ridgelet(
         overlap,
         boundary,
         normalise,
+        dtype=working.dtype.type,  # the working copy's precision, decided once
         keep=keep,
         n_scales=n_details,
         workspace=workspace,
