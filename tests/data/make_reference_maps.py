@@ -1,0 +1,58 @@
+"""Write tests/data/reference_maps.npz: pinned numbers of each simulated component's map
+and of each mixture, for one seed.
+
+    python tests/data/make_reference_maps.py
+
+A sign convention (the KSZ's −v_r, the strings' Kaiser-Stebbins step, a term of a
+mixture) leaves every kurtosis as it is, so no statistical test sees it flip; these
+numbers do. Run this only when a change of the simulated maps is intended (and say so
+in the commit): tests/sims/test_reference_maps.py compares each map with this file.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from nongauss.settings import settings_from_config
+from nongauss.sims.mixtures import mix
+from nongauss.sims.spectrum import compute_cmb_spectrum
+from nongauss.study import simulate
+
+HERE = Path(__file__).resolve().parent
+#: The study's defaults on a smaller map (1.5′ pixels, 3.2° across).
+CONFIG = {"map": {"n_pixels": 128}}
+SEED = 7
+ALPHA = 0.82
+#: Pixels sampled, a spread of rows and columns (the map's corners and middle too).
+SAMPLED = (np.array([0, 1, 17, 40, 63, 64, 90, 111, 127]),) * 2
+
+
+def summary(image: np.ndarray) -> np.ndarray:
+    """Sums of x, x², x³ (the third changes sign with the map) and the sampled pixels."""
+    rows, cols = np.meshgrid(*SAMPLED, indexing="ij")
+    return np.array([image.sum(), (image**2).sum(), (image**3).sum(), *image[rows, cols].ravel()])
+
+
+def reference_maps(spectrum=None) -> dict[str, np.ndarray]:
+    """{component or mixture: its map} for :data:`SEED` (``spectrum``: CAMB's, or run)."""
+    settings = settings_from_config(CONFIG, check_map_size=False)
+    spectrum = spectrum if spectrum is not None else compute_cmb_spectrum(settings.cosmology)
+    maps = {
+        "cmb": simulate("cmb", SEED, settings, spectrum=spectrum),
+        "ksz": simulate("ksz", SEED, settings),
+        "cs": simulate("cs", SEED, settings),
+    }
+    # The strings at unit variance, as the study's normalisation leaves them on average.
+    strings = maps["cs"] / maps["cs"].std()
+    maps["d1"] = mix("d1", maps["cmb"], maps["ksz"])
+    maps["d2"] = mix("d2", maps["cmb"], strings=strings, alpha=ALPHA)
+    maps["d3"] = mix("d3", maps["cmb"], maps["ksz"], strings, ALPHA)
+    return maps
+
+
+if __name__ == "__main__":
+    numbers = {name: summary(image) for name, image in reference_maps().items()}
+    np.savez_compressed(HERE / "reference_maps.npz", **numbers)
+    print(f"{len(numbers)} maps written to {HERE / 'reference_maps.npz'}")

@@ -1,0 +1,51 @@
+"""The simulated maps of one seed are the pinned ones (tests/data/reference_maps.npz).
+
+A flipped sign (CMB, KSZ velocity, string step, a mixture's term) changes no kurtosis,
+no power and no variance, so only pinned pixels catch it; any intended change of the
+maps regenerates the file with tests/data/make_reference_maps.py."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+NAMES = ["cmb", "ksz", "cs", "d1", "d2", "d3"]
+
+
+@pytest.fixture(scope="module")
+def maker(data_module):
+    return data_module("make_reference_maps")
+
+
+@pytest.fixture(scope="module")
+def maps(maker, cmb_spectrum):
+    return maker.reference_maps(cmb_spectrum)
+
+
+@pytest.fixture(scope="module")
+def pinned(repo):
+    with np.load(repo / "tests" / "data" / "reference_maps.npz") as numbers:
+        return {name: numbers[name] for name in NAMES}
+
+
+def _differences(image: np.ndarray, pinned: np.ndarray, maker) -> np.ndarray:
+    """|ours − pinned| of each number in units of what rounding may move it by: 1e-9 of
+    the map's scale (other machines' FFTs and CAMB round at ~1e-12; a wrong sign or
+    seed moves the pixels by ~1 of the scale)."""
+    numbers = maker.summary(image)
+    rms = np.sqrt(pinned[1] / image.size)
+    scale = np.array([rms, rms**2, rms**3]) * image.size
+    return np.abs(numbers - pinned) / np.concatenate([scale, np.full(numbers.size - 3, rms)]) / 1e-9
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_map_of_a_fixed_seed_is_the_pinned_one(name, maps, pinned, maker):
+    assert _differences(maps[name], pinned[name], maker).max() <= 1.0
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_pinned_numbers_see_a_flipped_sign(name, maps, pinned, maker):
+    # What the file is for: the map with its sign flipped (same power, same kurtosis)
+    # does not pass, in its third moment and in most of its sampled pixels.
+    differences = _differences(-maps[name], pinned[name], maker)
+    assert differences[2] > 1e3 and np.mean(differences[3:] > 1.0) > 0.5
