@@ -1,6 +1,7 @@
 """Shared fixtures: the study's CAMB spectrum, computed once per test session."""
 
 import os
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -42,6 +43,43 @@ def _fresh_caches_per_test_under_mutmut():
     once, only the session's first test would), and runs them all for those mutants."""
     if os.environ.get("MUTANT_UNDER_TEST"):
         _clear_caches()
+
+
+#: Where the tests' plugin modules live: the workflow's toy plugin, the temporary folders.
+PLUGIN_FOLDERS = (str(REPO / "tests" / "workflow" / "plugins"), tempfile.gettempdir())
+
+
+def _a_tests_plugin(module) -> bool:
+    path = getattr(module, "__file__", None)
+    return path is not None and str(Path(path).resolve()).startswith(PLUGIN_FOLDERS)
+
+
+@pytest.fixture(autouse=True)
+def _registry_as_it_was():
+    """Each test leaves the process registry (transforms, components, plugins, stream
+    codes) as it found it, and forgets the plugin modules it imported: a plugin a test
+    imported would otherwise be sent to the worker processes of whichever test runs next
+    in the same process (where its folder is not on the path)."""
+    import sys
+
+    from nongauss import seeds
+    from nongauss.registry import REGISTRY
+
+    transforms, components = dict(REGISTRY.transforms), dict(REGISTRY.components)
+    plugins, streams = list(REGISTRY.plugins), dict(seeds._ADDED_STREAM_CODES)
+    modules = set(sys.modules)
+    yield
+    for saved, now in (
+        (transforms, REGISTRY.transforms),
+        (components, REGISTRY.components),
+        (streams, seeds._ADDED_STREAM_CODES),
+    ):
+        now.clear()
+        now.update(saved)
+    REGISTRY.plugins[:] = plugins
+    for name in set(sys.modules) - modules:
+        if _a_tests_plugin(sys.modules[name]):
+            del sys.modules[name]
 
 
 @pytest.fixture(scope="session")

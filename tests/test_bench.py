@@ -75,3 +75,19 @@ def test_the_transforms_benchmark_takes_a_config(repo, tmp_path):
     )
     assert result.returncode == 0, result.stderr[-2000:]
     assert '"size": 128' in result.stdout
+
+
+@pytest.mark.slow
+def test_the_sky_null_benchmark_analyses_a_gaussian_cap_and_prints_its_largest_k(repo):
+    # nside 256 (13.7′ pixels, patches of 87): the full-resolution run's path in 20 s
+    run = subprocess.run(
+        [sys.executable, str(repo / "bench" / "sky_null.py"), "--nside", "256", "--cap", "25"]
+        + ["--twins", "4"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert run.returncode == 0, run.stderr
+    last = run.stdout.strip().splitlines()[-1]
+    largest = float(last.split(": ")[1].split()[0])
+    assert last.startswith("largest |combined 𝒦| over ") and 0 < largest < 6, run.stdout

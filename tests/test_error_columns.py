@@ -99,7 +99,10 @@ def test_every_comparison_row_has_its_quantitys_error_ratio_and_pull(study):
         where = f"{row['dataset']} {row['transform']} {row['band']} {row['quantity']}"
         assert row["ours"] == pytest.approx(value, rel=1e-12), where
         assert row["error"] == pytest.approx(error, rel=1e-12), where
-        assert row["ratio"] == pytest.approx(value / row["paper"], rel=1e-12), where
+        if row["paper"] != 0:  # the paper's zeros have no ratio (NaN)
+            assert row["ratio"] == pytest.approx(value / row["paper"], rel=1e-12), where
+        else:
+            assert np.isnan(row["ratio"]), where
         assert row["pull"] == pytest.approx((value - row["paper"]) / error, rel=1e-12), where
 
 

@@ -87,7 +87,8 @@ def test_a_harmonic_patch_is_the_band_limited_sky_at_its_pixels_directions():
 
 @pytest.mark.parametrize(
     ("n_pixels", "pixel"),
-    [pytest.param(500, 1.5, marks=pytest.mark.slow), (256, 3.0), (174, 6.87), (64, 18.0)],
+    [pytest.param(n, p, marks=pytest.mark.slow) for n, p in ((500, 1.5), (256, 3.0))]
+    + [(174, 6.87), (64, 18.0)],
 )
 def test_the_tiling_covers_the_sphere_once_with_disjoint_patches(n_pixels, pixel):
     """Issue 29: the old tiling covered 5.7 % of the sky twice and left 2.6 % out. Each
@@ -173,13 +174,12 @@ def _analyse_polar_cap(tmp_path, values, radius, twins=10):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("nside", "radius"), [(512, 30.0), (2048, 15.0)])
-def test_a_gaussian_healpix_sky_with_the_defaults_is_gaussian_in_every_band(
-    tmp_path, nside, radius
-):
+def test_a_gaussian_healpix_sky_with_the_defaults_is_gaussian_in_every_band(tmp_path):
     """Issue 29: with the old defaults (3 map pixels a patch pixel, 500 of them) a
     Gaussian nside-512 sky gave a combined 𝒦 of 49 to 181. The observed cap keeps the
-    test to ~5-15 patches; every transform that fits runs."""
+    test to ~5-15 patches; every transform that fits runs. The same at nside 2048 (a
+    15° cap: 866 s) is `python bench/sky_null.py`, tested at nside 256 in test_bench."""
+    nside, radius = 512, 30.0
     from nongauss.settings import settings_from_config
     from nongauss.sims.spectrum import compute_cmb_spectrum
 
