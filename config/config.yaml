@@ -47,7 +47,8 @@ strings:               # cosmic strings, Kaiser-Stebbins segments
   per_hubble_volume: 10
   speed: 0.6           # units of c (gamma v = 0.75)
   g_mu: 1.0e-06
-  ramp_pixels: 0.5     # anti-aliasing ramp across each step
+  segment_length: 1.0  # in Hubble lengths: rho t^2/mu = per_hubble_volume x segment_length
+  z_start: null        # earliest slice; null: last scattering (the whole history)
   normalisation: cmb_variance      # one factor for the ensemble; or g_mu
 statistics:
   n_bootstrap: 1000    # bootstrap resamples of the realisations (errors of K-normalised, products)

@@ -280,12 +280,22 @@ properties:
         exclusiveMinimum: 0
         maximum: 1.0e-03
         default: 1.0e-6
-      ramp_pixels:
-        description: Full width, in pixels, of the anti-aliasing ramp across each step.
+      segment_length:
+        description: >
+          A segment's length in Hubble lengths (its imprint's width stays one Hubble
+          length); rho t^2 / mu = per_hubble_volume x segment_length.
         type: number
         exclusiveMinimum: 0
-        maximum: 10
-        default: 0.5
+        maximum: 100
+        default: 1.0
+      z_start:
+        description: >
+          Redshift of the earliest string slice (a network of finite dynamic range); null:
+          last scattering, the whole history.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 1089
+        default: null
       normalisation:
         description: >
           cmb_variance: one factor for the whole string ensemble so that its mean pixel

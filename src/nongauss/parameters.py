@@ -83,9 +83,11 @@ class StringParameters:
     per_hubble_volume: float
     speed: float  # units of c
     g_mu: float
-    #: Full width of the linear ramp across the step, pixels. 0.5 reproduces the
-    #: spec's slope ℓ^-0.86 of ℓ(ℓ+1)C_ℓ (2000 < ℓ < 6000); a 1-pixel ramp gives ℓ^-1.2.
-    ramp_pixels: float
+    #: A segment's length in Hubble lengths ℓ_H (its imprint's width stays ℓ_H).
+    segment_length: float = 1.0
+    #: The earliest slice starts here (the network's dynamic range); default: last
+    #: scattering, the whole history.
+    z_start: float | None = None
     z_last_scattering: float = 1089.0
 
     def __post_init__(self) -> None:
@@ -93,14 +95,30 @@ class StringParameters:
             raise ValueError(f"strings.per_hubble_volume must be > 0, got {self.per_hubble_volume}")
         if not 0 < self.speed < 1:
             raise ValueError(f"strings.speed must lie in (0, 1) (units of c), got {self.speed}")
-        if not self.ramp_pixels > 0:
-            raise ValueError(f"strings.ramp_pixels must be > 0, got {self.ramp_pixels}")
         if not self.g_mu > 0:
             raise ValueError(f"strings.g_mu must be > 0, got {self.g_mu}")
+        if not self.segment_length > 0:
+            raise ValueError(f"strings.segment_length must be > 0, got {self.segment_length}")
+        if self.z_start is not None and not 0 < self.z_start <= self.z_last_scattering:
+            raise ValueError(
+                f"strings.z_start must lie in (0, {self.z_last_scattering:g}] (last "
+                f"scattering), got {self.z_start}"
+            )
 
     @property
     def gamma_v(self) -> float:
         return self.speed / math.sqrt(1 - self.speed**2)
+
+    @property
+    def density_parameter(self) -> float:
+        """ρt²/μ of the network: N_H segments of ``segment_length`` ℓ_H per Hubble
+        volume ℓ_H³, with ℓ_H = c·t (the string length per volume times t², over μ)."""
+        return self.per_hubble_volume * self.segment_length
+
+    @property
+    def first_redshift(self) -> float:
+        """The redshift where the earliest slice starts."""
+        return self.z_last_scattering if self.z_start is None else self.z_start
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,7 @@
 """Cosmic strings against their known answers (docs/simulations.md)."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -10,7 +11,7 @@ from nongauss.flatsky import binned_power_spectrum
 from nongauss.settings import ConfigError, settings_from_config
 from nongauss.sims import gaussian_twin
 from nongauss.sims.cosmo import MPC_PER_GYR_C
-from nongauss.sims.strings import _paint_batch, string_slices
+from nongauss.sims.strings import Segments, paint_segments, string_slices
 from nongauss.stats import excess_kurtosis, moments
 
 
@@ -67,43 +68,77 @@ def test_expected_segment_count_is_the_models_integral(study_settings):
     slices = string_slices(cosmology, study_settings.strings, MAP_SOLID_ANGLE)
     assert slices.mean_count.sum() == pytest.approx(expected, rel=0.01)
     assert 6_500 < expected < 7_700  # about 7,200 a 500² map at N_H = 10
+    # strings.z_start = 15: the same integral from today to z = 15 only
+    late = z <= 15.0
+    expected_late = (
+        study_settings.strings.per_hubble_volume
+        * MAP_SOLID_ANGLE
+        * simpson(density[late], x=z[late])
+    )
+    short = replace(study_settings.strings, z_start=15.0)
+    counted = string_slices(cosmology, short, MAP_SOLID_ANGLE).mean_count.sum()
+    assert counted == pytest.approx(expected_late, rel=0.01)
+    assert counted < 0.02 * expected  # ~40 segments: each line of sight crosses few
+
+
+def test_z_start_and_segment_length_set_the_slices_and_the_segments(study_settings):
+    from nongauss.seeds import generator
+    from nongauss.sims.cosmo import colossus_cosmology
+    from nongauss.sims.strings import _draw_segments
+
+    cosmo = colossus_cosmology(study_settings.cosmology, interpolation=False)
+    short = replace(study_settings.strings, z_start=9.0)
+    slices = string_slices(study_settings.cosmology, short, MAP_SOLID_ANGLE)
+    assert slices.edges_gyr[0] == pytest.approx(float(cosmo.age(9.0)), rel=1e-9)
+    assert slices.redshift.max() < 9.0
+    # ξ = segment_length: half-length ½ξ(ℓ_H/D)|ŝ_⊥|, half-width ½ℓ_H/D; E|ŝ_⊥| = π/4
+    for length in (1.0, 2.0):
+        strings = replace(study_settings.strings, segment_length=length)
+        slices = string_slices(study_settings.cosmology, strings, MAP_SOLID_ANGLE)
+        segments = _draw_segments(
+            slices, strings, 500, math.radians(1.5 / 60), 2.725e6, generator(1, "cs", 0)
+        )
+        ratio = segments.half_length / segments.half_width
+        assert ratio.mean() == pytest.approx(length * math.pi / 4, rel=0.02)
+        assert ratio.max() <= length
+    long = replace(study_settings.strings, segment_length=2.0)
+    assert long.density_parameter == 2 * study_settings.strings.density_parameter == 20.0
 
 
 def test_a_map_draws_its_expected_number_of_segments(study_settings):
+    # The segments centred on the map: the model's count, whether they wrap or (too
+    # large for the torus, drawn over the map and their reach) are clipped.
     from nongauss.seeds import generator
     from nongauss.sims.strings import _draw_segments
 
     slices = string_slices(study_settings.cosmology, study_settings.strings, MAP_SOLID_ANGLE)
-    counts = [
-        _draw_segments(
+    counts, clipped = [], []
+    for i in range(5):
+        segments = _draw_segments(
             slices,
             study_settings.strings,
             500,
             math.radians(1.5 / 60),
             2.725e6,
             generator(1, "cs", i),
-        )[0].size
-        for i in range(5)
-    ]
+        )
+        on_map = np.all((segments.centre >= 0) & (segments.centre < 500), axis=1)
+        counts.append(on_map.sum())
+        clipped.append((~segments.wraps).sum())
     expected = slices.mean_count.sum()
     assert abs(np.mean(counts) - expected) < 3 * math.sqrt(expected / len(counts))
+    assert min(clipped) > 0  # the slices z ≲ 20 are larger than the torus
 
 
-def _tent_step_square_integral(half_width, ramp):
-    """∫ clip(2w/ramp, −1, 1)² (1 − |w|/h)² dw over |w| < h: the profile's square across."""
-    a = np.minimum(ramp / 2, half_width)
-    h = half_width
-    ramp_part = 4 / ramp**2 * (a**3 / 3 - a**4 / (2 * h) + a**5 / (5 * h**2))
-    flat_part = h / 3 * (1 - a / h) ** 3
-    return 2 * (ramp_part + flat_part)
-
-
-def expected_string_variance(settings, n_pixels):
-    """The model's pixel variance: (1/N²) Σ_slices μ E[(A/2)² · 2L · ∫g²] over orientations.
+def expected_string_mean_square(settings, n_pixels):
+    """The model's mean square a pixel: (1/N²) Σ_slices μ·E[(A/2)²·2L·∫g²] over
+    orientations, no segment shrunk, for point values (the pixel average lowers it by
+    the ~1/6 pixel the steps smear, under 1 %).
 
     A = 8πGμ γv T_CMB (v̂ × ŝ)_z, whose square averages to s_⊥²/2 over the velocity's
-    phase; L = ½ (ℓ_H/D) s_⊥, H = ½ ℓ_H/D, both shrunk to fit the torus; a Gauss-Legendre
-    average over cos θ of ŝ. Segments do not interfere on average (random signs).
+    phase; L = ½ξ(ℓ_H/D) s_⊥, W = ½ ℓ_H/D, ∫g² = ∫ (1 − |w|/W)² dw = 2W/3; a
+    Gauss-Legendre average over cos θ of ŝ. Segments do not interfere on average
+    (random signs).
     """
     strings = settings.strings
     dx = math.radians(settings.map.pixel_arcmin / 60)
@@ -112,36 +147,32 @@ def expected_string_variance(settings, n_pixels):
     cos_theta, weights = 0.5 * (nodes + 1), 0.5 * weights  # on [0, 1]
     s_perp = np.sqrt(1 - cos_theta**2)
     scale = (slices.hubble_length / slices.distance / dx)[:, None]
-    half_length, half_width = 0.5 * scale * s_perp, 0.5 * scale + 0 * s_perp
-    shrink = np.minimum(1.0, 0.5 * n_pixels / (half_length + half_width))
-    square = (
-        s_perp**2
-        / 2
-        * 2
-        * half_length
-        * shrink
-        * _tent_step_square_integral(half_width * shrink, strings.ramp_pixels)
-    )
+    half_length, half_width = 0.5 * strings.segment_length * scale * s_perp, 0.5 * scale
+    square = s_perp**2 / 2 * 2 * half_length * 2 * half_width / 3
     amplitude = 8 * np.pi * strings.g_mu * strings.gamma_v * settings.cosmology.t_cmb * 1e6
     per_segment = amplitude**2 / 4 * (square * weights).sum(axis=1)
     return float((slices.mean_count * per_segment).sum() / n_pixels**2)
 
 
 @pytest.mark.slow
-def test_pixel_variance_per_g_mu_squared_is_the_models_integral():
+def test_pixel_mean_square_per_g_mu_squared_is_the_models_unshrunk_integral():
+    # Issue 31: shrinking the segments too large for the torus took a third of the
+    # model's power (7,054 → 4,780 μK² at Gμ = 10⁻⁶); none is shrunk now.
     settings = settings_from_config({"map": {"n_pixels": 256}}, check_map_size=False)
-    variances = np.array([simulate("cs", i, settings).var() for i in range(30)])
-    expected = expected_string_variance(settings, 256)
-    error = variances.std(ddof=1) / math.sqrt(variances.size)
-    assert error < 0.06 * expected
-    assert abs(variances.mean() - expected) < 3 * error, (variances.mean(), expected, error)
+    squares = np.array([(simulate("cs", i, settings) ** 2).mean() for i in range(30)])
+    expected = expected_string_mean_square(settings, 256)
+    error = squares.std(ddof=1) / math.sqrt(squares.size)
+    assert error < 0.1 * expected
+    assert abs(squares.mean() - expected) < 3 * error, (squares.mean(), expected, error)
 
 
 def test_rms_for_g_mu_1e6(string_maps, study_settings):
-    # About 69 uK for the model's 7,200 segments a 500² map.
-    expected = math.sqrt(expected_string_variance(study_settings, 500))
-    assert 60 < expected < 78
-    assert np.mean([m.std() for m in string_maps]) == pytest.approx(expected, rel=0.15)
+    # About 84 μK for the model's segments on a 500² map (7,054 μK², issue 31).
+    expected = math.sqrt(expected_string_mean_square(study_settings, 500))
+    assert 80 < expected < 88
+    assert np.mean([np.sqrt((m**2).mean()) for m in string_maps]) == pytest.approx(
+        expected, rel=0.15
+    )
 
 
 def test_pixel_histogram_is_nearly_gaussian_but_the_edges_are_not(string_maps, study_settings):
@@ -154,13 +185,35 @@ def test_pixel_histogram_is_nearly_gaussian_but_the_edges_are_not(string_maps, s
         assert gradient_kurtosis(twin) == pytest.approx(0.245, abs=0.1)
 
 
-def test_spectral_slope_between_2000_and_6000(string_maps):
-    edges = np.geomspace(2000, 6000, 9)
-    slopes = []
-    for image in string_maps:
-        ell, cl, _ = binned_power_spectrum(image, 1.5, edges)
-        slopes.append(np.polyfit(np.log(ell), np.log(ell * (ell + 1) * cl), 1)[0])
-    assert -1.05 < np.mean(slopes) < -0.7  # spec: -0.86 (Nambu-Goto maps: -0.89)
+def sky_slope(image, pixel_arcmin, low=2000.0, high=6000.0):
+    """The slope of ℓ(ℓ+1)C_ℓ of the sky, the map's power over the square pixel's
+    window sinc²(k_x dx/2)·sinc²(k_y dx/2) mode by mode, in 8 log bins."""
+    n, dx = image.shape[0], math.radians(pixel_arcmin / 60)
+    k = 2 * np.pi * np.fft.fftfreq(n, d=dx)
+    kx, ky = np.meshgrid(k, k, indexing="ij")
+    ell = np.hypot(kx, ky)
+    window = (np.sinc(kx * dx / 2 / np.pi) * np.sinc(ky * dx / 2 / np.pi)) ** 2
+    power = np.abs(np.fft.fft2(image)) ** 2 / window
+    edges = np.geomspace(low, high, 9)
+    centres, spectrum = [], []
+    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+        modes = (ell >= lo) & (ell < hi)
+        centre = ell[modes].mean()
+        centres.append(centre)
+        spectrum.append(centre * (centre + 1) * power[modes].mean())
+    return np.polyfit(np.log(centres), np.log(spectrum), 1)[0]
+
+
+#: The sky slope of the pixel-true maps, measured on the study's maps 0-5: −0.918 with
+#: a scatter of 0.017 a map (docs/simulations.md; Nambu-Goto maps, Fraisse et al. 2008:
+#: −0.889).
+SKY_SLOPE, SKY_SLOPE_SCATTER = -0.918, 0.017
+
+
+def test_the_sky_slope_between_2000_and_6000_is_the_measured_one(string_maps):
+    slopes = [sky_slope(image, 1.5) for image in string_maps]
+    tolerance = 3 * SKY_SLOPE_SCATTER / math.sqrt(len(slopes))
+    assert abs(np.mean(slopes) - SKY_SLOPE) < tolerance, slopes
 
 
 def test_amplitude_is_linear_in_g_mu():
@@ -185,6 +238,10 @@ def test_same_seed_same_bytes_and_realisations_differ():
         ({"speed": 1.0}, "strings.speed"),
         ({"n_maps": 0}, "strings.n_maps"),
         ({"normalisation": "unit"}, "strings.normalisation"),
+        ({"segment_length": 0}, "strings.segment_length"),
+        ({"z_start": 2000}, "strings.z_start"),
+        ({"z_start": 0}, "strings.z_start"),
+        ({"ramp_pixels": 0.5}, "ramp_pixels"),  # gone: the maps are pixel averages
     ],
 )
 def test_bad_string_config_names_the_key(section, key):
@@ -192,41 +249,124 @@ def test_bad_string_config_names_the_key(section, key):
         settings_from_config({"strings": section})
 
 
-def _one_segment_map(n_pixels, centre, along, half_length, half_width, copies=1):
-    image = np.zeros((n_pixels, n_pixels))
-    reach = int(np.ceil(half_length + half_width)) + 1
-    _paint_batch(
-        image,
-        np.repeat([centre], copies, axis=0),
-        np.repeat([along], copies, axis=0),
-        np.full(copies, half_length),
-        np.full(copies, half_width),
-        np.full(copies, 2.0),  # step height A = 2: values run from -1 to 1
-        reach,
-        1.0,
+def _segments(centres, along, half_length, half_width, amplitude=2.0, wraps=True):
+    n = len(centres)
+    return Segments(
+        slice_of=np.zeros(n, dtype=np.int64),
+        centre=np.asarray(centres, dtype=float),
+        along=np.repeat([along], n, axis=0).astype(float),
+        half_length=np.full(n, float(half_length)),
+        half_width=np.full(n, float(half_width)),
+        amplitude=np.full(n, float(amplitude)),  # A = 2: values run from −1 to 1
+        wraps=np.full(n, wraps),
     )
-    return image
 
 
-def test_a_segment_is_the_tent_step_of_the_model():
-    # A segment along the columns through pixel row 20.5 (between rows 20 and 21):
-    # u runs along the columns, w = row offset; ½A·step(w)·(1 - |w|/H) for |u| ≤ L.
-    image = _one_segment_map(64, (20.5, 32.0), (0.0, 1.0), half_length=10.0, half_width=8.0)
+def supersampled(segments, n_pixels, factor):
+    """The segments' point values at factor² points a pixel, averaged over each pixel:
+    the model evaluated from its definition, segment by segment (the reference), each
+    over the samples of the square that holds it (on the torus if it wraps)."""
+    size = n_pixels * factor
+    image = np.zeros((size, size))
+    for k in range(segments.slice_of.size):
+        a0, a1 = segments.along[k]
+        length, width = segments.half_length[k], segments.half_width[k]
+        extent = max(abs(a0) * length + abs(a1) * width, abs(a1) * length + abs(a0) * width)
+        axes = []
+        for centre in segments.centre[k]:
+            first = int(np.floor((centre - extent - 1) * factor))
+            index = np.arange(first, int(np.ceil((centre + extent + 1) * factor)) + factor)
+            if segments.wraps[k]:
+                index = np.unique(index % size)
+            else:
+                index = index[(index >= 0) & (index < size)]
+            axes.append(index)
+        if not all(len(a) for a in axes):
+            continue
+        d0, d1 = (
+            (axis + 0.5) / factor - 0.5 - c
+            for axis, c in zip(axes, segments.centre[k], strict=True)
+        )
+        if segments.wraps[k]:  # the nearest image on the torus
+            d0, d1 = ((d + n_pixels / 2) % n_pixels - n_pixels / 2 for d in (d0, d1))
+        u = d0[:, None] * a0 + d1[None, :] * a1
+        w = d1[None, :] * a0 - d0[:, None] * a1
+        tent = np.maximum(0.0, 1 - np.abs(w) / width)
+        values = 0.5 * segments.amplitude[k] * np.sign(w) * tent * (np.abs(u) <= length)
+        image[np.ix_(*axes)] += values
+    return image.reshape(n_pixels, factor, n_pixels, factor).mean(axis=(1, 3))
+
+
+def test_a_segment_along_an_axis_is_the_tent_step_at_the_pixel_centres():
+    # Along the columns through row 20.5 (the step on a pixel edge): every pixel's
+    # profile is linear, its average its centre's value; u along, w = −(row − 20.5).
+    image = paint_segments(_segments([(20.5, 32.0)], (0.0, 1.0), 10.0, 8.0), 64)
     rows = np.arange(64) - 20.5
-    expected_column = np.clip(2 * rows, -1, 1) * np.clip(1 - np.abs(rows) / 8.0, 0, None)
+    expected_column = np.sign(rows) * np.clip(1 - np.abs(rows) / 8.0, 0, None)
     np.testing.assert_allclose(image[:, 32], -expected_column, atol=1e-6)
-    assert np.all(image[:, 32 + 11] == 0) and np.all(image[:, 32 - 11] == 0)  # |u| > L
-    assert np.abs(image).sum() > 0
+    # the end at u = 10 cuts pixel 42 in half; pixel 43 is outside
+    np.testing.assert_allclose(image[:, 32 + 10], -0.5 * expected_column, atol=1e-3)
+    assert np.all(image[:, 32 + 11] == 0) and np.all(image[:, 32 - 11] == 0)
 
 
-def test_overlapping_stamps_of_one_batch_add_up():
-    # Stamps of one batch that cover the same pixels must add (an indexed `+=` would
-    # keep only one of them).
-    once = _one_segment_map(48, (10.3, 40.7), (0.6, 0.8), 9.0, 12.0)
-    thrice = _one_segment_map(48, (10.3, 40.7), (0.6, 0.8), 9.0, 12.0, copies=3)
+@pytest.mark.parametrize("along", [(0.6, 0.8), (0.995, 0.0998749), (0.0, 1.0)])
+def test_a_segment_is_its_pixel_average(along):
+    # Against 32² point samples a pixel: exact but at the corners, where the product of
+    # the two averages is not the average of the product (a few pixels).
+    # (64² samples: 32² leave an error of 1 % of their own along an axis.)
+    segments = _segments([(21.3, 30.7)], along, 9.0, 12.0)
+    painted, reference = paint_segments(segments, 64), supersampled(segments, 64, 64)
+    error = painted - reference
+    assert np.sqrt((error**2).sum() / (reference**2).sum()) < 0.006
+    assert np.abs(error).max() < 0.04
+    assert (np.abs(error) > 0.01).sum() <= 4  # the four corners
+
+
+def test_overlapping_windows_of_one_batch_add_up_and_wrap():
+    once = paint_segments(_segments([(10.3, 40.7)], (0.6, 0.8), 9.0, 12.0), 48)
+    thrice = paint_segments(_segments([(10.3, 40.7)] * 3, (0.6, 0.8), 9.0, 12.0), 48)
     np.testing.assert_allclose(thrice, 3 * once, rtol=1e-6, atol=1e-9)
-    # ... and wrap around the torus: the stamp crosses the right edge (col 40.7 + 12).
+    # ... and wrap around the torus: the window crosses the right edge (col 40.7 + 12).
     assert np.abs(once[:, :5]).sum() > 0
+
+
+def test_a_clipped_segment_paints_only_its_part_inside_the_map():
+    # A segment larger than the torus, centred outside the map: no wrap, its part in
+    # the map as the model has it (point samples of the same part agree).
+    segments = _segments([(-40.0, 30.0)], (0.6, 0.8), 70.0, 60.0, wraps=False)
+    painted, reference = paint_segments(segments, 64), supersampled(segments, 64, 16)
+    assert np.abs(reference).sum() > 100  # the map holds a good part of it
+    np.testing.assert_allclose(painted, reference, atol=0.07)
+    assert np.sqrt(((painted - reference) ** 2).sum() / (reference**2).sum()) < 0.005
+
+
+@pytest.mark.slow
+def test_string_maps_have_the_power_and_band_variances_of_their_supersampled_render():
+    # Issue 31: the ramp's maps had 1.20-2.17× the D_ℓ of the pixel average at ℓ = 3,500
+    # to 6,500 and 2.3× the OWT 1,3 variance. The pixel-true maps against their own
+    # segments rendered 8× finer and averaged, 4 maps of 128²: D_ℓ to 2 % to ℓ = 7,000.
+    from nongauss.seeds import generator
+    from nongauss.sims.strings import _draw_segments
+    from nongauss.transforms import atrous, owt
+
+    settings = settings_from_config({"map": {"n_pixels": 128}}, check_map_size=False)
+    dx = math.radians(1.5 / 60)
+    slices = string_slices(settings.cosmology, settings.strings, (128 * dx) ** 2)
+    edges = np.array([500, 1500, 3000, 4500, 5500, 6500, 7000])
+    power, reference_power, bands, reference_bands = [], [], [], []
+    for seed in range(4):
+        segments = _draw_segments(
+            slices, settings.strings, 128, dx, 2.7255e6, generator(5, "cs", seed)
+        )
+        for image, spectra, variances in (
+            (paint_segments(segments, 128), power, bands),
+            (supersampled(segments, 128, 8), reference_power, reference_bands),
+        ):
+            spectra.append(binned_power_spectrum(image, 1.5, edges)[1])
+            finest = owt(image, n_scales=1)[2], atrous(image, n_scales=1)[0]  # 1,3 and 1
+            variances.append([band.coefficients.var() for band in finest])
+    np.testing.assert_allclose(np.sum(power, axis=0), np.sum(reference_power, axis=0), rtol=0.02)
+    np.testing.assert_allclose(np.sum(bands, axis=0), np.sum(reference_bands, axis=0), rtol=0.02)
 
 
 def test_a_network_too_sparse_for_the_map_paints_an_empty_map():
