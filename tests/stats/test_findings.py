@@ -352,3 +352,17 @@ def test_e_judges_d3_as_d2_with_the_paired_error_where_the_table_has_it(paired_e
     assert finding.holds is holds
     shown = 0.42 if paired_error is None else paired_error
     assert f"D3 − D2 ridgelet16: 1 ± {shown:.2g}" in finding.evidence
+
+
+@pytest.mark.parametrize(("band", "holds"), [("2,1", True), ("1,1", False)])
+def test_a_is_judged_at_the_first_scale(band, holds):
+    # Issue 31: our à trous maximum sat at band 5 (a few nearby clusters) while the
+    # paper's is at band 1. A curvelet K̄ above the à trous band 1 fails (a) at scale 1
+    # only; the same K̄ at scale 2 leaves (a) to the first scale.
+    def edit(summary, products):
+        _set(summary, "ksz", "curvelet", band, "kurtosis_mean", 90.0)
+
+    finding = _judge(edit)["a"]
+    assert finding.holds is holds
+    assert "at scale 1, largest K̄ per transform" in finding.evidence
+    assert "over every scale, largest K̄ per transform" in finding.evidence

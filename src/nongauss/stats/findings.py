@@ -135,8 +135,17 @@ def _paper_transforms_only(summary: pd.DataFrame) -> pd.DataFrame:
 
 
 def _judge_a(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) -> Finding:
-    best, evidence = _best_transform_by_kurtosis(summary, "ksz")
-    claim = "For KSZ alone the à trous transform gives the largest kurtosis."
+    # At the paper's scale, the first (its Table 2 has the à trous maximum at band 1);
+    # each transform's largest K̄ over all its bands stands beside it.
+    rows = _rows(summary, "ksz")
+    first = rows[rows["band"].map(band_scale) == 1]
+    claim = "For KSZ alone the à trous transform gives the largest kurtosis (at scale 1)."
+    if first["kurtosis_mean"].isna().all():
+        evidence = "no defined K̄: every ksz map is empty"
+        return Finding("a", claim, evidence, False, (("2", "ksz", "kurtosis_mean", ""),))
+    best, at_first = _best_transform_by_kurtosis(first, "ksz")
+    _, over_all = _best_transform_by_kurtosis(rows, "ksz")
+    evidence = f"at scale 1, {at_first}; over every scale, {over_all}"
     return Finding("a", claim, evidence, best == "atrous", (("2", "ksz", "kurtosis_mean", ""),))
 
 
