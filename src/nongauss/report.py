@@ -187,7 +187,8 @@ def render_detection(frames: dict[str, pd.DataFrame], alpha_label: str) -> str:
         "",
         "One observed sky: a map is detected when its statistic exceeds the twins' "
         "(1 − rate) quantile. Each transform's band is chosen on the even realisations and "
-        "the rates measured on the odd ones (maps against their own twins), with 95 % "
+        "the rates measured on the odd ones (maps against their own twins; with strings, "
+        "even and odd string maps, so that no string map is in both), with 95 % "
         f"Wilson intervals; {floor}.",
         "",
     ]

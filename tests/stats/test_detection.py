@@ -221,6 +221,18 @@ def test_the_single_map_band_is_chosen_on_held_out_realisations():
     assert np.mean(rates) == pytest.approx(0.05, abs=0.012)
 
 
+@pytest.mark.parametrize(("n_string_maps", "scored"), [(None, 6), (3, 4), (12, 6)])
+def test_the_held_out_band_choice_separates_the_string_maps(n_string_maps, scored):
+    # Issue 31: three string maps shared by 12 realisations, split even/odd by
+    # realisation, put every string map in both halves. Split by string map (i mod 3:
+    # maps 0 and 2 choose, map 1 scores), the scored maps are realisations 1, 4, 7, 10.
+    rng = np.random.default_rng(2)
+    table, _ = single_map_table(
+        _noise_study(rng, 12, ["1", "2"]), None, "d2/alpha_0.82", "g2/alpha_0.82", n_string_maps
+    )
+    assert (table["n_maps"] == scored).all() and (table["n_twins"] == scored).all()
+
+
 def test_a_sweep_with_alpha_1_is_judged_against_the_paired_null_too():
     # The detection study writes the paired null's curves and limits whenever the sweep
     # holds α = 1 (a first version computed them and dropped them).

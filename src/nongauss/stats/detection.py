@@ -19,7 +19,12 @@ import pandas as pd
 
 from nongauss.datasets import TITLES, alpha_label, group_path, split_group, twin_group
 from nongauss.seeds import bootstrap_generator
-from nongauss.stats.reduce import add_string_tension, bootstrap_indices, replicate_scatter
+from nongauss.stats.reduce import (
+    add_string_tension,
+    bootstrap_indices,
+    holds_strings,
+    replicate_scatter,
+)
 
 __all__ = [
     "DETECTION_SIGMA",
@@ -194,7 +199,11 @@ def single_map_rates(
 
 
 def single_map_table(
-    per_map: pd.DataFrame, summary: pd.DataFrame, group: str, twin: str
+    per_map: pd.DataFrame,
+    summary: pd.DataFrame,
+    group: str,
+    twin: str,
+    n_string_maps: int | None = None,
 ) -> tuple[pd.DataFrame, dict[str, tuple[np.ndarray, np.ndarray]]]:
     """Single-map detection rates of ``group`` against its twins, per estimator.
 
@@ -204,13 +213,20 @@ def single_map_table(
     the score; and the paper's product at the first scale, 𝒦_AT(1)·𝒦_CUR(1,1), per map
     (z = (K − K̄_G)/σ_K,G of each factor, from the scored twins). Returns the table of
     rates (with Wilson intervals and the numbers of maps and twins scored) and the ROC
-    curve of each estimator. ``summary`` is not used for the choice.
+    curve of each estimator. ``summary`` is not used for the choice. With
+    ``n_string_maps`` (a group holding strings shared by realisations) the halves are
+    those of even and odd string maps, so that no string map is in both.
     """
     rows, curves = [], {}
     maps = per_map[per_map["group"] == group]
     twins = per_map[per_map["group"] == twin]
-    chosen_on = maps["realisation"] % 2 == 0
-    twins_chosen_on = twins["realisation"] % 2 == 0
+
+    def held_out(realisation: pd.Series) -> pd.Series:
+        # realisation i takes string map i mod n: the split follows the string maps
+        return (realisation % n_string_maps if n_string_maps else realisation) % 2 == 0
+
+    chosen_on = held_out(maps["realisation"])
+    twins_chosen_on = held_out(twins["realisation"])
 
     def values(frame: pd.DataFrame, transform: str, band: str) -> np.ndarray:
         picked = frame[(frame["transform"] == transform) & (frame["band"] == band)]
@@ -420,7 +436,8 @@ def detection_study(
     }
     tables = {}
     for group in groups:
-        tables[group], roc = single_map_table(per_map, summary, group, twin_group(group))
+        strings = n_string_maps if holds_strings(*split_group(group)) else None
+        tables[group], roc = single_map_table(per_map, summary, group, twin_group(group), strings)
         frames[f"single_map/{group}"] = tables[group]
         mixture = group.split("/")[0]
         if group in first:

@@ -15,6 +15,7 @@ from nongauss.sims.mixtures import string_tension
 
 __all__ = [
     "add_group_column",
+    "holds_strings",
     "kurtosis_products",
     "normalised_kurtosis",
     "study_tables",
@@ -240,8 +241,12 @@ def add_string_tension(table: pd.DataFrame, factor: float, g_mu: float) -> pd.Da
     return out
 
 
-def _holds_strings(dataset: str, alpha: str | None) -> bool:
-    """Whether a group's maps hold the string ensemble (so share its few maps)."""
+def holds_strings(dataset: str, alpha: str | None) -> bool:
+    """Whether a group's maps hold the string ensemble (so share its few maps).
+
+    >>> holds_strings("d2", "0.82"), holds_strings("d2", "1"), holds_strings("d1", None)
+    (True, False, False)
+    """
     if dataset in {"cs", "cs_twin"}:
         return True
     return dataset in {"d2", "d3"} and alpha is not None and float(alpha) < 1.0
@@ -304,7 +309,7 @@ def study_tables(
             raise ValueError(f"{group} and its twins have different bands")
         rng = bootstrap_generator(root_seed, dataset, alpha)
         clusters = None
-        if n_string_maps and _holds_strings(dataset, alpha):
+        if n_string_maps and holds_strings(dataset, alpha):
             realisations = np.unique(frame.loc[frame["group"] == group, "realisation"])
             clusters = realisations % n_string_maps
         resamples = bootstrap_indices(len(kurtosis), n_bootstrap, rng, clusters)
