@@ -43,7 +43,7 @@ ksz:                   # kinetic SZ of galaxy clusters (Press-Schechter, beta mo
   mass_function: press_schechter   # or sheth_tormen
   core_ratio: 10       # p = R_vir / r_c
 strings:               # cosmic strings, Kaiser-Stebbins segments
-  n_maps: 3            # the paper's 3 maps; mixture i uses map i mod n_maps
+  n_maps: null         # one string map per realisation (the paper shared 3: config/paper.yaml)
   per_hubble_volume: 10
   speed: 0.6           # units of c (gamma v = 0.75)
   g_mu: 1.0e-06

@@ -9,6 +9,9 @@
 # Gaussian field an excess kurtosis of about 16.2/n, and the paper's CMB ridgelet
 # B = 32 band 1 (0.061) and curvelet j = 4, 5 bands (0.26-0.29) are what n side-by-side
 # blocks give, not overlapping ones (0.024, 0.07-0.09). docs/layouts.md compares both.
+# And the paper's three string maps, shared by the 100 realisations (map i mod 3).
+strings:
+  n_maps: 3
 transforms:
   ridgelet:
     overlap: false

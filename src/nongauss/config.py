@@ -199,6 +199,7 @@ def complete_config(
     _load_plugins(filled)
     _fill_defaults(filled, schema)
     _fill_plugin_defaults(filled)
+    _fill_string_maps(filled)
     if not validate:
         return filled
     import jsonschema
@@ -211,6 +212,14 @@ def complete_config(
     filled = _integral_floats_as_int(filled, schema)
     _check_consistency(filled, check_map_size)
     return filled
+
+
+def _fill_string_maps(config: dict[str, Any]) -> None:
+    """``strings.n_maps: null`` (the default): one string map per realisation, each
+    mixture's strings its own (the paper's three shared maps: config/paper.yaml)."""
+    strings = config.get("strings")
+    if isinstance(strings, dict) and strings.get("n_maps") is None:
+        strings["n_maps"] = config.get("realisations")
 
 
 def _load_plugins(config: dict[str, Any]) -> None:

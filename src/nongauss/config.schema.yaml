@@ -257,11 +257,13 @@ properties:
     default: {}
     properties:
       n_maps:
-        description: Number of string maps; mixture i uses string map i mod n_maps (the paper had 3).
-        type: integer
+        description: >
+          Number of string maps; mixture i uses string map i mod n_maps. null: one per
+          realisation (the paper shared 3: config/paper.yaml).
+        type: [integer, "null"]
         minimum: 1
         maximum: 100000
-        default: 3
+        default: null
       per_hubble_volume:
         description: Strings per Hubble volume N_H.
         type: number
