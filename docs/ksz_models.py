@@ -111,6 +111,7 @@ def preset_row(
     return {
         "preset": name,
         "ksz": overrides.get("ksz", {}),
+        "mass_min": settings.ksz.mass_min,
         "share": float(np.mean(ksz_variance) / np.mean(d1_variance)),
         "KSZ à trous 1 K̄": float(np.mean(ksz_kurtosis)),
         "KSZ pixel K̄": float(np.mean(pixel_kurtosis)),
@@ -138,6 +139,16 @@ def render(rows: list[dict], n_realisations: int, seconds: float) -> str:
         "set how non-Gaussian D1 looks. 𝒦 errors are bootstrap errors over the "
         "realisations.",
         "",
+        "*What sets the KSZ's kurtosis*: the lightest clusters, not their shapes. Its "
+        "first-scale K̄ is the fourth moment of a sum of cluster profiles over the square "
+        "of their second: the many light clusters (mass_min, 10¹³ M⊙/h by default) make "
+        "it Gaussian-like; raising mass_min leaves the few massive ones, each a bright "
+        "spot. Measured (8 maps, f_gas irrelevant to K̄): mass_min 10¹³ gives à trous 1 "
+        "K̄ = 10 and OWT 1,3 3; 5·10¹³: 64 and 27; 6·10¹³: 85; 7·10¹³: 106 and 49; 10¹⁴: "
+        "202 and 100 (the paper: 80.4 and 46.7). Profile and mass-function presets move "
+        "it by 30-40 % at most. `paper_kurtosis` (mass_min 6·10¹³, f_gas 0.44 for the "
+        "paper's share) is that calibration: the paper's regime, not a physical sky.",
+        "",
     ]
     cells = []
     for row in rows:
@@ -147,6 +158,7 @@ def render(rows: list[dict], n_realisations: int, seconds: float) -> str:
             [
                 row["preset"],
                 settings,
+                f"{row['mass_min']:.1e}",
                 f"{row['share']:.3f}",
                 f"{row['KSZ à trous 1 K̄']:.1f}",
                 f"{row['KSZ pixel K̄']:.1f}",
@@ -159,6 +171,7 @@ def render(rows: list[dict], n_realisations: int, seconds: float) -> str:
         [
             "the paper",
             "(Aghanim et al. 2001 maps)",
+            "–",
             f"{PAPER['share']:.3f}",
             f"{PAPER['KSZ à trous 1 K̄']:.1f}",
             "–",
@@ -167,7 +180,8 @@ def render(rows: list[dict], n_realisations: int, seconds: float) -> str:
             f"{PAPER['curvelet best 𝒦']:.2f} (1,1)",
         ]
     )
-    headers = ["preset", "ksz settings", "share", "KSZ à trous 1 K̄", "KSZ pixel K̄"]
+    headers = ["preset", "ksz settings", "mass_min (M⊙/h)", "share", "KSZ à trous 1 K̄"]
+    headers += ["KSZ pixel K̄"]
     headers += ["D1 à trous 1 𝒦", "D1 OWT 1,3 𝒦", "D1 best curvelet 𝒦 (band)"]
     lines += markdown_table(headers, cells)
     keys = list(rows[0]["findings"])

@@ -5,7 +5,7 @@ this module only lays them out.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
@@ -20,7 +20,13 @@ from nongauss.stats.findings import (
     judge_findings,
 )
 
-__all__ = ["render_detection", "render_study_comparison", "render_summary", "summary_document"]
+__all__ = [
+    "render_detection",
+    "render_findings_side_by_side",
+    "render_study_comparison",
+    "render_summary",
+    "summary_document",
+]
 
 
 def _quoted_lines(finding: Finding, comparison: pd.DataFrame) -> list[str]:
@@ -271,4 +277,31 @@ def render_study_comparison(limits: pd.DataFrame, folders: Mapping[str, str]) ->
             for _, row in rows.iterrows()
         ]
         lines += [f"## {title}", "", *markdown_table(["estimator", *labels], cells), ""]
+    return "\n".join(lines)
+
+
+def render_findings_side_by_side(
+    findings: Mapping[str, Sequence[Finding]], folders: Mapping[str, str]
+) -> str:
+    """Markdown: the paper's findings a-g judged in each study, a column per study
+    (e.g. the physical skies beside the paper's regime, config/paper_regime.yaml), each
+    verdict with its evidence below the table."""
+    labels = list(findings)
+    first = findings[labels[0]]
+    lines = [
+        "# The paper's findings, study by study",
+        "",
+        "Studies: " + "; ".join(f"{label} ({folders[label]})" for label in labels) + ".",
+        "Each judged by the rules of its summary.md; ✓ reproduced, ✗ not.",
+        "",
+    ]
+    cells = [
+        [f"({f.key}) {f.claim}", *("✓" if findings[x][i].holds else "✗" for x in labels)]
+        for i, f in enumerate(first)
+    ]
+    lines += [*markdown_table(["finding", *labels], cells), ""]
+    for i, finding in enumerate(first):
+        lines += [f"## ({finding.key})", ""]
+        lines += [f"- {label}: {findings[label][i].evidence}" for label in labels]
+        lines.append("")
     return "\n".join(lines)

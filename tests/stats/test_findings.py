@@ -366,3 +366,18 @@ def test_a_is_judged_at_the_first_scale(band, holds):
     assert finding.holds is holds
     assert "at scale 1, largest K̄ per transform" in finding.evidence
     assert "over every scale, largest K̄ per transform" in finding.evidence
+
+
+def test_the_findings_of_two_studies_stand_side_by_side():
+    from nongauss.report import render_findings_side_by_side
+
+    physical = judge_findings(*paper_like(), ALPHA)
+    regime = _judge(lambda s, p: _set(s, "ksz", "curvelet", "1,1", "kurtosis_mean", 500.0))
+    text = render_findings_side_by_side(
+        {"physical": physical, "paper regime": list(regime.values())},
+        {"physical": "results", "paper regime": "results/paper_regime"},
+    )
+    assert "| finding | physical | paper regime |" in text
+    row_a = next(line for line in text.splitlines() if line.startswith("| (a)"))
+    assert row_a.endswith("| ✓ | ✗ |")
+    assert text.count("- paper regime: ") == 7

@@ -219,16 +219,22 @@ def test_studies_are_compared_side_by_side(repo, tiny_run, tmp_path):
     assert result.returncode != 0
     message = result.stdout + result.stderr
     assert "config key 'comparison.Planck-like' = 'results/planck'" in message
-    assert "expected results/planck/tables/detection.h5" in message
+    assert "expected results/planck/tables/detection.h5 and " in message
     assert "Traceback" not in message
-    # Once it exists (here: this study's table again), only the comparison runs.
+    # Once it exists (here: this study's tables again), only the comparison runs.
     other = folder / "results" / "planck" / "tables"
     other.mkdir(parents=True)
-    shutil.copy(folder / "results" / "tiny" / "tables" / "detection.h5", other / "detection.h5")
+    for table in ("detection.h5", "kurtosis.h5", "products.h5"):
+        shutil.copy(folder / "results" / "tiny" / "tables" / table, other / table)
     jobs = scheduled_jobs(folder, "config/tiny.yaml", str(edit))
     assert jobs == {"compare_studies": 1, "all": 1}
     run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", str(edit))
     text = (folder / "results" / "tiny" / "tables" / "comparison.md").read_text()
     assert "| this study | Planck-like |" in text and "| curvelet |" in text
+    # the findings a-g as each study judges them (the same tables: the same verdicts)
+    findings = (folder / "results" / "tiny" / "tables" / "findings_by_study.md").read_text()
+    assert "| finding | this study | Planck-like |" in findings
+    rows = [line for line in findings.splitlines() if line.startswith("| (")]
+    assert len(rows) == 7 and all(row.split("|")[2] == row.split("|")[3] for row in rows)
     figure = folder / "results" / "tiny" / "figures" / "detection_by_study.png"
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

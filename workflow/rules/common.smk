@@ -123,6 +123,7 @@ PRODUCTS_TABLE = f"{RESULTS}/tables/products.h5"
 DETECTION_TABLE = f"{RESULTS}/tables/detection.h5"
 COMPARISON_TABLE = f"{RESULTS}/tables/comparison.h5"
 COMPARISON_DOCUMENT = f"{RESULTS}/tables/comparison.md"
+FINDINGS_BY_STUDY = f"{RESULTS}/tables/findings_by_study.md"
 PAPER_TABLE = f"{RESULTS}/tables/{{name}}.{{extension}}"
 PAPER_TABLES_DOCUMENT = f"{RESULTS}/tables/paper_tables.md"
 PAPER_COMPARISON = f"{RESULTS}/tables/paper_comparison.{{extension}}"
@@ -133,7 +134,12 @@ ALPHA_FIGURE = f"{RESULTS}/figures/{{name}}_alpha_{{alpha}}.png"
 
 def smk_detection_table(folder):
     """The detection table of the study writing to results folder `folder`."""
-    return DETECTION_TABLE.replace(RESULTS, folder.rstrip("/"), 1)
+    return smk_study_file(DETECTION_TABLE, folder)
+
+
+def smk_study_file(path, folder):
+    """This study's file `path` as the study writing to results folder `folder` has it."""
+    return path.replace(RESULTS, folder.rstrip("/"), 1)
 
 
 # Other studies to compare detection limits with: {label: results_dir}. Each must be
@@ -146,12 +152,15 @@ STUDY_DIGEST = config_digest(
     )
 )
 for label, folder in COMPARISON.items():
-    if os.path.normpath(folder) != os.path.normpath(RESULTS) and not os.path.exists(
-        smk_detection_table(folder)
-    ):
+    missing = [
+        smk_study_file(table, folder)
+        for table in (DETECTION_TABLE, KURTOSIS_TABLE, PRODUCTS_TABLE)
+        if not os.path.exists(smk_study_file(table, folder))
+    ]
+    if os.path.normpath(folder) != os.path.normpath(RESULTS) and missing:
         raise WorkflowError(
             f"invalid configuration: config key 'comparison.{label}' = {folder!r} names a "
-            f"study that has not been run: expected {smk_detection_table(folder)} (run it "
+            f"study that has not been run: expected {' and '.join(missing)} (run it "
             "first, e.g. snakemake --cores 2 --configfile config/sweep.yaml "
             "config/planck.yaml, as the README's 'Beyond the paper' says)"
         )

@@ -115,12 +115,20 @@ rule detection:
 
 
 rule compare_studies:
-    """Smallest detected string fraction per estimator in each study of `comparison`."""
+    """Each study of `comparison` side by side: the smallest detected string fraction per
+    estimator, and the paper's findings a-g as each judges them."""
     input:
-        [smk_detection_table(folder) for folder in COMPARISON.values()],
+        detection=[smk_detection_table(folder) for folder in COMPARISON.values()],
+        kurtosis=[
+            smk_study_file(KURTOSIS_TABLE, folder) for folder in COMPARISON.values()
+        ],
+        products=[
+            smk_study_file(PRODUCTS_TABLE, folder) for folder in COMPARISON.values()
+        ],
     output:
         table=COMPARISON_TABLE,
         markdown=COMPARISON_DOCUMENT,
+        findings=FINDINGS_BY_STUDY,
         figure=report(
             FIGURE.format(name="detection_by_study"),
             caption="../report/comparison.rst",
@@ -135,5 +143,6 @@ rule compare_studies:
     params:
         labels=list(COMPARISON),
         folders=COMPARISON,
+        alpha=PAPER_ALPHA if PAPER_ALPHA in ALPHAS else ALPHAS[0],
     script:
         "../scripts/compare_studies.py"
