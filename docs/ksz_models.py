@@ -28,7 +28,6 @@ from nongauss.settings import settings_from_config
 from nongauss.sims import (
     compute_cmb_spectrum,
     expected_pixel_variance,
-    simulate,
     string_map_index,
     string_normalisation,
 )
@@ -36,7 +35,7 @@ from nongauss.sims.ksz import cluster_model, map_solid_angle
 from nongauss.stats import excess_kurtosis
 from nongauss.stats.findings import judge_findings
 from nongauss.stats.reduce import study_tables
-from nongauss.study import component_statistics, mixture_statistics
+from nongauss.study import component_statistics, mixture_statistics, simulate
 from nongauss.transforms import atrous
 
 DOCS = Path(__file__).resolve().parent

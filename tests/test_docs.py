@@ -90,3 +90,14 @@ def test_the_readmes_headline_numbers_are_those_of_the_generated_page():
         f"𝒦 = {curvelet[-1 - 1]:.0f} ± {curvelet[-1]:.0f} against {owt[-2]:.0f} ± {owt[-1]:.0f}"
         in (readme)
     )
+
+
+@pytest.mark.parametrize("script", sorted(p.name for p in DOCS.glob("*.py")))
+def test_every_docs_script_imports(script, monkeypatch):
+    # The pages' generators run seldom (minutes each): a moved name must fail here, not
+    # on the next regeneration (docs/ksz_models.py imported `simulate` from its old home).
+    import importlib.util
+
+    monkeypatch.syspath_prepend(str(DOCS))  # they import each other (make_headline)
+    spec = importlib.util.spec_from_file_location(script.removesuffix(".py"), DOCS / script)
+    spec.loader.exec_module(importlib.util.module_from_spec(spec))
