@@ -47,6 +47,7 @@ def main() -> None:
     with h5py.File(tables / "kurtosis.h5") as handle:
         digest = handle.attrs["config_digest"]
         realisations = int(handle["d1/atrous/1"].attrs["n_realisations"])
+        g_mu = float(handle[f"d2/alpha_{args.alpha}/atrous/1"].attrs["g_mu"])
     commit = git_commit()
     figures = [f"normalised_kurtosis_alpha_{args.alpha}.png", f"products_alpha_{args.alpha}.png"]
     for name in figures:
@@ -73,6 +74,7 @@ def main() -> None:
         "# Headline results of a full default run",
         "",
         f"Commit {commit}, config digest {digest}, {realisations} realisations, α = {args.alpha}.",
+        f"The strings of α = {args.alpha} are those of Gμ = {g_mu:.2e}.",
         "Regenerate: `snakemake --cores 2 && python docs/make_headline.py`.",
         "",
         (tables / "table4_d1.md").read_text(),

@@ -1,6 +1,7 @@
 """The documentation pages made from the code stay current."""
 
 import importlib.util
+import re
 from pathlib import Path
 
 import pytest
@@ -101,3 +102,17 @@ def test_every_docs_script_imports(script, monkeypatch):
     monkeypatch.syspath_prepend(str(DOCS))  # they import each other (make_headline)
     spec = importlib.util.spec_from_file_location(script.removesuffix(".py"), DOCS / script)
     spec.loader.exec_module(importlib.util.module_from_spec(spec))
+
+
+def test_the_readmes_g_mu_and_ksz_share_are_those_of_the_generated_pages():
+    # issue 30: the README said 1.8 % where docs/ksz_models.md said 0.017
+    readme = (DOCS.parent / "README.md").read_text()
+    headline = (DOCS / "headline.md").read_text()
+    g_mu = re.search(r"are those of Gμ = (\d\.\d+)e-0(\d)\.", headline)
+    mantissa, exponent = float(g_mu.group(1)), int(g_mu.group(2))
+    assert f"Gμ = {mantissa:.1f}·10⁻{'⁰¹²³⁴⁵⁶⁷⁸⁹'[exponent]}" in readme
+    models = (DOCS / "ksz_models.md").read_text()
+    row = re.search(r"\| study default \| the study's \| [^|]+ \| ([0-9.]+) \|", models)
+    share = float(row.group(1))
+    for page in (readme, (DOCS / "science.md").read_text()):
+        assert f"{100 * share:.1f} % of the variance of D1's first à trous" in page
