@@ -100,7 +100,10 @@ def test_batches_write_each_realisation_to_its_own_files(tiny_run, tmp_path):
         for kind in ("cmb", "ksz", "d1", "d2/alpha_0.82", "d3/alpha_0.82")
         for label in ("0000", "0002", "0009", "0010")
     ]
-    eleven = ("--config", "realisations=11", "--", *targets)
+    # the tiny study's three string maps, shared (by default there would be eleven, and
+    # the ensemble's normalisation, so D2 and D3, would change)
+    (folder / "config" / "eleven.yaml").write_text("realisations: 11\nstrings:\n  n_maps: 3\n")
+    eleven = ("config/eleven.yaml", "--", *targets)
     jobs = scheduled_jobs(folder, "config/tiny.yaml", *eleven)
     batch_rules = ("sky", "analyse_d1", "analyse_mixtures")
     per_batch = {"sky": 1, "analyse_d1": 1, "analyse_mixtures": 2}  # D2 and D3
