@@ -259,13 +259,18 @@ def summary_document(
     return text + "\n" + render_detection(detection, alpha_label)
 
 
+def _studies_line(folders: Mapping[str, str]) -> str:
+    """ "Studies: label (folder); …." — the compared studies, in their order."""
+    return "Studies: " + "; ".join(f"{label} ({folder})" for label, folder in folders.items()) + "."
+
+
 def render_study_comparison(limits: pd.DataFrame, folders: Mapping[str, str]) -> str:
     """Markdown of :func:`compare_limits`: one table per mixture, a column per study."""
     labels = list(folders)
     lines = [
         "# Smallest string power fraction 1 − α detected at 3σ, study by study",
         "",
-        "Studies: " + "; ".join(f"{label} ({folders[label]})" for label in labels) + ".",
+        _studies_line(folders),
         "A dash: no fraction of that study's sweep is detected.",
         "",
     ]
@@ -291,7 +296,7 @@ def render_findings_side_by_side(
     lines = [
         "# The paper's findings, study by study",
         "",
-        "Studies: " + "; ".join(f"{label} ({folders[label]})" for label in labels) + ".",
+        _studies_line(folders),
         "Each judged by the rules of its summary.md; ✓ reproduced, ✗ not.",
         "",
     ]
