@@ -30,10 +30,13 @@ def _toy(name: str, role: str | None = None) -> Transform:
     )
 
 
-def test_a_default_registry_holds_the_papers_entries_and_nothing_else():
+def test_a_default_registry_holds_the_built_in_entries_and_nothing_else():
     registry = default_registry()
     assert list(registry.transforms) == ["owt", "atrous", "ridgelet", "curvelet"]
-    assert list(registry.components) == ["cmb", "ksz", "cs"]
+    assert list(registry.components) == ["cmb", "ksz", "cs", "ps", "tsz"]
+    # the paper's three are stored maps; the contaminants are drawn in the mixtures
+    contaminants = [name for name, c in registry.components.items() if c.contaminant]
+    assert contaminants == ["ps", "tsz"]
     assert registry.plugins == []
     # A fresh object each time: adding to one leaves the others, and the process's, alone.
     registry.register_transform(_toy("toy"))

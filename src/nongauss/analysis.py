@@ -1,8 +1,9 @@
 """Analyse your own map: the study's transforms and each band's statistics (paper §4).
 
-Two entry points: :func:`analyse_map` (every band of one map) and
+Three entry points: :func:`analyse_map` (every band of one map),
 :func:`analyse_against_twins` (one observed sky against Gaussian twins of its own,
-the paper's normalised kurtosis for a single map). The workflow's per-map jobs are
+the paper's normalised kurtosis for a single map) and :func:`analyse_against_null`
+(against simulated string-free skies: lensing, sources, noise). The workflow's per-map jobs are
 in :mod:`nongauss.study`.
 """
 
@@ -22,6 +23,7 @@ from nongauss.masks import MIN_COEFFICIENTS, MaskRule, fill_masked, observed_pix
 from nongauss.registry import transform_cost, transform_instances
 from nongauss.settings import Settings, settings_from_config
 from nongauss.sims.mixtures import gaussian_twin
+from nongauss.skies import NullSimulations, simulate_null_map
 from nongauss.stats.moments import band_moments
 from nongauss.stats.reduce import kurtosis_products
 from nongauss.transforms import Band, starlet_planes
@@ -32,7 +34,14 @@ from nongauss.workers import WorkerPool
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["analyse_against_twins", "analyse_map", "estimate_cost", "run_transforms"]
+__all__ = [
+    "analyse_against_null",
+    "analyse_against_twins",
+    "analyse_map",
+    "estimate_cost",
+    "leave_one_out_normalised",
+    "run_transforms",
+]
 
 
 @one_blas_thread()
@@ -193,15 +202,29 @@ def twin_kurtosis(rng: np.random.Generator, work: tuple) -> list[float]:
 
 
 @contextmanager
-def _twin_runner(work: tuple, jobs: int):
-    """A function from the twins' generators to their kurtosis columns, in order: in
+def _runner(function: str, work: tuple, jobs: int):
+    """A function from items (the twins' generators, null maps) to the kurtosis columns
+    that ``function`` ("twin_kurtosis", "null_kurtosis") makes of them, in order: in
     this process, or over ``jobs`` worker processes (:mod:`nongauss.workers`)."""
     if jobs <= 1:
-        yield lambda generators: (twin_kurtosis(g, work) for g in generators)
+        local = globals()[function]
+        yield lambda items: (local(item, work) for item in items)
         return
 
     with WorkerPool(jobs) as pool:
-        yield lambda generators: pool.map("nongauss.analysis:twin_kurtosis", generators, work)
+        yield lambda items: pool.map(f"nongauss.analysis:{function}", items, work)
+
+
+def _kurtosis_of_ensemble(
+    function: str, items: list, work: tuple, jobs: int, progress, n_bands: int
+) -> np.ndarray:
+    """The (items × bands) kurtosis of an ensemble (twins, null maps), over ``jobs``."""
+    with _runner(function, work, min(int(jobs), max(len(items), 1))) as run:
+        results: Iterable[list[float]] = run(items)
+        if progress is not None:
+            results = progress(results, len(items))
+        columns = list(results)
+    return np.array(columns, dtype=np.float64).reshape(len(items), n_bands)
 
 
 def analyse_map(
@@ -299,12 +322,9 @@ def analyse_against_twins(
         image = fill_masked(image, observed, settings.mask.fill)
     twin_generators = rng.spawn(n_twins) if n_twins else []
     work = (image, settings, transforms, observed)
-    with _twin_runner(work, min(int(jobs), n_twins)) as run:
-        results: Iterable[list[float]] = run(twin_generators)
-        if progress is not None:
-            results = progress(results, n_twins)
-        twins = list(results)
-    kurtosis = np.array(twins, dtype=np.float64).reshape(n_twins, len(table))
+    kurtosis = _kurtosis_of_ensemble(
+        "twin_kurtosis", twin_generators, work, jobs, progress, len(table)
+    )
     table["twin_kurtosis_mean"] = kurtosis.mean(axis=0) if n_twins else np.nan
     table["twin_kurtosis_std"] = kurtosis.std(axis=0, ddof=1) if n_twins > 1 else np.nan
     table["normalised_kurtosis"] = (table["kurtosis"] - table["twin_kurtosis_mean"]) / table[
@@ -317,3 +337,117 @@ def analyse_against_twins(
         products = products.iloc[0:0]
     table.attrs["n_twins"] = n_twins  # for nongauss.reading
     return table, products.drop(columns="error")
+
+
+def null_kurtosis(item: Any, work: tuple) -> list[float]:
+    """The kurtosis column of one null map: ``item`` is the index of a simulation of
+    ``work[0]`` (a :class:`~nongauss.skies.NullSky`) or a map given as an array;
+    ``work`` = (null sky or None, settings, transforms, observed pixels or None)."""
+    null, settings, transforms, observed = work
+    given = null is None
+    image = check_map(item, "null map") if given else simulate_null_map(null, int(item))
+    if observed is not None:
+        image = np.where(observed, image, 0.0)
+    return band_columns(image, settings, transforms, observed)["kurtosis"]
+
+
+def leave_one_out_normalised(kurtosis: np.ndarray) -> np.ndarray:
+    """(K_j − mean of the others)/(their scatter, n − 2 dof) for every null map j and
+    band: how each null map reads against the rest of its own ensemble (n ≥ 3)."""
+    kurtosis = np.asarray(kurtosis, dtype=np.float64)
+    n = kurtosis.shape[0]
+    if n < 3:
+        raise ValueError(f"leave-one-out needs at least 3 null maps, got {n}")
+    total, squares = kurtosis.sum(axis=0), (kurtosis**2).sum(axis=0)
+    others_mean = (total - kurtosis) / (n - 1)
+    others_squares = squares - kurtosis**2
+    others_var = (others_squares - (n - 1) * others_mean**2) / (n - 2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (kurtosis - others_mean) / np.sqrt(others_var)
+
+
+def analyse_against_null(
+    image: Any,
+    null_maps: NullSimulations | Sequence[np.ndarray],
+    settings: Settings | dict | None = None,
+    transforms: Sequence[str] | None = None,
+    mask: Any = None,
+    jobs: int = 1,
+    progress: Callable[[Iterable, int], Iterable] | None = None,
+    threshold: float = 3.0,
+    ignore_memory_limit: bool = False,
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """One map against a null ensemble: simulated string-free skies, not Gaussian twins.
+
+    ``null_maps`` is a :class:`~nongauss.skies.NullSimulations` (N maps of a
+    :class:`~nongauss.skies.NullSky`: lensed CMB, KSZ, sources below the cut, the
+    instrument's beam and noise) or a sequence of maps of the image's shape. Every null
+    map goes through the image's ``mask`` (its fill and band validity) and the same
+    transforms. Returns ``(bands, products)``: ``bands`` has the columns of
+    :func:`analyse_map` and ``null_kurtosis_mean``, ``null_kurtosis_std``,
+    ``null_normalised_kurtosis`` = (K − null mean)/null scatter, and ``null_tail``: the
+    fraction of the null's own maps beyond ±``threshold`` when each is read against the
+    others (:func:`leave_one_out_normalised`), the band's false-alarm rate under this
+    null. ``bands.attrs`` holds ``null`` (the recipe in words), ``n_null`` and
+    ``null_false_alarm_rate``: the fraction of null maps with any band beyond the
+    threshold (the look-elsewhere effect over every band, counted on the null itself).
+
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(2)
+    >>> image, *null = (rng.standard_normal((256, 256)) for _ in range(5))
+    >>> bands, products = analyse_against_null(image, null, transforms=["atrous"])
+    >>> bands.attrs["n_null"], list(bands.columns[-2:])
+    (4, ['null_normalised_kurtosis', 'null_tail'])
+    """
+    import pandas as pd
+
+    settings = _settings(settings)
+    if int(jobs) != jobs or jobs < 1:
+        raise ValueError(f"jobs must be a whole number >= 1, got {jobs!r}")
+    image, observed = observed_pixels(image, mask)
+    image = check_map(image)
+    simulated = isinstance(null_maps, NullSimulations)
+    if simulated:
+        null = null_maps.sky
+        if (null.settings.map.n_pixels,) * 2 != image.shape:
+            raise ValueError(
+                f"the null's maps are {null.settings.map.n_pixels}² pixels, the image "
+                f"{image.shape}: make the null for the image's geometry"
+            )
+        items: list[Any] = list(range(null_maps.count))
+        description = null.describe()
+    else:
+        null = None
+        items = [check_map(m, "null map") for m in null_maps]
+        for index, given in enumerate(items):
+            if given.shape != image.shape:
+                raise ValueError(
+                    f"null map {index} has shape {given.shape}, the image {image.shape}"
+                )
+        description = f"{len(items)} maps given"
+    n_null = len(items)
+    if n_null < 3:
+        raise ValueError(f"a null ensemble needs at least 3 maps, got {n_null}")
+    if not ignore_memory_limit:
+        check_cost(image.shape, settings, transforms, n_jobs=min(int(jobs), n_null))
+    table = pd.DataFrame(band_columns(image, settings, transforms, observed, note_rounding=True))
+    # the null's settings draw its sky; the bands are always the map's settings'
+    work = (null, settings, transforms, observed)
+    kurtosis = _kurtosis_of_ensemble("null_kurtosis", items, work, jobs, progress, len(table))
+    table["null_kurtosis_mean"] = kurtosis.mean(axis=0)
+    table["null_kurtosis_std"] = kurtosis.std(axis=0, ddof=1)
+    table["null_normalised_kurtosis"] = (table["kurtosis"] - table["null_kurtosis_mean"]) / table[
+        "null_kurtosis_std"
+    ]
+    own = np.abs(leave_one_out_normalised(kurtosis)) > threshold
+    table["null_tail"] = own.mean(axis=0)
+    products = kurtosis_products(
+        table[["transform", "band"]], table["null_normalised_kurtosis"].to_numpy()
+    ).drop(columns="error")
+    table.attrs.update(
+        null=description,
+        n_null=n_null,
+        null_threshold=threshold,
+        null_false_alarm_rate=float(own.any(axis=1).mean()),
+    )
+    return table, products

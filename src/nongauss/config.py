@@ -20,9 +20,12 @@ from functools import cache
 from importlib import resources
 from typing import Any
 
+import numpy as np
+
 from nongauss.datasets import alpha_label
-from nongauss.parameters import KSZParameters
+from nongauss.parameters import KSZParameters, SourceParameters
 from nongauss.registry import TRANSFORMS, import_plugins
+from nongauss.sims.noise import HIT_PATTERNS, check_hits, instrument_names
 
 __all__ = [
     "ConfigError",
@@ -197,6 +200,8 @@ def complete_config(
         raise ConfigError(f"the config must be a mapping of keys, got {type(config)}")
     schema = load_schema()
     _load_plugins(filled)
+    if validate:
+        _check_instrument_preset(filled)
     _fill_defaults(filled, schema)
     _fill_plugin_defaults(filled)
     _fill_string_maps(filled)
@@ -212,6 +217,37 @@ def complete_config(
     filled = _integral_floats_as_int(filled, schema)
     _check_consistency(filled, check_map_size)
     return filled
+
+
+#: Keys of the ``instrument`` section added after the paper's study, and their defaults.
+_LATER_INSTRUMENT_DEFAULTS = {
+    "preset": None,
+    "frequency_ghz": 150,
+    "knee_ell": 0,
+    "knee_index": 0,
+    "hits": "uniform",
+}
+#: The keys of the ``instrument`` section that a preset sets.
+PRESET_KEYS = ("beam_fwhm_arcmin", "noise_uk_arcmin", "knee_ell", "knee_index", "frequency_ghz")
+
+
+def _check_instrument_preset(config: dict[str, Any]) -> None:
+    """A preset and its own keys are not given together (one of them would be ignored),
+    and the preset exists; checked on the config as given, before the defaults."""
+    section = config.get("instrument")
+    if not isinstance(section, dict) or section.get("preset") is None:
+        return
+    name = section["preset"]
+    if name not in instrument_names():
+        raise ConfigError(
+            f"config key 'instrument.preset' = {name!r}: expected one of {instrument_names()}"
+        )
+    given = [key for key in PRESET_KEYS if key in section]
+    if given:
+        raise ConfigError(
+            f"config key 'instrument.{given[0]}' is set by instrument.preset = {name!r}: "
+            "give the preset or the keys, not both"
+        )
 
 
 def _fill_string_maps(config: dict[str, Any]) -> None:
@@ -365,8 +401,29 @@ def _check_consistency(config: dict[str, Any], check_map_size: bool) -> None:
 
     try:
         KSZParameters(**config["ksz"])
+        SourceParameters(**config["sources"])
     except ValueError as error:
         raise ConfigError(f"config key {error}") from None
+    if config["cmb"]["lensed"] and config["cosmology"]["lensed"]:
+        raise ConfigError(
+            "config key 'cmb.lensed' = true remaps the unlensed CMB by a lensing potential; "
+            "with cosmology.lensed = true it would be lensed twice: expected "
+            "cosmology.lensed: false"
+        )
+    hits = config["instrument"]["hits"]
+    if hits not in HIT_PATTERNS:
+        side = config["map"]["n_pixels"]
+        name = f"'instrument.hits' = {hits!r}"
+        try:
+            depth = np.load(hits, allow_pickle=False)
+        except (OSError, ValueError) as error:
+            raise ConfigError(
+                f"config key {name}: expected uniform, smooth or a readable .npy file ({error})"
+            ) from None
+        try:
+            check_hits(depth, (side, side), name)
+        except ValueError as error:
+            raise ConfigError(f"config key {error}") from None
     n_pixels = config["map"]["n_pixels"]
     needed, setting = min_map_pixels(config)
     if check_map_size and n_pixels < needed:
@@ -475,6 +532,17 @@ def sections_used(config: dict[str, Any], *keys: str) -> dict[str, Any]:
     used = {key: config[key] for key in keys}
     if "mask" in used and not used["mask"]["enabled"]:
         used["mask"] = {"enabled": False}
+    # Keys beyond the paper, left out at their defaults: the paper's study keeps the
+    # digests (and files) it had before they existed.
+    if "instrument" in used:
+        instrument = used["instrument"]
+        used["instrument"] = {
+            key: value
+            for key, value in instrument.items()
+            if key not in _LATER_INSTRUMENT_DEFAULTS or value != _LATER_INSTRUMENT_DEFAULTS[key]
+        }
+    if "cmb" in used and not used["cmb"]["lensed"]:
+        del used["cmb"]
     if config.get("plugins"):  # a job's settings import them, as the Snakefile did
         used["plugins"] = config["plugins"]
     return used

@@ -110,7 +110,17 @@ properties:
         maximum: 20000
         default: 8000
       lensed:
-        description: Use the lensed scalar C_l instead of the unlensed ones.
+        description: A Gaussian CMB with CAMB's lensed C_l instead of the unlensed ones (the lensed spectrum, none of lensing's non-Gaussianity; cmb.lensed lenses the map itself).
+        type: boolean
+        default: false
+  cmb:
+    description: The primary CMB map (beyond the paper; docs/simulations.md, "Lensed CMB").
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      lensed:
+        description: Remap the unlensed CMB by a lensing potential drawn with CAMB's C_l^phiphi and C_l^Tphi, T(x + grad phi), exact on the band-limited field (false, the paper's unlensed CMB; needs cosmology.lensed false).
         type: boolean
         default: false
   transforms:
@@ -322,12 +332,91 @@ properties:
         description: Also give every CMB, KSZ and string map a Gaussian twin, for the components' normalised kurtosis (costs one more analysis per map).
         type: boolean
         default: false
-  instrument:
-    description: A telescope's Gaussian beam and white noise, applied to the mixtures D1-D3 before their twins are made (beyond the paper; 0 = off, the paper's study).
+  sources:
+    description: Extragalactic point sources, radio (de Zotti et al. 2005) and dusty (Bethermin et al. 2011) galaxies, Poisson-placed, added to every mixture at instrument.frequency_ghz; those at or above the flux cut are masked (beyond the paper; docs/simulations.md, "Point sources"). Off by default.
     type: object
     additionalProperties: false
     default: {}
     properties:
+      enabled:
+        description: Add the sources to D1-D3 (and to their twins' spectrum).
+        type: boolean
+        default: false
+      flux_cut_mjy:
+        description: Sources at or above this flux (mJy) are cut out by holes of hole_radius_beams beam widths; null, the instrument preset's cut (or no holes without a preset).
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 100000
+        default: null
+      flux_min_mjy:
+        description: Sources below this flux (mJy) are too many to draw one by one; their Poisson power is added as white noise of the same C_l.
+        type: number
+        minimum: 0.001
+        maximum: 10
+        default: 0.1
+      radio_scale:
+        description: Amplitude of the radio counts (1, the published model).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 1.0
+      dusty_scale:
+        description: Amplitude of the dusty-galaxy counts (1, the published model; SPT's measured Poisson power at 150 GHz asks for about 0.45).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 1.0
+      hole_radius_beams:
+        description: Radius of a bright source's hole in beam FWHMs (at least one pixel).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 20
+        default: 2.0
+  tsz:
+    description: The thermal SZ left after component separation, of the very clusters of each realisation's KSZ map (beyond the paper; docs/simulations.md, "Thermal SZ residual").
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      residual:
+        description: Fraction of the clusters' thermal SZ left in D1-D3 (0, none).
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.0
+  instrument:
+    description: A telescope's Gaussian beam, white noise, atmospheric 1/f and depth, applied to the mixtures D1-D3 before their twins are made (beyond the paper; 0 = off, the paper's study). A preset sets beam, noise, knee, frequency and flux cut from a published specification (docs/simulations.md, "Instruments").
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      preset:
+        description: An instrument preset (planck_143, act_dr6, spt3g, so_lat, cmb_s4), whose values replace beam_fwhm_arcmin, noise_uk_arcmin, knee_ell, knee_index and frequency_ghz (give those or a preset, not both); null, the keys below.
+        type: [string, "null"]
+        default: null
+      frequency_ghz:
+        description: The map's frequency, GHz (the sources' fluxes and the thermal SZ's sign depend on it).
+        type: number
+        minimum: 90
+        maximum: 230
+        default: 150
+      knee_ell:
+        description: Multipole of the atmospheric 1/f knee, N_l = N_white (1 + (knee_ell / l)^knee_index); 0, white noise.
+        type: number
+        minimum: 0
+        maximum: 20000
+        default: 0
+      knee_index:
+        description: Index of the 1/f noise (positive; SO's alpha_knee = -3.5 is 3.5 here).
+        type: number
+        minimum: 0
+        maximum: 10
+        default: 0
+      hits:
+        description: The depth (hit-count) map that modulates the noise, variance proportional to 1/hits at the noise level of the mean depth - uniform, smooth (deepest at the centre, a tenth in the corners) or the path of a .npy file of the map's shape, finite and > 0.
+        type: string
+        minLength: 1
+        default: uniform
       beam_fwhm_arcmin:
         description: Full width at half maximum of the Gaussian beam, arcmin (0 = no beam).
         type: number

@@ -37,6 +37,7 @@ __all__ = [
     "MIN_OBSERVED_BLOCKS",
     "MaskRule",
     "check_mask",
+    "disc_holes",
     "fill_masked",
     "observed_pixels",
     "point_source_mask",
@@ -122,6 +123,27 @@ def fill_masked(
     return filled
 
 
+def disc_holes(shape: tuple[int, int], centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """True on the pixels whose centre lies within ``radii`` of ``centres`` (n × 2, in
+    pixels, pixel i spanning [i, i + 1) along each axis); discs are clipped at the map's
+    edges (the transforms do not wrap). One batch over every disc, no loop."""
+    centres = np.asarray(centres, dtype=np.float64).reshape(-1, 2)
+    radii = np.broadcast_to(np.asarray(radii, dtype=np.float64), (centres.shape[0],))
+    holes = np.zeros(shape, dtype=bool)
+    if centres.shape[0] == 0:
+        return holes
+    reach = int(np.ceil(radii.max())) + 1
+    offsets = np.arange(-reach, reach + 1)
+    d0, d1 = np.meshgrid(offsets, offsets, indexing="ij")
+    pixels = np.floor(centres)[:, None, :] + np.stack([d0.ravel(), d1.ravel()], axis=1)
+    distance = np.hypot(*(pixels + 0.5 - centres[:, None, :]).transpose(2, 0, 1))
+    inside = distance <= radii[:, None]
+    rows, cols = pixels[inside].astype(int).T
+    keep = (rows >= 0) & (rows < shape[0]) & (cols >= 0) & (cols < shape[1])
+    holes[rows[keep], cols[keep]] = True
+    return holes
+
+
 def point_source_mask(
     shape: tuple[int, int],
     rng: np.random.Generator,
@@ -136,15 +158,7 @@ def point_source_mask(
     if n_holes:
         centres = rng.uniform(0, 1, (n_holes, 2)) * np.array(shape)
         radii = rng.uniform(*radius_pixels, n_holes)
-        reach = int(np.ceil(radius_pixels[1]))
-        offsets = np.arange(-reach, reach + 1)
-        d0, d1 = np.meshgrid(offsets, offsets, indexing="ij")
-        pixels = np.floor(centres)[:, None, :] + np.stack([d0.ravel(), d1.ravel()], axis=1)
-        distance = np.hypot(*(pixels + 0.5 - centres[:, None, :]).transpose(2, 0, 1))
-        inside = distance <= radii[:, None]
-        rows, cols = pixels[inside].astype(int).T
-        keep = (rows >= 0) & (rows < shape[0]) & (cols >= 0) & (cols < shape[1])
-        observed[rows[keep], cols[keep]] = False
+        observed &= ~disc_holes(shape, centres, radii)
     if edge_pixels:
         observed[:, shape[1] - edge_pixels :] = False
     return observed

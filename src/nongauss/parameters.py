@@ -20,6 +20,7 @@ __all__ = [
     "KSZParameters",
     "MaskSettings",
     "Settings",
+    "SourceParameters",
     "StringParameters",
 ]
 
@@ -122,6 +123,28 @@ class StringParameters:
 
 
 @dataclass(frozen=True)
+class SourceParameters:
+    """Extragalactic point sources (config section ``sources``, docs/simulations.md)."""
+
+    enabled: bool = False
+    #: Sources at or above it (mJy) are masked; None: the instrument preset's, or none.
+    flux_cut_mjy: float | None = None
+    flux_min_mjy: float = 0.1
+    radio_scale: float = 1.0
+    dusty_scale: float = 1.0
+    hole_radius_beams: float = 2.0
+
+    def __post_init__(self) -> None:
+        if not self.flux_min_mjy > 0:
+            raise ValueError(f"sources.flux_min_mjy must be > 0, got {self.flux_min_mjy}")
+        if self.flux_cut_mjy is not None and not self.flux_cut_mjy > self.flux_min_mjy:
+            raise ValueError(
+                f"sources.flux_cut_mjy ({self.flux_cut_mjy:g}) must be above "
+                f"sources.flux_min_mjy ({self.flux_min_mjy:g}), the faintest source drawn"
+            )
+
+
+@dataclass(frozen=True)
 class MaskSettings:
     """The ``mask`` section: the study's simulated mask and the rules of masked analysis
     (:mod:`nongauss.masks`, docs/masks.md)."""
@@ -161,3 +184,8 @@ class Settings:
     transforms: dict[str, dict[str, Any]]
     config: dict[str, Any]
     mask: MaskSettings = MaskSettings()
+    #: The CMB remapped by a lensing potential (``cmb.lensed``).
+    cmb_lensed: bool = False
+    sources: SourceParameters = SourceParameters()
+    #: Share of the clusters' thermal SZ left in the mixtures (``tsz.residual``).
+    tsz_residual: float = 0.0

@@ -32,9 +32,11 @@ from typing import Any
 
 from nongauss import geometry
 from nongauss.limits import TransformCost
-from nongauss.seeds import COMPONENT_STREAM_CODES, add_component_stream
+from nongauss.seeds import COMPONENT_STREAM_CODES, add_component_stream, generator
 from nongauss.sims.cmb import synthesise_cmb
+from nongauss.sims.instrument import synthesise_study_sources, synthesise_study_tsz
 from nongauss.sims.ksz import synthesise_ksz
+from nongauss.sims.lensing import cached_lensing_spectra, synthesise_lensed_cmb
 from nongauss.sims.spectrum import compute_cmb_spectrum
 from nongauss.sims.strings import synthesise_strings
 from nongauss.transforms import atrous, curvelet, owt, ridgelet
@@ -153,6 +155,16 @@ class Component:
     per_realisation: bool = True
     #: The config sections its maps depend on (editing one reruns its simulations).
     config_sections: tuple[str, ...] = ("map", "root_seed", "cosmology")
+    #: A contaminant (point sources, thermal SZ): never stored nor analysed alone, but
+    #: drawn in each mixture job and added to D1-D3 when ``enabled(settings)``; its
+    #: ``simulate`` returns (map, observed pixels or None: the holes it asks for).
+    contaminant: bool = False
+    enabled: Callable[[Any], bool] | None = None
+
+    def is_enabled(self, settings: Any) -> bool:
+        """Whether the study of ``settings`` has this component (always, but for a
+        contaminant whose section turns it off)."""
+        return self.enabled is None or bool(self.enabled(settings))
 
 
 class Registry:
@@ -386,8 +398,12 @@ BUILT_IN_TRANSFORMS: tuple[Transform, ...] = (
 
 
 def _simulate_cmb(settings, rng, context):
+    geometry_ = (settings.map.n_pixels, settings.map.pixel_arcmin)
+    if settings.cmb_lensed:
+        spectra = context.get("lensing") or cached_lensing_spectra(settings.cosmology)
+        return synthesise_lensed_cmb(spectra, *geometry_, rng)
     spectrum = context.get("spectrum") or compute_cmb_spectrum(settings.cosmology)
-    return synthesise_cmb(spectrum, settings.map.n_pixels, settings.map.pixel_arcmin, rng)
+    return synthesise_cmb(spectrum, *geometry_, rng)
 
 
 def _simulate_ksz(settings, rng, context):
@@ -402,11 +418,21 @@ def _simulate_strings(settings, rng, context):
     return synthesise_strings(settings.cosmology, settings.strings, *geometry_, rng)
 
 
+def _simulate_sources(settings, rng, context):
+    return synthesise_study_sources(settings, rng)
+
+
+def _simulate_tsz(settings, rng, context):
+    # the very clusters of the realisation's KSZ map: the KSZ's stream, not its own
+    ksz_rng = generator(settings.root_seed, "ksz", context["realisation"])
+    return synthesise_study_tsz(settings, ksz_rng, context.get("cluster_model")), None
+
+
 _SKY = ("map", "root_seed", "cosmology")
 _CODE = COMPONENT_STREAM_CODES
 #: The paper's sky components (section 3).
 BUILT_IN_COMPONENTS: tuple[Component, ...] = (
-    Component("cmb", "CMB", _CODE["cmb"], _simulate_cmb, config_sections=_SKY),
+    Component("cmb", "CMB", _CODE["cmb"], _simulate_cmb, config_sections=(*_SKY, "cmb")),
     Component("ksz", "KSZ", _CODE["ksz"], _simulate_ksz, config_sections=(*_SKY, "ksz")),
     Component(
         "cs",
@@ -415,6 +441,24 @@ BUILT_IN_COMPONENTS: tuple[Component, ...] = (
         _simulate_strings,
         per_realisation=False,
         config_sections=(*_SKY, "strings"),
+    ),
+    Component(
+        "ps",
+        "point sources",
+        _CODE["ps"],
+        _simulate_sources,
+        config_sections=(*_SKY, "sources", "instrument"),
+        contaminant=True,
+        enabled=lambda settings: settings.sources.enabled,
+    ),
+    Component(
+        "tsz",
+        "tSZ residual",
+        _CODE["tsz"],
+        _simulate_tsz,
+        config_sections=(*_SKY, "ksz", "tsz", "instrument"),
+        contaminant=True,
+        enabled=lambda settings: settings.tsz_residual > 0,
     ),
 )
 
@@ -427,7 +471,7 @@ def default_registry() -> Registry:
     --------
     >>> registry = default_registry()
     >>> sorted(registry.components)
-    ['cmb', 'cs', 'ksz']
+    ['cmb', 'cs', 'ksz', 'ps', 'tsz']
     >>> registry.transform_of("ridgelet32").name
     'ridgelet'
     """

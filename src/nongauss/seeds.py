@@ -30,10 +30,11 @@ STREAM_CODES: dict[str, int] = {
     "bootstrap": 200,
     "noise": 300,
     "mask": 400,
+    "null": 500,
 }
 #: The code of each built-in sky component's stream (its entry in
 #: :data:`nongauss.registry.COMPONENTS` carries it). Never renumber.
-COMPONENT_STREAM_CODES: dict[str, int] = {"cmb": 1, "ksz": 2, "cs": 3}
+COMPONENT_STREAM_CODES: dict[str, int] = {"cmb": 1, "ksz": 2, "cs": 3, "ps": 4, "tsz": 5}
 #: Components added by a plugin (:func:`nongauss.registry.register_component`).
 _ADDED_STREAM_CODES: dict[str, int] = {}
 

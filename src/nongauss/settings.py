@@ -25,6 +25,7 @@ from nongauss.parameters import (
     KSZParameters,
     MaskSettings,
     Settings,
+    SourceParameters,
     StringParameters,
 )
 
@@ -76,4 +77,7 @@ def settings_from_config(
         mask=MaskSettings(
             **{**full["mask"], "radius_arcmin": tuple(full["mask"]["radius_arcmin"])}
         ),
+        cmb_lensed=full["cmb"]["lensed"],
+        sources=SourceParameters(**full["sources"]),
+        tsz_residual=full["tsz"]["residual"],
     )

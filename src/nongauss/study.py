@@ -28,7 +28,7 @@ from nongauss.masks import fill_masked, study_mask
 from nongauss.registry import COMPONENTS
 from nongauss.seeds import generator, spawn_key, stream_codes
 from nongauss.settings import Settings, settings_from_config
-from nongauss.sims.instrument import observe
+from nongauss.sims.instrument import observe_study
 from nongauss.sims.ksz import ClusterModel
 from nongauss.sims.mixtures import gaussian_twin, mix
 from nongauss.sims.spectrum import CMBSpectrum
@@ -37,6 +37,7 @@ __all__ = [
     "MAX_BATCHES",
     "batch_digits",
     "component_statistics",
+    "contaminants",
     "map_identity",
     "mixture_statistics",
     "RERUN_VARIABLE",
@@ -57,9 +58,12 @@ def _with_twin(
     realisation: int,
     rng: np.random.Generator,
     settings: Settings,
+    holes: np.ndarray | None = None,
 ) -> dict[str, list]:
 
     observed = study_mask(settings)
+    if holes is not None:  # a realisation's own holes (its bright sources) on top
+        observed = holes if observed is None else observed & holes
     # with a mask, the twin has the spectrum of the map as observed (its fill), and goes
     # through the same mask, fill and band validity
     seen = image if observed is None else fill_masked(image, observed, settings.mask.fill)
@@ -102,18 +106,36 @@ def mixture_statistics(
     Returns the columns of :func:`nongauss.io.write_stats`, D's rows then the twin's.
     """
 
-    instrument = settings.config["instrument"]
     code = stream_codes()[mixture]
     image = mix(mixture, maps["cmb"], maps.get("ksz"), maps.get("cs"), alpha)
-    image = observe(
-        image,
-        settings.map.pixel_arcmin,
-        instrument["beam_fwhm_arcmin"],
-        instrument["noise_uk_arcmin"],
-        generator(settings.root_seed, "noise", code, realisation),
+    extra, holes = contaminants(settings, realisation)
+    if extra is not None:
+        image = image + extra
+    image = observe_study(
+        image, settings, generator(settings.root_seed, "noise", code, realisation)
     )
     rng = generator(settings.root_seed, "twin", code, realisation)
-    return _with_twin((mixture, TWIN_OF[mixture]), image, alpha, realisation, rng, settings)
+    return _with_twin((mixture, TWIN_OF[mixture]), image, alpha, realisation, rng, settings, holes)
+
+
+def contaminants(
+    settings: Settings, realisation: int, cluster_model: ClusterModel | None = None
+) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """(the sum of the study's enabled contaminants of ``realisation``, the pixels their
+    holes leave observed), each None when there is none: point sources (the "ps"
+    stream) and the thermal SZ residual of the realisation's own clusters, the same in
+    D1, D2 and D3 of a realisation (they are the sky's)."""
+    total, observed = None, None
+    context = {"realisation": realisation, "cluster_model": cluster_model}
+    for name, component in COMPONENTS.items():
+        if not component.contaminant or not component.is_enabled(settings):
+            continue
+        rng = generator(settings.root_seed, name, realisation)
+        image, holes = component.simulate(settings, rng, context)
+        total = image if total is None else total + image
+        if holes is not None:
+            observed = holes if observed is None else observed & holes
+    return total, observed
 
 
 def stored_component(
@@ -263,5 +285,6 @@ def simulate(
     if component not in COMPONENTS:
         raise ValueError(f"component must be one of {tuple(COMPONENTS)}, got {component!r}")
     rng = generator(settings.root_seed, component, seed)
-    context = {"spectrum": spectrum, "cluster_model": cluster_model}
-    return COMPONENTS[component].simulate(settings, rng, context)
+    context = {"spectrum": spectrum, "cluster_model": cluster_model, "realisation": seed}
+    image = COMPONENTS[component].simulate(settings, rng, context)
+    return image[0] if COMPONENTS[component].contaminant else image

@@ -18,6 +18,7 @@ from nongauss.config import (
 from nongauss.limits import MemoryLimitError, check_memory, study_estimate
 from nongauss.paper import PAPER_ALPHA
 from nongauss.registry import COMPONENTS, transform_cost, transform_instances
+from nongauss.settings import settings_from_config
 from nongauss.study import RERUN_VARIABLE, batch_digits, stats_identity
 from nongauss.sims.mixtures import string_map_index
 
@@ -28,6 +29,7 @@ try:
 except ConfigError as error:
     raise WorkflowError(f"invalid configuration: {error}") from None
 config.update(STUDY)
+STUDY_SETTINGS = settings_from_config(STUDY, validate=False)
 
 ENV = "../envs/nongauss.yaml"
 
@@ -104,11 +106,15 @@ def smk_batch_files(pattern, size):
 STRING_MAPS = smk_realisations(STUDY["strings"]["n_maps"])
 ALPHAS = [alpha_label(alpha) for alpha in STUDY["alphas"]]
 # The components (nongauss.registry): one map per realisation, or a shared ensemble.
-REALISATION_COMPONENTS = [c for c in COMPONENTS if COMPONENTS[c].per_realisation]
-ENSEMBLE_COMPONENTS = [c for c in COMPONENTS if not COMPONENTS[c].per_realisation]
+# Contaminants (point sources, tSZ residual) are drawn inside the mixture jobs.
+STORED_COMPONENTS = [c for c in COMPONENTS if not COMPONENTS[c].contaminant]
+REALISATION_COMPONENTS = [
+    c for c in STORED_COMPONENTS if COMPONENTS[c].per_realisation
+]
+ENSEMBLE_COMPONENTS = [c for c in STORED_COMPONENTS if not COMPONENTS[c].per_realisation]
 COMPONENT_REALISATIONS = {
     c: REALISATIONS if COMPONENTS[c].per_realisation else STRING_MAPS
-    for c in COMPONENTS
+    for c in STORED_COMPONENTS
 }
 
 SPECTRUM = f"{RESULTS}/spectrum/cmb_cl.h5"
@@ -196,8 +202,24 @@ NORMALISATION_CONFIG = smk_section("map", "cosmology", "strings")
 CLUSTER_MODEL_CONFIG = smk_section("map", "cosmology", "ksz")
 ANALYSIS_CONFIG = smk_section("map", "root_seed", "boundary", "transforms", "mask")
 # Mixtures also see the instrument (components are analysed as simulated).
+# With contaminants, the mixture jobs draw them: their sections too.
+CONTAMINANT_SECTIONS = sorted(
+    {
+        section
+        for name in COMPONENTS
+        if COMPONENTS[name].contaminant
+        and COMPONENTS[name].is_enabled(STUDY_SETTINGS)
+        for section in COMPONENTS[name].config_sections
+    }
+)
 MIXTURE_CONFIG = smk_section(
-    "map", "root_seed", "boundary", "transforms", "instrument", "mask"
+    "map",
+    "root_seed",
+    "boundary",
+    "transforms",
+    "instrument",
+    "mask",
+    *CONTAMINANT_SECTIONS,
 )
 COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
 # The config's plugin modules: the jobs that read no settings import them themselves.

@@ -32,9 +32,13 @@ __all__ = [
     "draw_clusters",
     "cluster_profiles",
     "one_halo_spectrum",
+    "paint_clusters",
     "paint_profiles",
     "profile_transform",
     "synthesise_ksz",
+    "synthesise_tsz",
+    "tsz_spectral_factor",
+    "virial_temperature_kev",
 ]
 
 _MASS_FUNCTION_MODELS = {"press_schechter": "press74", "sheth_tormen": "sheth99"}
@@ -460,12 +464,76 @@ def synthesise_ksz(
         )
     # ΔT summed over a cluster's pixels: −T_CMB (v/c) ∫τ dΩ / Ω_pixel.
     weights = -model.t_cmb_uk * clusters.velocity / constants.C_KM_S * clusters.tau_integral
-    weights /= dx**2
+    return paint_clusters(clusters, weights / dx**2, n_pixels, dx, parameters.core_ratio)
+
+
+def paint_clusters(
+    clusters: ClusterCatalogue, weights: np.ndarray, n_pixels: int, dx: float, core_ratio: float
+) -> np.ndarray:
+    """The β profiles of ``clusters``, each of total ``weights`` (μK × pixels), on an
+    ``n_pixels`` square map of pixel side ``dx`` radians (:func:`paint_profiles`)."""
     return paint_profiles(
         (n_pixels, n_pixels),
         clusters.x,
         clusters.y,
         clusters.core_radius / dx,
         weights,
-        parameters.core_ratio,
+        core_ratio,
     )
+
+
+#: Mean particle mass of the ionised intracluster gas, in proton masses.
+_GAS_MU = 0.59
+_ELECTRON_REST_KEV = 510.99895
+_KEV_J = 1.602176634e-16
+
+
+def virial_temperature_kev(
+    model: ClusterModel, parameters: KSZParameters, mass: np.ndarray, z: np.ndarray
+) -> np.ndarray:
+    """The isothermal gas temperature kT = μ m_p G M / (2 R_vir) in keV (the singular
+    isothermal sphere's; 5.6 keV for 10¹⁵ M⊙/h at z = 0 in the default cosmology), with
+    the virial radius of :func:`cluster_profiles`."""
+    core_radius, _ = cluster_profiles(model, parameters, mass, z)
+    z_at = _uniform_grid_position(z, model.z_table)
+    angular_distance = _lerp(model.comoving_distance, *z_at) / model.h / (1 + z)
+    r_vir = core_radius * angular_distance * parameters.core_ratio  # physical Mpc
+    velocity_squared = constants.G_MPC_KMS2_MSUN * (mass / model.h) / r_vir  # (km/s)²
+    energy = _GAS_MU * constants.PROTON_MASS_KG * velocity_squared * 1e6 / 2  # J
+    return energy / _KEV_J
+
+
+def tsz_spectral_factor(frequency_ghz: float, t_cmb: float) -> float:
+    """g(x) = x·coth(x/2) − 4, x = hν/kT_CMB: ΔT/T_CMB = g·y (−0.95 at 150 GHz)."""
+    x = 6.62607015e-34 * frequency_ghz * 1e9 / (1.380649e-23 * t_cmb)
+    return x / math.tanh(x / 2) - 4
+
+
+def synthesise_tsz(
+    cosmology: Cosmology,
+    parameters: KSZParameters,
+    n_pixels: int,
+    pixel_arcmin: float,
+    rng: np.random.Generator,
+    residual: float,
+    frequency_ghz: float,
+    model: ClusterModel | None = None,
+) -> np.ndarray:
+    """The thermal SZ left after component separation (``residual`` of it, μK) of the
+    clusters that ``rng`` draws: given the KSZ's generator of a realisation, the very
+    clusters of its KSZ map (the same catalogue, the same β profiles).
+
+    ΔT = T_CMB·g(ν)·y, y = τ·kT/(m_e c²) with the isothermal virial temperature
+    (:func:`virial_temperature_kev`).
+    """
+    if not 0 <= residual <= 1:
+        raise ValueError(f"tsz.residual must lie in [0, 1], got {residual!r}")
+    dx = math.radians(pixel_arcmin / 60)
+    if model is None:
+        model = cluster_model(cosmology, parameters, map_solid_angle(n_pixels, pixel_arcmin))
+    clusters = draw_clusters(model, parameters, n_pixels, rng)
+    temperature = virial_temperature_kev(model, parameters, clusters.mass, clusters.z)
+    g = tsz_spectral_factor(frequency_ghz, cosmology.t_cmb)
+    weights = residual * model.t_cmb_uk * g * temperature / _ELECTRON_REST_KEV
+    weights = weights * clusters.tau_integral / dx**2
+    return paint_clusters(clusters, weights, n_pixels, dx, parameters.core_ratio)

@@ -17,6 +17,7 @@ __all__ = [
     "cache_folder",
     "cached_cmb_spectrum",
     "compute_cmb_spectrum",
+    "write_cache_file",
 ]
 
 #: A_s giving σ8 ≈ 0.9 for the WMAP-1 cosmology; the first CAMB run starts here
@@ -137,16 +138,24 @@ def cached_cmb_spectrum(
     except (OSError, KeyError, ValueError):
         pass
     spectrum = compute_cmb_spectrum(cosmology)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        with atomic_path(path, suffix=".npz") as temporary, open(temporary, "wb") as handle:
-            np.savez(
-                handle,
-                ell=spectrum.ell,
-                cl_tt=spectrum.cl_tt,
-                scalar_amplitude=spectrum.scalar_amplitude,
-                sigma8=spectrum.sigma8,
-            )
-    except OSError:  # a read-only home: no cache, the spectrum all the same
+    arrays = {
+        "ell": spectrum.ell,
+        "cl_tt": spectrum.cl_tt,
+        "scalar_amplitude": spectrum.scalar_amplitude,
+        "sigma8": spectrum.sigma8,
+    }
+    if not write_cache_file(path, arrays):  # a read-only home: the spectrum all the same
         return spectrum, None, False
     return spectrum, path, False
+
+
+def write_cache_file(path: Path, arrays: dict) -> bool:
+    """Write ``arrays`` to the .npz cache file ``path`` atomically (its folder made);
+    False when the folder cannot be written (a read-only home: no cache)."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_path(path, suffix=".npz") as temporary, open(temporary, "wb") as handle:
+            np.savez(handle, **arrays)
+    except OSError:
+        return False
+    return True

@@ -1,0 +1,132 @@
+"""The lensed CMB against its known answers (docs/simulations.md, "Lensed CMB")."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from nongauss.flatsky import band_average, pixel_averaged_power, pixel_radians
+from nongauss.sims.lensing import (
+    lens_band_limited,
+    rms_deflection_arcmin,
+    synthesise_lensed_cmb,
+)
+
+
+@pytest.fixture(scope="module")
+def lensing_spectra(study_settings):
+    from nongauss.sims.lensing import compute_lensing_spectra
+
+    return compute_lensing_spectra(study_settings.cosmology)
+
+
+def _band_limited_field(n, rng):
+    """A random real field on an n² grid with no power at the Nyquist index."""
+    modes = np.fft.rfft2(rng.standard_normal((n, n)))
+    index_0 = np.fft.fftfreq(n) * n
+    inside = (np.abs(index_0) < n // 2)[:, None] & (np.arange(n // 2 + 1) < n // 2)[None, :]
+    modes = modes * inside
+    return modes, np.fft.irfft2(modes, s=(n, n))
+
+
+def test_a_constant_deflection_shifts_a_single_mode_by_its_phase():
+    n = 64
+    x = np.arange(n)
+    for k0, k1, d0, d1 in [(3, 5, 0.37, -1.21), (-7, 2, 2.6, 0.05), (0, 31, -0.5, 0.5)]:
+        phase = 2 * np.pi * (k0 * x[:, None] + k1 * x[None, :]) / n
+        mode = np.cos(phase)
+        expected = np.cos(phase + 2 * np.pi * (k0 * d0 + k1 * d1) / n)
+        shift_0, shift_1 = np.full((n, n), d0), np.full((n, n), d1)
+        lensed = lens_band_limited(np.fft.rfft2(mode), shift_0, shift_1, 1.0)
+        np.testing.assert_allclose(lensed, expected, atol=1e-6)
+
+
+def test_a_varying_deflection_samples_the_field_at_the_displaced_points():
+    # the exact Fourier sum of a band-limited field at arbitrary points, by hand
+    n, rng = 24, np.random.default_rng(4)
+    modes, _ = _band_limited_field(n, rng)
+    d0, d1 = rng.uniform(-3, 3, (n, n)), rng.uniform(-3, 3, (n, n))
+    lensed = lens_band_limited(modes, d0, d1, 1.0)
+    full = np.fft.fft2(np.fft.irfft2(modes, s=(n, n)))
+    k = np.fft.fftfreq(n) * n
+    points_0 = (np.arange(n)[:, None] + d0).ravel()
+    points_1 = (np.arange(n)[None, :] + d1).ravel()
+    phases = np.exp(
+        2j * np.pi * (points_0[:, None, None] * k[None, :, None] + points_1[:, None, None] * k) / n
+    )
+    by_hand = (phases * full[None]).sum(axis=(1, 2)).real / n**2
+    np.testing.assert_allclose(lensed.ravel(), by_hand, atol=1e-6 * np.abs(by_hand).max())
+
+
+def test_no_potential_gives_back_the_unlensed_map(lensing_spectra):
+    flat = replace(
+        lensing_spectra,
+        cl_pp=np.zeros_like(lensing_spectra.cl_pp),
+        cl_tp=np.zeros_like(lensing_spectra.cl_tp),
+    )
+    lensed = synthesise_lensed_cmb(flat, 128, 1.5, np.random.default_rng(9), lensed=True)
+    unlensed = synthesise_lensed_cmb(flat, 128, 1.5, np.random.default_rng(9), lensed=False)
+    assert np.abs(lensed - unlensed).max() < 1e-6 * unlensed.std()
+
+
+def test_the_potential_has_lcdms_rms_deflection(lensing_spectra):
+    # ≈ 2.5 arcmin (Lewis & Challinor 2006, section 3): the potential's units are right
+    assert 2.3 < rms_deflection_arcmin(lensing_spectra) < 2.9
+
+
+def test_the_unlensed_draw_has_the_pixel_averaged_unlensed_spectrum(lensing_spectra):
+    n, pixel = 128, 1.5
+    dx = pixel_radians(pixel)
+    power = np.zeros((n, n))
+    for seed in range(40):
+        image = synthesise_lensed_cmb(lensing_spectra, n, pixel, np.random.default_rng(seed), False)
+        power += np.abs(np.fft.fft2(image)) ** 2 * dx**2 / n**2 / 40
+    edges = np.array([1000, 3000, 6000])
+    expected = pixel_averaged_power(
+        lambda ell: lensing_spectra.at("cl_tt_unlensed", ell), (n, n), pixel, real=False
+    )
+    _, measured, modes = band_average(power, pixel, edges)
+    _, model, _ = band_average(expected, pixel, edges)
+    tolerance = 3 * np.sqrt(2 / (modes * 40))
+    assert np.all(np.abs(measured / model - 1) < tolerance)
+
+
+@pytest.mark.slow
+def test_lensed_spectrum_of_32_maps_equals_cambs(lensing_spectra):
+    """Band powers of 32 lensed 500² maps against CAMB's lensed C_ℓ with the pixel
+    window: 1 % to ℓ = 3,000 and 3 % to 6,000, beside 3σ of the maps' own scatter;
+    and the lensing's own signature (lensed/unlensed of the same draws) to its scatter."""
+    n, pixel, count = 500, 1.5, 32
+    dx = pixel_radians(pixel)
+    edges = np.array([500, 1000, 1500, 2000, 2500, 3000, 4000, 5000, 6000])
+    lensed_bands, ratios = [], []
+    for seed in range(count):
+        maps = [
+            synthesise_lensed_cmb(lensing_spectra, n, pixel, np.random.default_rng([7, seed]), on)
+            for on in (True, False)
+        ]
+        bands = [
+            band_average(np.abs(np.fft.fft2(m)) ** 2 * dx**2 / n**2, pixel, edges)[1] for m in maps
+        ]
+        lensed_bands.append(bands[0])
+        ratios.append(bands[0] / bands[1])
+    lensed_bands, ratios = np.array(lensed_bands), np.array(ratios)
+
+    def model(name):
+        power = pixel_averaged_power(
+            lambda ell: lensing_spectra.at(name, ell), (n, n), pixel, real=False
+        )
+        return band_average(power, pixel, edges)[1]
+
+    expected = model("cl_tt_lensed")
+    ell = 0.5 * (edges[1:] + edges[:-1])
+    error = lensed_bands.std(axis=0, ddof=1) / np.sqrt(count) / expected
+    allowed = np.where(ell <= 3000, 0.01, 0.03) + 3 * error
+    deviation = np.abs(lensed_bands.mean(axis=0) / expected - 1)
+    assert np.all(deviation < allowed), np.c_[ell, deviation, allowed]
+    signature = expected / model("cl_tt_unlensed")
+    ratio_error = ratios.std(axis=0, ddof=1) / np.sqrt(count)
+    low = ell < 5000  # above, the unlensed damping tail is too faint for a ratio
+    assert np.all(np.abs(ratios.mean(axis=0) - signature)[low] < 0.003 + 3 * ratio_error[low])
+    # and lensing is seen: the ratio departs from 1 by more than its error somewhere
+    assert np.any(np.abs(signature[low] - 1) > 5 * ratio_error[low])

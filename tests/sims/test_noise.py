@@ -1,0 +1,116 @@
+"""Noise and instruments against their known answers (docs/simulations.md, "Noise")."""
+
+import numpy as np
+import pytest
+
+from nongauss.flatsky import binned_power_spectrum
+from nongauss.sims.noise import (
+    check_hits,
+    detection_flux_cut_mjy,
+    instrument_names,
+    instrument_preset,
+    noise_power,
+    smooth_hits,
+    synthesise_noise,
+)
+
+
+@pytest.mark.parametrize(("knee_ell", "knee_index"), [(0.0, 0.0), (1000.0, 3.5), (3000.0, 2.0)])
+def test_the_spectrum_of_30_noise_maps_is_the_formula(knee_ell, knee_index):
+    n, pixel, count = 256, 1.5, 30
+    edges = np.array([300.0, 600.0, 1000.0, 2000.0, 4000.0, 7000.0])
+    total = 0.0
+    for seed in range(count):
+        image = synthesise_noise(n, pixel, 10.0, np.random.default_rng(seed), knee_ell, knee_index)
+        ell, cl, modes = binned_power_spectrum(image, pixel, edges)
+        total = total + cl / count
+    # the formula averaged over the same modes (N_ℓ varies within a band below the knee)
+    from nongauss.flatsky import band_average, ell_modulus
+
+    expected_plane = noise_power(ell_modulus((n, n), pixel, real=False), 10.0, knee_ell, knee_index)
+    _, expected, _ = band_average(expected_plane, pixel, edges)
+    error = np.sqrt(2 / (modes * count))  # each band's Gaussian scatter
+    assert np.all(np.abs(total / expected - 1) < 0.02 + 3 * error)
+    white = (10.0 * np.radians(1 / 60)) ** 2
+    assert noise_power(np.array([knee_ell or 1.0]), 10.0, knee_ell, knee_index)[0] == pytest.approx(
+        white * (2 if knee_ell else 1)
+    )
+
+
+def test_a_depth_map_scales_the_local_variance_as_one_over_hits():
+    n, pixel = 200, 1.5
+    hits = np.ones((n, n))
+    hits[:, n // 2 :] = 4.0  # the right half seen four times as often
+    variance = np.zeros((n, n))
+    for seed in range(20):
+        variance += synthesise_noise(n, pixel, 15.0, np.random.default_rng(seed), hits=hits) ** 2
+    left, right = variance[:, : n // 2].mean(), variance[:, n // 2 :].mean()
+    assert left / right == pytest.approx(4.0, rel=0.03)
+    # the level given is that of the mean depth (2.5 hits): σ² ∝ mean/hits
+    sigma2 = (15.0 / pixel) ** 2
+    assert left / 20 == pytest.approx(sigma2 * 2.5, rel=0.03)
+
+
+def test_the_smooth_depth_map_is_deepest_at_the_centre_and_never_empty():
+    hits = smooth_hits(101)
+    assert hits[50, 50] == pytest.approx(1.0)
+    assert hits.min() == pytest.approx(0.1)
+    check_hits(hits, (101, 101))
+
+
+@pytest.mark.parametrize(
+    ("hits", "message"),
+    [
+        (np.ones((10, 12)), r"shape \(10, 10\) expected, got \(10, 12\)"),
+        (np.zeros((10, 10)), "100 pixels <= 0"),
+        (np.full((10, 10), np.nan), "NaN or infinite"),
+    ],
+)
+def test_a_bad_depth_map_is_refused_in_one_line(hits, message):
+    with pytest.raises(ValueError, match=message):
+        check_hits(hits, (10, 10))
+
+
+def test_a_bad_depth_file_is_refused_before_any_work(tmp_path):
+    from nongauss.settings import ConfigError, settings_from_config
+
+    path = tmp_path / "hits.npy"
+    np.save(path, np.zeros((64, 64)))
+    with pytest.raises(ConfigError, match="'instrument.hits'.*4096 pixels <= 0"):
+        settings_from_config({"map": {"n_pixels": 64}, "instrument": {"hits": str(path)}}, False)
+    np.save(path, np.ones((32, 32)))
+    with pytest.raises(ConfigError, match=r"shape \(64, 64\) expected, got \(32, 32\)"):
+        settings_from_config({"map": {"n_pixels": 64}, "instrument": {"hits": str(path)}}, False)
+
+
+def test_every_preset_cites_its_source_and_is_a_plausible_150ghz_instrument():
+    assert instrument_names() == ["planck_143", "act_dr6", "spt3g", "so_lat", "cmb_s4"]
+    for name in instrument_names():
+        preset = instrument_preset(name)
+        assert "20" in preset.reference and len(preset.reference) > 80  # a year, a sentence
+        assert 1.0 <= preset.beam_fwhm_arcmin <= 7.5
+        assert 0 < preset.noise_uk_arcmin <= 40
+        assert 140 <= preset.frequency_ghz <= 150
+
+
+def test_an_unknown_instrument_is_refused_with_the_known_ones():
+    with pytest.raises(ValueError, match=r"unknown instrument 'bicep'.*'so_lat'"):
+        instrument_preset("bicep")
+
+
+def test_the_computed_flux_cuts_of_the_presets_are_the_matched_filters(study_settings):
+    """SO and CMB-S4's cuts are our 5σ matched-filter thresholds with confusion; Planck's
+    published 90 % completeness (177 mJy) lies near its 5σ threshold."""
+    from nongauss.sims.lensing import compute_lensing_spectra
+    from nongauss.sims.sources import POPULATIONS, source_counts
+
+    spectra = compute_lensing_spectra(study_settings.cosmology)
+
+    def cut(name):
+        preset = instrument_preset(name)
+        counts = [source_counts(p, preset.frequency_ghz) for p in POPULATIONS]
+        return detection_flux_cut_mjy(preset, lambda ell: spectra.at("cl_tt_lensed", ell), counts)
+
+    for name in ("so_lat", "cmb_s4"):
+        assert instrument_preset(name).flux_cut_mjy == pytest.approx(cut(name), rel=0.03)
+    assert cut("planck_143") == pytest.approx(177, rel=0.15)

@@ -1,0 +1,148 @@
+"""Point sources against their known answers (docs/simulations.md, "Point sources")."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from nongauss.flatsky import binned_power_spectrum, pixel_radians
+from nongauss.sims.sources import (
+    POPULATIONS,
+    draw_sources,
+    jansky_per_kelvin,
+    poisson_power,
+    source_counts,
+    source_holes,
+    synthesise_sources,
+)
+
+T_CMB = 2.7255
+
+
+def _table_integral(counts, moment, low, high):
+    """∫ S^moment dN/dS dS by the trapezoid rule on 200,000 points in ln S of the
+    log-log interpolated table: a second computation of what the module integrates in
+    closed form."""
+    log_s = np.linspace(math.log(low), math.log(high), 200_001)
+    s = np.exp(log_s)
+    return float(np.trapezoid(s ** (moment + 1) * counts.at(s), log_s))
+
+
+def test_db_dt_agrees_with_astropys_thermodynamic_temperature():
+    import astropy.units as u
+
+    for frequency in (95.0, 150.0, 220.0):
+        equivalency = u.thermodynamic_temperature(frequency * u.GHz, T_cmb=T_CMB * u.K)
+        per_kelvin = (1 * u.K).to(u.Jy / u.sr, equivalencies=equivalency).value
+        assert jansky_per_kelvin(frequency, T_CMB) == pytest.approx(per_kelvin, rel=1e-6)
+
+
+def test_counts_drawn_per_flux_bin_follow_the_table():
+    """A χ² of the drawn numbers per flux bin against the table's integral."""
+    counts = [source_counts(name, 150.0) for name in POPULATIONS]
+    solid_angle = 0.3  # sr: thousands of sources above 10 mJy
+    catalogue = draw_sources(counts, 1e-3, 1.0, solid_angle, 100, np.random.default_rng(3))
+    edges = np.geomspace(1e-3, 1.0, 13)
+    for index, population in enumerate(counts):
+        drawn = np.histogram(catalogue.flux_jy[catalogue.population == index], edges)[0]
+        expected = np.array(
+            [
+                _table_integral(population, 0, a, b) * solid_angle
+                for a, b in zip(edges[:-1], edges[1:], strict=True)
+            ]
+        )
+        keep = expected > 20
+        chi2 = np.sum((drawn[keep] - expected[keep]) ** 2 / expected[keep])
+        assert stats.chi2.sf(chi2, keep.sum()) > 1e-3, (population.population, drawn, expected)
+
+
+def test_the_maps_poisson_power_is_the_integral_below_the_cut():
+    """Above ℓ = 5,000 the map's C_ℓ is ∫₀^cut S² dN/dS in μK², the faint part included."""
+    counts = [source_counts(name, 150.0) for name in POPULATIONS]
+    cut, pixel, n = 6.4e-3, 1.5, 256
+    expected = sum(_table_integral(c, 2, c.flux_jy[0], cut) for c in counts)
+    expected *= (1e6 / jansky_per_kelvin(150.0, T_CMB)) ** 2
+    assert poisson_power(counts, cut, 150.0, T_CMB) == pytest.approx(expected, rel=1e-4)
+    edges = np.array([5000.0, 7000.0])
+    power, modes = 0.0, 0
+    for seed in range(8):
+        image, _ = synthesise_sources(
+            counts, n, pixel, T_CMB, np.random.default_rng(seed), 1e-4, cut
+        )
+        _, cl, modes = binned_power_spectrum(image, pixel, edges)
+        power += cl[0] / 8
+    # a white sky's pixel averages have exactly its C_ℓ (the windows' aliases sum to 1)
+    assert power == pytest.approx(expected, rel=0.03)
+
+
+def test_poisson_d3000_at_150ghz_beside_spt():
+    """D_3000 of radio + dusty sources below 6.4 mJy at 150 GHz: the radio term near
+    SPT's (≈ 1 μK², Reichardt et al. 2021), the dusty term of Béthermin et al. (2011)
+    2.3× SPT's ≈ 7 μK²; ``dusty_scale`` 0.43 brings it there (docs/simulations.md)."""
+
+    def d3000(population, scale=1.0):
+        counts = [source_counts(population, 150.0, scale)]
+        return poisson_power(counts, 6.4e-3, 150.0, T_CMB) * 3000 * 3001 / (2 * math.pi)
+
+    assert 0.8 < d3000("radio") < 1.5
+    assert d3000("dusty") == pytest.approx(16.3, rel=0.02)
+    assert 6.5 < d3000("dusty", 0.43) < 7.5
+
+
+def test_the_counts_move_with_frequency_by_their_spectral_index():
+    radio_143, radio_150 = source_counts("radio", 143.0), source_counts("radio", 150.0)
+    dusty_143, dusty_150 = source_counts("dusty", 143.0), source_counts("dusty", 150.0)
+    assert radio_150.flux_jy[0] / radio_143.flux_jy[0] == pytest.approx((150 / 143) ** -0.5)
+    assert dusty_150.flux_jy[0] / dusty_143.flux_jy[0] == pytest.approx((150 / 143) ** 3.5)
+    # the number of sources is conserved: N(>S) at the moved fluxes
+    low, high = radio_143.flux_jy[10], radio_143.flux_jy[60]
+    ratio = (150 / 143) ** -0.5
+    n_143 = _table_integral(radio_143, 0, low, high)
+    n_150 = _table_integral(radio_150, 0, low * ratio, high * ratio)
+    assert n_150 == pytest.approx(n_143, rel=1e-6)
+
+
+def test_each_source_lands_in_the_pixel_that_holds_it_with_its_flux():
+    counts = [source_counts("radio", 150.0)]
+    image, catalogue = synthesise_sources(
+        counts, 64, 1.5, T_CMB, np.random.default_rng(1), 0.5, 10.0
+    )
+    omega = pixel_radians(1.5) ** 2
+    to_uk = 1e6 / (jansky_per_kelvin(150.0, T_CMB) * omega)
+    faint = image.copy()
+    rows, cols = np.floor(catalogue.x).astype(int), np.floor(catalogue.y).astype(int)
+    np.add.at(faint, (rows, cols), -catalogue.flux_jy * to_uk)
+    # what is left is the faint sources' white noise alone
+    assert abs(faint.mean()) < 5 * faint.std() / 64
+
+
+def test_bright_sources_are_cut_out_and_faint_ones_are_not():
+    counts = [source_counts(name, 150.0) for name in POPULATIONS]
+    _, catalogue = synthesise_sources(counts, 200, 1.5, T_CMB, np.random.default_rng(2), 1e-3, 10.0)
+    observed = source_holes(catalogue, 5e-3, 2.8, 200, 1.5)
+    rows, cols = np.floor(catalogue.x).astype(int), np.floor(catalogue.y).astype(int)
+    bright = catalogue.flux_jy >= 5e-3
+    assert bright.sum() > 10
+    assert not observed[rows[bright], cols[bright]].any()
+    assert observed.mean() > 0.9
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: source_counts("quasars"), "source population 'quasars'"),
+        (lambda: source_counts("radio", 40.0), "frequency_ghz = 40.0"),
+        (lambda: source_counts("dusty", 150.0, 0.0), "scale must be > 0"),
+    ],
+)
+def test_bad_source_input_is_refused_in_one_line(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_a_flux_cut_below_the_faintest_drawn_source_is_refused():
+    from nongauss.settings import ConfigError, settings_from_config
+
+    with pytest.raises(ConfigError, match=r"sources.flux_cut_mjy \(0.05\) must be above"):
+        settings_from_config({"sources": {"enabled": True, "flux_cut_mjy": 0.05}})

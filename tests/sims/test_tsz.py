@@ -1,0 +1,50 @@
+"""The thermal SZ residual (docs/simulations.md, "Thermal SZ residual")."""
+
+import numpy as np
+import pytest
+
+from nongauss import simulate
+from nongauss.sims.ksz import tsz_spectral_factor
+
+
+def test_the_tsz_spectrum_has_its_null_at_217_ghz_and_its_decrement_below():
+    assert tsz_spectral_factor(150.0, 2.7255) == pytest.approx(-0.95, abs=0.01)
+    # x = 3.83: the null, 217.5 GHz (Sunyaev & Zel'dovich 1972)
+    assert abs(tsz_spectral_factor(217.5, 2.7255)) < 0.01
+    assert tsz_spectral_factor(230.0, 2.7255) > 0
+    assert tsz_spectral_factor(10.0, 2.7255) == pytest.approx(-2.0, abs=0.01)  # Rayleigh-Jeans
+
+
+def test_the_tsz_residual_paints_the_very_clusters_of_the_ksz_map(study_settings):
+    from nongauss.seeds import generator
+    from nongauss.sims.ksz import cluster_model, draw_clusters, map_solid_angle
+
+    config = {"map": {"n_pixels": 128}, "tsz": {"residual": 0.1}}
+    tsz = simulate("tsz", 4, config)
+    assert tsz.max() < 1e-9 * -tsz.min()  # a decrement at 150 GHz
+    half = simulate("tsz", 4, {**config, "tsz": {"residual": 0.05}})
+    np.testing.assert_allclose(half, tsz / 2, rtol=1e-12)
+    # the deepest decrement sits on one of the heaviest clusters of realisation 4's KSZ
+    model = cluster_model(study_settings.cosmology, study_settings.ksz, map_solid_angle(128, 1.5))
+
+    def heaviest(realisation):
+        rng = generator(study_settings.root_seed, "ksz", realisation)
+        clusters = draw_clusters(model, study_settings.ksz, 128, rng)
+        order = np.argsort(clusters.mass)[-5:]
+        return np.stack([clusters.x[order], clusters.y[order]], axis=1)
+
+    deepest = np.array(np.unravel_index(np.argmin(tsz), tsz.shape))
+    assert np.min(np.abs(heaviest(4) - deepest).max(axis=1)) <= 1.0
+    assert np.min(np.abs(heaviest(5) - deepest).max(axis=1)) > 1.0
+
+
+def test_virial_temperatures_are_those_of_clusters(study_settings):
+    from nongauss.sims.ksz import cluster_model, map_solid_angle, virial_temperature_kev
+
+    model = cluster_model(study_settings.cosmology, study_settings.ksz, map_solid_angle(500, 1.5))
+    kev = virial_temperature_kev(
+        model, study_settings.ksz, np.array([1e15, 1e14]), np.array([0.05, 0.05])
+    )
+    # a Coma-like 10^15 Msun/h cluster is 5-8 keV, a group of 10^14 1-2 keV
+    assert 5 < kev[0] < 8 and 1 < kev[1] < 2.2
+    assert kev[0] / kev[1] == pytest.approx(10 ** (2 / 3), rel=1e-6)  # T ∝ M^(2/3)
