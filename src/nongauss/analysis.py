@@ -439,8 +439,11 @@ def analyse_against_null(
     table["null_normalised_kurtosis"] = (table["kurtosis"] - table["null_kurtosis_mean"]) / table[
         "null_kurtosis_std"
     ]
-    own = np.abs(leave_one_out_normalised(kurtosis)) > threshold
+    own_values = np.abs(leave_one_out_normalised(kurtosis))
+    own = own_values > threshold
     table["null_tail"] = own.mean(axis=0)
+    # the largest |𝒦| over the bands of each null map: the map-level null distribution
+    largest = np.nanmax(np.where(np.isfinite(own_values), own_values, np.nan), axis=1)
     products = kurtosis_products(
         table[["transform", "band"]], table["null_normalised_kurtosis"].to_numpy()
     ).drop(columns="error")
@@ -449,5 +452,6 @@ def analyse_against_null(
         n_null=n_null,
         null_threshold=threshold,
         null_false_alarm_rate=float(own.any(axis=1).mean()),
+        null_largest=[float(v) for v in largest],
     )
     return table, products

@@ -19,7 +19,12 @@ from typing import TypeVar
 import numpy as np
 
 from nongauss import sky
-from nongauss.analysis import analyse_against_twins, check_cost, estimate_cost
+from nongauss.analysis import (
+    analyse_against_null,
+    analyse_against_twins,
+    check_cost,
+    estimate_cost,
+)
 from nongauss.flatsky import HEALPIX_UNSEEN
 from nongauss.io.user_maps import (
     OUTPUT_SUFFIXES,
@@ -40,7 +45,9 @@ from nongauss.settings import ConfigError, config_digest, load_config_file, sett
 from nongauss.sims.spectrum import CACHE_VARIABLE, cache_folder, cached_cmb_spectrum
 from nongauss.sky import analyse_patches
 from nongauss.study import simulate
-from nongauss.verdict import reading
+from nongauss.sims.noise import instrument_names
+from nongauss.skies import MIN_NULL_SIMULATIONS, NullSimulations, null_sky
+from nongauss.verdict import null_reading, reading
 from nongauss.workers import WorkerError
 
 __all__ = ["main"]
@@ -407,9 +414,12 @@ def analyse_command(args: argparse.Namespace) -> int:
         )
     if args.jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {args.jobs}")
+    _check_null_options(args)
     if args.healpix and args.car:
         raise InputError("--healpix and --car: give one (the sky map's pixelisation)")
     if args.healpix or args.car:
+        if args.null != "twins":
+            raise InputError("--null sims: for a flat map; HEALPix and CAR skies use twins")
         return sky_command(args, out)
     image, observed = _map_and_mask(args)
     settings = _settings(args.config, image.shape)
@@ -426,13 +436,25 @@ def analyse_command(args: argparse.Namespace) -> int:
         needs = ", ".join(f"{i.table_name} needs {i.min_pixels}" for i in too_big)
         hint = f"run those that fit with --transforms {' '.join(fit)}" if fit else "none fits"
         raise InputError(f"map of shape {image.shape} is too small ({needs} pixels a side): {hint}")
+    if image.shape[0] != image.shape[1] and args.null != "twins":
+        raise InputError(f"--null sims: the null skies are square, the map is {image.shape}")
+    twins = args.twins if args.null != "sims" else 0
+    null = None
+    if args.null != "twins":
+        sky_ = null_sky(settings, args.instrument, n_pixels=image.shape[0])
+        null = NullSimulations(sky_, args.sims)
     check_analysis_cost(
-        image.shape, settings, chosen, args.twins, args.ignore_memory_limit, args.jobs
+        image.shape,
+        settings,
+        chosen,
+        twins + args.sims * (null is not None),
+        args.ignore_memory_limit,
+        args.jobs,
     )
     rng = generator(args.seed, "twin", 0, 0)
     table, products = analyse_against_twins(
         image,
-        args.twins,
+        twins,
         rng,
         settings,
         chosen,
@@ -441,6 +463,14 @@ def analyse_command(args: argparse.Namespace) -> int:
         mask=observed,
         jobs=args.jobs,
     )
+    if args.null != "twins":
+        if args.null == "sims":
+            table = table.drop(
+                columns=["twin_kurtosis_mean", "twin_kurtosis_std", "normalised_kurtosis"]
+            )
+        table, products = _against_simulated_null(
+            null, args, image, observed, settings, chosen, table, products
+        )
     import pandas as pd
 
     with pd.option_context("display.max_rows", None, "display.width", 120):
@@ -450,10 +480,50 @@ def analyse_command(args: argparse.Namespace) -> int:
             print(products.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     if out is not None:
         write_user_table(out, table, products)
-    if args.twins >= 2:
+    if twins >= 2:
         print()
         print("\n".join(reading(table).lines()))
+    if args.null != "twins":
+        print()
+        print("\n".join(null_reading(table).lines()))
     return 0
+
+
+def _check_null_options(args: argparse.Namespace) -> None:
+    """--null, --instrument and --sims make sense together, before any work."""
+    if args.instrument is not None and args.instrument not in instrument_names():
+        raise InputError(f"--instrument {args.instrument!r}: expected one of {instrument_names()}")
+    if args.null == "twins":
+        if args.instrument is not None:
+            raise InputError("--instrument sets the simulated null's telescope: add --null sims")
+        return
+    if args.sims < MIN_NULL_SIMULATIONS:
+        raise InputError(
+            f"--sims {args.sims}: a null of fewer than {MIN_NULL_SIMULATIONS} simulations "
+            f"knows its scatter to worse than ±16 %; give --sims {MIN_NULL_SIMULATIONS} or "
+            "more (100 recommended)"
+        )
+
+
+def _against_simulated_null(null, args, image, observed, settings, chosen, table, products):
+    """The twins' table (or the bare bands) with the simulated null's columns beside."""
+    null_table, null_products = analyse_against_null(
+        image,
+        null,
+        settings,
+        chosen,
+        mask=observed,
+        jobs=args.jobs,
+        progress=lambda items, n: progress(items, n, "null maps"),
+        ignore_memory_limit=True,
+    )
+    added = [column for column in null_table.columns if column not in table.columns]
+    merged = table.join(null_table[added])
+    merged.attrs = {**table.attrs, **null_table.attrs}
+    null_products = null_products.rename(columns={"value": "null_value"})
+    if products.empty:
+        return merged, null_products
+    return merged, products.join(null_products[["null_value"]])
 
 
 def simulate_command(args: argparse.Namespace) -> int:
@@ -602,6 +672,29 @@ def build_parser() -> argparse.ArgumentParser:
     )
     analyse.add_argument(
         "--seed", type=int, default=0, help="seed of the twins' phases (default 0)"
+    )
+    null = analyse.add_argument_group(
+        "a realistic null",
+        "normalise against simulated string-free skies (lensed CMB, KSZ, sources below the "
+        "instrument's flux cut, its beam and noise) through the same mask, instead of or "
+        "beside the Gaussian twins (docs/reading.md)",
+    )
+    null.add_argument(
+        "--null",
+        choices=("twins", "sims", "both"),
+        default="twins",
+        help="twins: Gaussian twins of the map (default); sims: simulated skies; both",
+    )
+    null.add_argument(
+        "--instrument",
+        help=f"the null's telescope, one of {', '.join(instrument_names())} (default: none, "
+        "a noiseless map at the map's own pixel size, map.pixel_arcmin of --config)",
+    )
+    null.add_argument(
+        "--sims",
+        type=int,
+        default=100,
+        help=f"simulations of the null (default 100; at least {MIN_NULL_SIMULATIONS})",
     )
     analyse.add_argument(
         "--out",

@@ -91,10 +91,12 @@ def null_sky(
     instrument: str | None = None,
     sources: bool | None = None,
     tsz_residual: float = 0.0,
+    n_pixels: int | None = None,
 ) -> NullSky:
-    """The realistic null for maps of ``settings``' geometry: lensed CMB + KSZ, with an
-    instrument preset (``instrument``: its beam, noise and the sources below its flux
-    cut) or none (a noiseless map at its own pixel size; sources only if ``sources``).
+    """The realistic null for maps of ``settings``' geometry (``n_pixels`` a side if
+    given: the map's): lensed CMB + KSZ, with an instrument preset (``instrument``: its
+    beam, noise and the sources below its flux cut) or none (a noiseless map at its own
+    pixel size; sources only if ``sources``).
 
     ``settings.config`` keeps its transforms, boundary and mask rules; its sky sections
     become the null's: ``cmb.lensed`` on, ``cosmology.lensed`` off.
@@ -102,6 +104,8 @@ def null_sky(
     if instrument is not None:
         instrument_preset(instrument)  # an unknown name stops here, in one line
     config = copy.deepcopy(settings.config)
+    if n_pixels is not None:
+        config["map"]["n_pixels"] = int(n_pixels)
     config["cmb"] = {"lensed": True}
     config["cosmology"]["lensed"] = False
     with_sources = instrument is not None if sources is None else sources

@@ -34,7 +34,14 @@ from scipy import stats
 
 from nongauss.registry import transform_of
 
-__all__ = ["FALSE_ALARM", "Reading", "detection_threshold", "reading"]
+__all__ = [
+    "FALSE_ALARM",
+    "NullReading",
+    "Reading",
+    "detection_threshold",
+    "null_reading",
+    "reading",
+]
 
 #: The family-wise false-alarm probability of the verdict: a Gaussian map reads
 #: non-Gaussian at most this often.
@@ -133,3 +140,76 @@ def _directional(table_name: str) -> bool:
         return transform_of(table_name).product_role == "directional"
     except ValueError:  # a table of no registered transform
         return False
+
+
+@dataclass(frozen=True)
+class NullReading:
+    """The verdict on one map against a simulated null (:func:`null_reading`)."""
+
+    kind: str
+    #: |𝒦| above which a band counts: the (1 − false_alarm) quantile of the null maps'
+    #: largest |𝒦| over every band (the look-elsewhere effect, measured).
+    threshold: float
+    false_alarm: float
+    n_bands: int
+    n_null: int
+    null: str
+    significant: pd.DataFrame
+    #: The map's largest |𝒦| and the share of null maps whose largest is larger.
+    largest: float
+    p_value: float
+
+    def lines(self) -> list[str]:
+        """The reading in words, its null and threshold stated."""
+        rule = (
+            f"|𝒦| > {self.threshold:.3g}: exceeded by {self.false_alarm:.0%} of the "
+            f"{self.n_null} null maps over all {self.n_bands} bands"
+        )
+        head = f"null: {self.null}, {self.n_null} simulations"
+        chance = f"largest |𝒦| {self.largest:.3g}, p = {self.p_value:.3g} under this null"
+        if self.kind == "consistent with the null":
+            return [head, f"reading: consistent with the null ({chance}; no band with {rule})"]
+        where = ", ".join(
+            f"{r.transform} {r.band} ({r.null_normalised_kurtosis:.3g})"
+            for r in self.significant.head(6).itertuples(index=False)
+        )
+        return [
+            head,
+            f"reading: beyond the null in {len(self.significant)} bands ({rule}): {where}",
+            f"reading: {self.kind} ({chance})",
+        ]
+
+
+def null_reading(bands: pd.DataFrame, false_alarm: float = FALSE_ALARM) -> NullReading:
+    """The verdict on the ``bands`` of :func:`nongauss.analyse_against_null`: the bands
+    whose |𝒦| exceeds what a fraction ``false_alarm`` of the null's own maps reach in
+    their largest band; "string-like" when a ridgelet or curvelet band leads, else
+    "cluster-like" (something the null lacks that wavelets see best), or "consistent
+    with the null"."""
+    largest_null = np.asarray(bands.attrs["null_largest"], dtype=np.float64)
+    largest_null = largest_null[np.isfinite(largest_null)]
+    threshold = float(np.quantile(largest_null, 1 - false_alarm))
+    values = bands["null_normalised_kurtosis"]
+    valid = bands[np.isfinite(values)]
+    largest = float(np.abs(valid["null_normalised_kurtosis"]).max()) if len(valid) else 0.0
+    p_value = float((np.sum(largest_null >= largest) + 1) / (largest_null.size + 1))
+    significant = valid[np.abs(valid["null_normalised_kurtosis"]) > threshold]
+    order = np.argsort(-np.abs(significant["null_normalised_kurtosis"].to_numpy()))
+    significant = significant.iloc[order][["transform", "band", "null_normalised_kurtosis"]]
+    if significant.empty:
+        kind = "consistent with the null"
+    elif _directional(significant["transform"].iloc[0]):
+        kind = "string-like"
+    else:
+        kind = "cluster-like"
+    return NullReading(
+        kind,
+        threshold,
+        false_alarm,
+        len(valid),
+        int(bands.attrs["n_null"]),
+        str(bands.attrs["null"]),
+        significant.reset_index(drop=True),
+        largest,
+        p_value,
+    )
