@@ -42,11 +42,11 @@ from nongauss.masks import observed_pixels
 from nongauss.registry import COMPONENTS, transform_instances
 from nongauss.seeds import generator, spawn_key
 from nongauss.settings import ConfigError, config_digest, load_config_file, settings_from_config
+from nongauss.sims.noise import instrument_names
 from nongauss.sims.spectrum import CACHE_VARIABLE, cache_folder, cached_cmb_spectrum
+from nongauss.skies import MIN_NULL_SIMULATIONS, NullSimulations, null_sky
 from nongauss.sky import analyse_patches
 from nongauss.study import simulate
-from nongauss.sims.noise import instrument_names
-from nongauss.skies import MIN_NULL_SIMULATIONS, NullSimulations, null_sky
 from nongauss.verdict import null_reading, reading
 from nongauss.workers import WorkerError
 
