@@ -29,6 +29,7 @@ include: "workflow/rules/sky.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/contaminants.smk"
 
 
 rule all:

@@ -25,7 +25,7 @@ import numpy as np
 from nongauss.datasets import alpha_label
 from nongauss.parameters import KSZParameters, SourceParameters
 from nongauss.registry import TRANSFORMS, import_plugins
-from nongauss.sims.noise import HIT_PATTERNS, check_hits, instrument_names
+from nongauss.sims.noise import HIT_PATTERNS, check_hits, instrument_names, instrument_preset
 
 __all__ = [
     "ConfigError",
@@ -200,8 +200,7 @@ def complete_config(
         raise ConfigError(f"the config must be a mapping of keys, got {type(config)}")
     schema = load_schema()
     _load_plugins(filled)
-    if validate:
-        _check_instrument_preset(filled)
+    _apply_instrument_preset(filled, validate)
     _fill_defaults(filled, schema)
     _fill_plugin_defaults(filled)
     _fill_string_maps(filled)
@@ -231,9 +230,11 @@ _LATER_INSTRUMENT_DEFAULTS = {
 PRESET_KEYS = ("beam_fwhm_arcmin", "noise_uk_arcmin", "knee_ell", "knee_index", "frequency_ghz")
 
 
-def _check_instrument_preset(config: dict[str, Any]) -> None:
-    """A preset and its own keys are not given together (one of them would be ignored),
-    and the preset exists; checked on the config as given, before the defaults."""
+def _apply_instrument_preset(config: dict[str, Any], validate: bool) -> None:
+    """An ``instrument.preset`` sets its keys to its values (before the schema's
+    defaults), so that a completed config says what the preset is; a key given with
+    another value than the preset's or the default is refused (one of the two would be
+    ignored), as is an unknown preset."""
     section = config.get("instrument")
     if not isinstance(section, dict) or section.get("preset") is None:
         return
@@ -242,12 +243,19 @@ def _check_instrument_preset(config: dict[str, Any]) -> None:
         raise ConfigError(
             f"config key 'instrument.preset' = {name!r}: expected one of {instrument_names()}"
         )
-    given = [key for key in PRESET_KEYS if key in section]
-    if given:
-        raise ConfigError(
-            f"config key 'instrument.{given[0]}' is set by instrument.preset = {name!r}: "
-            "give the preset or the keys, not both"
-        )
+    preset = instrument_preset(name)
+    defaults = _parsed_schema()["properties"]["instrument"]["properties"]
+    for key in PRESET_KEYS:
+        value = getattr(preset, key)
+        # a key at the schema's default (as config/config.yaml spells them) yields
+        given = section.get(key, value)
+        if validate and given != value and given != defaults[key]["default"]:
+            raise ConfigError(
+                f"config key 'instrument.{key}' = {given!r} is set by "
+                f"instrument.preset = {name!r} to {value!r}: give the preset or the keys, "
+                "not both"
+            )
+        section[key] = value
 
 
 def _fill_string_maps(config: dict[str, Any]) -> None:

@@ -384,6 +384,22 @@ properties:
         minimum: 0
         maximum: 1
         default: 0.0
+  false_detections:
+    description: The false-detection table (results/tables/false_detections.csv and .md) of string-free skies, cumulative - lensed CMB, + KSZ, + sources, + tSZ residual, + the instrument's beam and noise - against Gaussian twins and a realistic null (beyond the paper; config/contaminants.yaml; docs/science.md). Off by default.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Make the table.
+        type: boolean
+        default: false
+      maps:
+        description: Realisations of each sky (each with one twin, and as many null simulations).
+        type: integer
+        minimum: 3
+        maximum: 10000
+        default: 50
   instrument:
     description: A telescope's Gaussian beam, white noise, atmospheric 1/f and depth, applied to the mixtures D1-D3 before their twins are made (beyond the paper; 0 = off, the paper's study). A preset sets beam, noise, knee, frequency and flux cut from a published specification (docs/simulations.md, "Instruments").
     type: object

@@ -8,6 +8,7 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 from nongauss.datasets import alpha_label, paper_table_names
+from nongauss.contaminants import LEVELS as CONTAMINANT_LEVEL_NAMES
 from nongauss.config import (
     ConfigError,
     complete_config,
@@ -134,6 +135,8 @@ PAPER_TABLE = f"{RESULTS}/tables/{{name}}.{{extension}}"
 PAPER_TABLES_DOCUMENT = f"{RESULTS}/tables/paper_tables.md"
 PAPER_COMPARISON = f"{RESULTS}/tables/paper_comparison.{{extension}}"
 SUMMARY = f"{RESULTS}/summary.md"
+FALSE_DETECTION_LEVEL = f"{RESULTS}/stats/false_detections/{{level}}.h5"
+FALSE_DETECTIONS = f"{RESULTS}/tables/false_detections.{{extension}}"
 FIGURE = f"{RESULTS}/figures/{{name}}.png"
 ALPHA_FIGURE = f"{RESULTS}/figures/{{name}}_alpha_{{alpha}}.png"
 
@@ -222,6 +225,21 @@ MIXTURE_CONFIG = smk_section(
     *CONTAMINANT_SECTIONS,
 )
 COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
+# The false-detection skies (nongauss.contaminants) and what they depend on.
+CONTAMINANT_LEVELS = list(CONTAMINANT_LEVEL_NAMES)
+FALSE_DETECTION_CONFIG = smk_section(
+    "map",
+    "root_seed",
+    "boundary",
+    "transforms",
+    "mask",
+    "cosmology",
+    "cmb",
+    "ksz",
+    "sources",
+    "tsz",
+    "instrument",
+)
 # The config's plugin modules: the jobs that read no settings import them themselves.
 PLUGINS = STUDY.get("plugins", [])
 
@@ -381,6 +399,11 @@ def smk_final_targets():
                 FIGURE.format(name="detection_by_study"),
             ]
             if COMPARISON
+            else []
+        )
+        + (
+            expand(FALSE_DETECTIONS, extension=["csv", "md"])
+            if STUDY["false_detections"]["enabled"]
             else []
         )
     )

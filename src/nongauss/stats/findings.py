@@ -284,12 +284,16 @@ def _judge_f(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) 
     )
 
 
-def _largest_product(products: pd.DataFrame, group: str, scale: int) -> pd.Series:
+def _largest_product(products: pd.DataFrame, group: str, scale: int) -> pd.Series | None:
+    """The atrous × curvelet product of largest |value| at ``scale``; None when none is
+    defined (every band masked away)."""
     rows = products[
         (products["group"] == group)
         & (products["product"] == "atrous_x_curvelet")
         & (products["band_a"] == str(scale))
     ]
+    if not np.isfinite(rows["value"]).any():
+        return None
     return rows.loc[rows["value"].abs().idxmax()]
 
 
@@ -297,6 +301,10 @@ def _judge_g(summary: pd.DataFrame, products: pd.DataFrame, mixtures: Mixtures) 
     separated, measured, notes = True, True, []
     for j in (1, 2):
         best = {name: _largest_product(products, mixtures[name], j) for name in ("D1", "D3")}
+        if best["D1"] is None or best["D3"] is None:
+            notes.append(f"scale {j}: no defined product (the bands are masked away)")
+            separated = measured = False
+            continue
         d1_value, d1_error = abs(best["D1"]["value"]), best["D1"]["error"]
         d1_known = d1_value > COMPATIBLE_SIGMA * d1_error
         ratio = abs(best["D3"]["value"]) / d1_value if d1_value > 0 else np.inf
