@@ -109,10 +109,10 @@ ALPHAS = [alpha_label(alpha) for alpha in STUDY["alphas"]]
 # The components (nongauss.registry): one map per realisation, or a shared ensemble.
 # Contaminants (point sources, tSZ residual) are drawn inside the mixture jobs.
 STORED_COMPONENTS = [c for c in COMPONENTS if not COMPONENTS[c].contaminant]
-REALISATION_COMPONENTS = [
-    c for c in STORED_COMPONENTS if COMPONENTS[c].per_realisation
+REALISATION_COMPONENTS = [c for c in STORED_COMPONENTS if COMPONENTS[c].per_realisation]
+ENSEMBLE_COMPONENTS = [
+    c for c in STORED_COMPONENTS if not COMPONENTS[c].per_realisation
 ]
-ENSEMBLE_COMPONENTS = [c for c in STORED_COMPONENTS if not COMPONENTS[c].per_realisation]
 COMPONENT_REALISATIONS = {
     c: REALISATIONS if COMPONENTS[c].per_realisation else STRING_MAPS
     for c in STORED_COMPONENTS
@@ -210,8 +210,7 @@ CONTAMINANT_SECTIONS = sorted(
     {
         section
         for name in COMPONENTS
-        if COMPONENTS[name].contaminant
-        and COMPONENTS[name].is_enabled(STUDY_SETTINGS)
+        if COMPONENTS[name].contaminant and COMPONENTS[name].is_enabled(STUDY_SETTINGS)
         for section in COMPONENTS[name].config_sections
     }
 )
