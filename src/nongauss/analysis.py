@@ -29,7 +29,7 @@ from nongauss.stats.reduce import kurtosis_products
 from nongauss.transforms import Band, starlet_planes
 from nongauss.transforms.bands import centre
 from nongauss.transforms.workspace import thread_workspace
-from nongauss.workers import WorkerPool
+from nongauss.workers import WorkerPool, resolve_function
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -204,15 +204,17 @@ def twin_kurtosis(rng: np.random.Generator, work: tuple) -> list[float]:
 @contextmanager
 def _runner(function: str, work: tuple, jobs: int):
     """A function from items (the twins' generators, null maps) to the kurtosis columns
-    that ``function`` ("twin_kurtosis", "null_kurtosis") makes of them, in order: in
-    this process, or over ``jobs`` worker processes (:mod:`nongauss.workers`)."""
+    that ``function`` ("twin_kurtosis", "null_kurtosis" of this module, or any
+    "module:function") makes of them, in order: in this process, or over ``jobs``
+    worker processes (:mod:`nongauss.workers`)."""
+    target = function if ":" in function else f"nongauss.analysis:{function}"
     if jobs <= 1:
-        local = globals()[function]
+        local = resolve_function(target)
         yield lambda items: (local(item, work) for item in items)
         return
 
     with WorkerPool(jobs) as pool:
-        yield lambda items: pool.map(f"nongauss.analysis:{function}", items, work)
+        yield lambda items: pool.map(target, items, work)
 
 
 def _kurtosis_of_ensemble(

@@ -33,7 +33,15 @@ from nongauss.sims.ksz import cluster_model, map_solid_angle
 from nongauss.sims.lensing import cached_lensing_spectra
 from nongauss.sims.noise import instrument_preset
 
-__all__ = ["MIN_NULL_SIMULATIONS", "NullSimulations", "NullSky", "null_sky", "simulate_null_map"]
+__all__ = [
+    "MIN_NULL_SIMULATIONS",
+    "NullSimulations",
+    "NullSky",
+    "null_noise_generator",
+    "null_sky",
+    "null_sky_map",
+    "simulate_null_map",
+]
 
 #: Fewer simulations leave a band's null scatter known to worse than ±16 %.
 MIN_NULL_SIMULATIONS = 20
@@ -140,10 +148,10 @@ def _cached_context(null: NullSky) -> dict[str, Any]:
 _CONTEXTS: dict[str, Any] = {}
 
 
-def simulate_null_map(null: NullSky, index: int) -> np.ndarray:
-    """Null map ``index`` (μK, float64) of ``null``: its components summed, then seen
-    by its instrument (beam, noise). Each component's draws are keyed on (its stream,
-    ``index``) within the "null" stream, the tSZ on the KSZ's (the same clusters)."""
+def null_sky_map(null: NullSky, index: int) -> np.ndarray:
+    """The sky of null map ``index`` before the instrument (μK): its components summed.
+    Each component's draws are keyed on (its stream, ``index``) within the "null"
+    stream, the tSZ on the KSZ's (the same clusters)."""
     if int(index) != index or index < 0:
         raise ValueError(f"a null map's index must be a whole number >= 0, got {index!r}")
     settings = null.settings
@@ -158,5 +166,17 @@ def simulate_null_map(null: NullSky, index: int) -> np.ndarray:
     if null.tsz_residual > 0:
         rng = _null_generator(null, "ksz", index)
         image = image + synthesise_study_tsz(settings, rng, context["cluster_model"])
-    noise = generator(settings.root_seed, "null", STREAM_CODES["noise"], index)
-    return observe_study(image, settings, noise)
+    return image
+
+
+def null_noise_generator(null: NullSky, index: int) -> np.random.Generator:
+    """The generator of null map ``index``'s instrument noise (a fresh one each call:
+    the same noise for every sky put through it)."""
+    return generator(null.settings.root_seed, "null", STREAM_CODES["noise"], index)
+
+
+def simulate_null_map(null: NullSky, index: int) -> np.ndarray:
+    """Null map ``index`` (μK, float64) of ``null``: :func:`null_sky_map` seen by its
+    instrument (beam, then noise)."""
+    image = null_sky_map(null, index)
+    return observe_study(image, null.settings, null_noise_generator(null, index))

@@ -28,14 +28,15 @@ from typing import Any
 from nongauss.registry import IMPORTED_PLUGINS, import_plugins
 from nongauss.runtime import JOB_ENVIRONMENT
 
-__all__ = ["WorkerError", "WorkerPool"]
+__all__ = ["WorkerError", "WorkerPool", "resolve_function"]
 
 
 class WorkerError(RuntimeError):
     """A worker process failed: its function raised, or the process died."""
 
 
-def _resolve(name: str):
+def resolve_function(name: str):
+    """The function named "module:function" (importing the module)."""
     module, _, attribute = name.partition(":")
     return getattr(importlib.import_module(module), attribute)
 
@@ -110,7 +111,7 @@ def _feed(process: subprocess.Popen, job: tuple, count: int, results: queue.Queu
 def _serve(source: Any, sink: Any) -> None:
     plugins, function, shared, items = pickle.load(source)
     import_plugins(plugins)  # they register their transforms, as in the parent
-    function = _resolve(function)
+    function = resolve_function(function)
     for position, item in items:
         try:
             answer: tuple = (position, function(item, shared))
