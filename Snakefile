@@ -30,6 +30,7 @@ include: "workflow/rules/analyse.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/contaminants.smk"
+include: "workflow/rules/limits.smk"
 
 
 rule all:

@@ -79,9 +79,21 @@ def main() -> None:
         path = Path(folder) / "map.npy"
         np.save(path, simulate_null_map(null, 999_999))
         command = [
-            sys.executable, "-m", "nongauss.cli", "analyse", str(path), "--null", "sims",
-            "--instrument", "so_lat", "--sims", str(args.sims), "--jobs", str(args.jobs),
-            "--config", str(Path(folder) / "config.yaml"),
+            sys.executable,
+            "-m",
+            "nongauss.cli",
+            "analyse",
+            str(path),
+            "--null",
+            "sims",
+            "--instrument",
+            "so_lat",
+            "--sims",
+            str(args.sims),
+            "--jobs",
+            str(args.jobs),
+            "--config",
+            str(Path(folder) / "config.yaml"),
         ]
         (Path(folder) / "config.yaml").write_text(f"map:\n  n_pixels: {args.size}\n")
         started = time.perf_counter()

@@ -5,6 +5,9 @@ A reproduction and extension of Starck, Aghanim & Forni (2004, A&A 416, 9).
 The public API is flat: ``nongauss.analyse_map`` (every band of one map),
 ``nongauss.analyse_against_twins`` (one map against Gaussian twins of its own),
 ``nongauss.reading`` (its verdict: Gaussian, string-like or cluster-like),
+``nongauss.analyse_against_null`` with ``null_sky`` and ``NullSimulations`` (against
+simulated string-free skies: lensing, sources, noise) and ``null_reading``,
+``nongauss.limit_gmu`` (the strings' significance and a 95 % limit on Gμ),
 ``nongauss.simulate`` (one map of a sky component), the transforms (``owt``,
 ``atrous``, ``ridgelet``, ``curvelet``), ``Band`` and ``MapGeometry``; the
 subpackages (``nongauss.sims``, ``nongauss.sky``, ``nongauss.masks``, …) hold the rest.
@@ -24,6 +27,11 @@ __version__ = "0.1.0"
 _API = {
     "analyse_map": "nongauss.analysis",
     "analyse_against_twins": "nongauss.analysis",
+    "analyse_against_null": "nongauss.analysis",
+    "null_sky": "nongauss.skies",
+    "NullSimulations": "nongauss.skies",
+    "null_reading": "nongauss.verdict",
+    "limit_gmu": "nongauss.tension",
     "estimate_cost": "nongauss.analysis",
     "run_transforms": "nongauss.analysis",
     "simulate": "nongauss.study",
@@ -45,6 +53,7 @@ _MODULES = (
     "blas",
     "cli",
     "config",
+    "contaminants",
     "datasets",
     "flatsky",
     "geometry",
@@ -60,10 +69,12 @@ _MODULES = (
     "seeds",
     "settings",
     "sims",
+    "skies",
     "sky",
     "stats",
     "study",
     "tables",
+    "tension",
     "transforms",
     "verdict",
 )

@@ -10,6 +10,7 @@ Bad input stops before any work with a one-line message naming the problem
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from collections.abc import Iterable, Iterator, Sequence
@@ -47,6 +48,7 @@ from nongauss.sims.spectrum import CACHE_VARIABLE, cache_folder, cached_cmb_spec
 from nongauss.skies import MIN_NULL_SIMULATIONS, NullSimulations, null_sky
 from nongauss.sky import analyse_patches
 from nongauss.study import simulate
+from nongauss.tension import limit_gmu
 from nongauss.verdict import null_reading, reading
 from nongauss.workers import WorkerError
 
@@ -526,6 +528,60 @@ def _against_simulated_null(null, args, image, observed, settings, chosen, table
     return merged, products.join(null_products[["null_value"]])
 
 
+def limit_command(args: argparse.Namespace) -> int:
+    """nongauss limit: the strings' significance in a map and a 95 % limit on Gμ."""
+    out = Path(args.out)
+    if file_suffix(out) not in OUTPUT_SUFFIXES:
+        raise InputError(f"--out {args.out!r}: expected a .csv, .h5 or .hdf5 file")
+    inputs = (args.map, args.config, None if args.mask == "unseen" else args.mask)
+    check_output_path(out, inputs, size=100_000, companions=())
+    if args.instrument is not None and args.instrument not in instrument_names():
+        raise InputError(f"--instrument {args.instrument!r}: expected one of {instrument_names()}")
+    if args.sims < MIN_NULL_SIMULATIONS:
+        raise InputError(
+            f"--sims {args.sims}: fewer than {MIN_NULL_SIMULATIONS} simulations leave the "
+            "limit's belt unknown; give 20 or more (100 recommended)"
+        )
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be >= 1, got {args.jobs}")
+    low, high, points = args.grid
+    if not 0 < low < high or int(points) != points or points < 2:
+        raise InputError(
+            f"--grid {low:g} {high:g} {points:g}: expected 0 < low < high and 2 or more points"
+        )
+    image, observed = _map_and_mask(args)
+    if image.shape[0] != image.shape[1]:
+        raise InputError(f"a limit needs a square map (the null skies are), got {image.shape}")
+    settings = _settings(args.config, image.shape)
+    grid = np.geomspace(low, high, int(points))
+    check_analysis_cost(image.shape, settings, None, args.sims * (len(grid) + 1), False, args.jobs)
+    result = limit_gmu(
+        image,
+        settings,
+        args.instrument,
+        observed,
+        args.sims,
+        grid,
+        jobs=args.jobs,
+        progress=lambda items, n: progress(items, n, "simulations"),
+        contaminants=not args.no_contaminants,
+    )
+    import pandas as pd
+
+    with pd.option_context("display.max_rows", None, "display.width", 120):
+        print(result.table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    table = result.table.copy()
+    table.attrs = {"null": result.null, "statement": result.statement()}
+    write_user_table(out, table, pd.DataFrame())
+    print(f"null: {result.null}, {result.n_sims} simulations")
+    if math.isfinite(result.expected_limit):
+        print(
+            f"expected limit of a string-free sky like this one: Gμ < {result.expected_limit:.2g}"
+        )
+    print(result.statement())
+    return 0
+
+
 def simulate_command(args: argparse.Namespace) -> int:
 
     if args.component not in COMPONENTS:
@@ -707,6 +763,46 @@ def build_parser() -> argparse.ArgumentParser:
         help="go on when the estimated peak memory exceeds the machine's available memory",
     )
     analyse.set_defaults(handler=analyse_command)
+
+    limit = commands.add_parser(
+        "limit",
+        help="the significance of cosmic strings in a map and a 95 % upper limit on Gμ",
+        description="Inject strings at a Gμ grid into N simulated string-free skies of the "
+        "map's geometry (lensed CMB, KSZ, sources below the instrument's cut, its beam and "
+        "noise), train a combined statistic over every band on half of them, and give the "
+        "map's significance and the Neyman 95 % upper limit from the other half "
+        "(docs/limits.md).",
+    )
+    limit.add_argument("map", help="the map: .npy, .fits (see --hdu) or .h5/.hdf5, μK")
+    limit.add_argument("--dataset", help="HDF5 dataset of the map")
+    limit.add_argument("--hdu", help="FITS HDU of the map")
+    limit.add_argument(
+        "--instrument",
+        help=f"the map's telescope, one of {', '.join(instrument_names())} (default: none, "
+        "a noiseless map at its own pixel size, map.pixel_arcmin of --config)",
+    )
+    limit.add_argument("--mask", help="the map's mask, 1 observed and 0 not, or 'unseen'")
+    limit.add_argument("--mask-hdu", help="FITS HDU of the mask")
+    limit.add_argument(
+        "--sims", type=int, default=100, help="null simulations (default 100; at least 20)"
+    )
+    limit.add_argument(
+        "--grid",
+        nargs=3,
+        type=float,
+        default=(1e-8, 1e-6, 9),
+        metavar=("LOW", "HIGH", "POINTS"),
+        help="the Gμ grid, log-spaced (default 1e-8 1e-6 9)",
+    )
+    limit.add_argument(
+        "--no-contaminants",
+        action="store_true",
+        help="a null of the Gaussian unlensed CMB and noise alone (no lensing, KSZ, sources)",
+    )
+    limit.add_argument("--jobs", type=int, default=1, help="processes (default 1)")
+    limit.add_argument("--config", help="a YAML config (transforms, boundary, map.pixel_arcmin)")
+    limit.add_argument("--out", required=True, help="the table per Gμ: .csv or .h5")
+    limit.set_defaults(handler=limit_command, healpix=False, car=False)
 
     sim = commands.add_parser(
         "simulate",

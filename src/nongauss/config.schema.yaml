@@ -400,6 +400,55 @@ properties:
         minimum: 3
         maximum: 10000
         default: 50
+  limits:
+    description: The Gmu-limits study (results/<results_dir>/tables/gmu_limits.csv and .md, figures/gmu_limits.png) - strings injected at a Gmu grid into simulated skies of each instrument, with and without contaminants (beyond the paper; config/limits.yaml; docs/limits.md). Off by default.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Run the limits study.
+        type: boolean
+        default: false
+      instruments:
+        description: Instrument presets, or none (a noiseless single patch).
+        type: array
+        minItems: 1
+        items:
+          type: string
+          enum: [none, planck_143, act_dr6, spt3g, so_lat, cmb_s4]
+        default: [none, planck_143, act_dr6, spt3g, so_lat, cmb_s4]
+      contaminants:
+        description: Each instrument with contaminants (lensed CMB, KSZ, sources below its cut) and/or without (the Gaussian unlensed CMB and noise).
+        type: array
+        minItems: 1
+        items:
+          type: boolean
+        default: [true, false]
+      sims:
+        description: Simulations per case (half train the combined statistic, half calibrate it).
+        type: integer
+        minimum: 20
+        maximum: 100000
+        default: 40
+      g_mu_min:
+        description: Smallest Gmu of the grid.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e-4
+        default: 1.0e-8
+      g_mu_max:
+        description: Largest Gmu of the grid.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e-4
+        default: 1.0e-6
+      points:
+        description: Log-spaced points of the grid (17, eight a decade over two decades; every other one is the coarse grid kept beside).
+        type: integer
+        minimum: 3
+        maximum: 200
+        default: 17
   instrument:
     description: A telescope's Gaussian beam, white noise, atmospheric 1/f and depth, applied to the mixtures D1-D3 before their twins are made (beyond the paper; 0 = off, the paper's study). A preset sets beam, noise, knee, frequency and flux cut from a published specification (docs/simulations.md, "Instruments").
     type: object
@@ -507,6 +556,10 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 1.0
+  paper_study:
+    description: Run the paper's study (maps, mixtures, tables, figures, summary); false with false_detections or limits enabled runs only those.
+    type: boolean
+    default: true
   ignore_memory_limit:
     description: Run even when the jobs' estimated peak memory (nongauss.limits) times the cores exceeds this machine's available memory, which is otherwise refused before any job. Changes no output.
     type: boolean

@@ -19,6 +19,7 @@ if TYPE_CHECKING:
 __all__ = [
     "plot_band_kurtosis",
     "plot_detection",
+    "plot_gmu_limits",
     "plot_roc",
     "plot_single_map_rates",
     "plot_study_comparison",
@@ -599,3 +600,41 @@ def component_spectra_figure(
         ),
     ]
     plot_spectra(curves, path, title="Power spectra of the simulated components")
+
+
+def plot_gmu_limits(
+    curves: Mapping[tuple[str, bool], pd.DataFrame],
+    thresholds: pd.DataFrame,
+    path: str | os.PathLike[str],
+) -> None:
+    """Significance of the combined statistic against Gμ, per patch and for each
+    instrument's survey (solid: with contaminants; dashed: without), the 3σ line and
+    each survey threshold marked."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharex=True)
+    instruments = list(dict.fromkeys(name for name, _ in curves))
+    for (instrument, contaminants), curve in curves.items():
+        style = _style(instruments.index(instrument))
+        line = "-" if contaminants else "--"
+        label = f"{instrument} ({'with' if contaminants else 'without'} contaminants)"
+        for axis, column in zip(axes, ("patch_combined", "survey_combined"), strict=True):
+            axis.plot(curve["g_mu"], curve[column], line, color=style["color"], label=label)
+        row = thresholds[
+            (thresholds["instrument"] == instrument) & (thresholds["contaminants"] == contaminants)
+        ]
+        if len(row) and np.isfinite(row["survey_combined_fine"].iloc[0]):
+            axes[1].plot(
+                row["survey_combined_fine"].iloc[0], 3.0, style["marker"], color=style["color"]
+            )
+    for axis, title in zip(axes, ("one patch", "the instrument's survey"), strict=True):
+        axis.axhline(3.0, color="grey", lw=0.8)
+        axis.set_xscale("log")
+        axis.set_yscale("symlog", linthresh=1)
+        axis.set_xlabel("Gμ")
+        axis.set_ylabel("combined statistic (σ of the null)")
+        axis.set_title(f"Significance against Gμ: {title}", fontsize=10, loc="left")
+        axis.grid(True, alpha=0.3)
+    axes[1].legend(fontsize=7, loc="upper left")
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)

@@ -100,11 +100,13 @@ def null_sky(
     sources: bool | None = None,
     tsz_residual: float = 0.0,
     n_pixels: int | None = None,
+    contaminants: bool = True,
 ) -> NullSky:
     """The realistic null for maps of ``settings``' geometry (``n_pixels`` a side if
     given: the map's): lensed CMB + KSZ, with an instrument preset (``instrument``: its
     beam, noise and the sources below its flux cut) or none (a noiseless map at its own
-    pixel size; sources only if ``sources``).
+    pixel size; sources only if ``sources``). ``contaminants=False``: the Gaussian
+    unlensed CMB and the instrument's noise alone (no KSZ, no sources).
 
     ``settings.config`` keeps its transforms, boundary and mask rules; its sky sections
     become the null's: ``cmb.lensed`` on, ``cosmology.lensed`` off.
@@ -114,9 +116,10 @@ def null_sky(
     config = copy.deepcopy(settings.config)
     if n_pixels is not None:
         config["map"]["n_pixels"] = int(n_pixels)
-    config["cmb"] = {"lensed": True}
+    config["cmb"] = {"lensed": contaminants}
     config["cosmology"]["lensed"] = False
     with_sources = instrument is not None if sources is None else sources
+    with_sources &= contaminants
     config["sources"] = {**config["sources"], "enabled": with_sources}
     config["tsz"] = {"residual": tsz_residual}
     section = {key: config["instrument"][key] for key in ("hits",)}
@@ -124,7 +127,7 @@ def null_sky(
         section["preset"] = instrument
     config["instrument"] = section
     null_settings = settings_from_config(config, check_map_size=False)
-    return NullSky(null_settings, True, True, with_sources, tsz_residual)
+    return NullSky(null_settings, contaminants, contaminants, with_sources, tsz_residual)
 
 
 def _null_generator(null: NullSky, stream: str, index: int) -> np.random.Generator:

@@ -24,9 +24,11 @@ of the patches' t over √N, so its mean significance is √N times a patch's.
 from __future__ import annotations
 
 import copy
+import io
 import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from importlib import resources
 from typing import Any
 
 import numpy as np
@@ -35,11 +37,15 @@ from scipy import stats
 
 from nongauss.analysis import _runner, _settings, band_columns
 from nongauss.flatsky import check_map
+from nongauss.markdown import markdown_table
 from nongauss.masks import observed_pixels
-from nongauss.registry import COMPONENTS
+from nongauss.registry import COMPONENTS, transform_instances
 from nongauss.seeds import generator, stream_codes
 from nongauss.settings import Settings, settings_from_config
+from nongauss.sims.cmb import expected_pixel_variance
 from nongauss.sims.instrument import observe_study
+from nongauss.sims.noise import instrument_preset
+from nongauss.sims.spectrum import compute_cmb_spectrum
 from nongauss.skies import (
     MIN_NULL_SIMULATIONS,
     NullSky,
@@ -59,11 +65,17 @@ __all__ = [
     "crossing",
     "fit_combined",
     "injection_kurtosis",
+    "alpha_of",
+    "limit_case",
+    "literature_limits",
+    "render_gmu_limits",
     "limit_gmu",
     "look_elsewhere_level",
     "neyman_upper_limit",
     "patch_area_deg2",
     "string_map",
+    "string_share",
+    "survey_patches",
     "threshold_with_interval",
 ]
 
@@ -295,6 +307,7 @@ def limit_gmu(
     transforms: Sequence[str] | None = None,
     jobs: int = 1,
     progress: Callable[[Iterable, int], Iterable] | None = None,
+    contaminants: bool = True,
 ) -> LimitResult:
     """The detection significance of strings in ``image`` and a 95 % upper limit on Gμ.
 
@@ -303,6 +316,7 @@ def limit_gmu(
     a noiseless map at its own pixel size) go through the map's ``mask``, with strings
     injected at every Gμ of ``grid``. Even-numbered maps train the combined statistic,
     odd ones calibrate it and give the Neyman belt (module docstring).
+    ``contaminants=False``: a null of the Gaussian unlensed CMB and noise alone.
 
     >>> import numpy as np
     >>> image = np.random.default_rng(0).standard_normal((128, 128))
@@ -321,7 +335,7 @@ def limit_gmu(
     image = check_map(image)
     if image.shape[0] != image.shape[1]:
         raise ValueError(f"a limit needs a square map (the null skies are), got {image.shape}")
-    null = null_sky(settings, instrument, n_pixels=image.shape[0])
+    null = null_sky(settings, instrument, n_pixels=image.shape[0], contaminants=contaminants)
     full_grid = [0.0, *grid]
     kurtosis = injection_kurtosis(
         null, range(sims), full_grid, settings, transforms, observed, jobs, progress
@@ -330,7 +344,7 @@ def limit_gmu(
         band_columns(image, settings, transforms, observed)["kurtosis"], dtype=np.float64
     )
     train, calibrate = kurtosis[0::2], kurtosis[1::2]
-    statistic = _trained_statistic(train, calibrate[:, 0])
+    statistic = _trained_statistic(train, calibrate[:, 0], full_grid[1:])
     t_observed = float(statistic(observed_kurtosis))
     t_calibration = statistic(calibrate)  # maps × grid
     p_value = float((np.sum(t_calibration[:, 0] >= t_observed) + 1) / (len(calibrate) + 1))
@@ -363,12 +377,236 @@ def limit_gmu(
     )
 
 
-def _trained_statistic(train: np.ndarray, null_calibration: np.ndarray) -> CombinedStatistic:
-    """The combined statistic trained on ``train`` (maps × [0, grid…] × bands) at the
-    first Gμ where the training set's best band reaches 3σ (the last one if none)."""
+def _trained_statistic(
+    train: np.ndarray, null_calibration: np.ndarray, grid: Sequence[float], scale: float = 1.0
+) -> CombinedStatistic:
+    """The combined statistic trained on ``train`` (maps × [0, grid…] × bands): a Fisher
+    direction is fitted at every Gμ of ``grid`` (the response at low Gμ differs from
+    that at high Gμ: there the strings first dilute the contaminants' kurtosis), and the
+    one whose threshold — ``scale`` × its mean significance on the training maps
+    reaching 3σ (``scale`` √N for a survey of N patches) — is lowest is kept; it is
+    then standardised on ``null_calibration``, maps it was not chosen on."""
     null_train = train[:, 0]
-    z = band_significance(train[:, 1:], null_train)  # maps × grid × bands
-    best = np.nanmax(np.nanmean(z, axis=0), axis=1)  # per Gμ
-    reached = np.flatnonzero(best >= 3.0)
-    at = int(reached[0]) if reached.size else train.shape[1] - 2
-    return fit_combined(null_train, train[:, at + 1], null_calibration)
+    best, best_threshold = None, math.inf
+    for index in range(1, train.shape[1]):
+        try:
+            candidate = fit_combined(null_train, train[:, index], null_train)
+        except (ValueError, np.linalg.LinAlgError):
+            continue
+        mean = candidate(train[:, 1:]).mean(axis=0)
+        threshold = crossing(grid, scale * mean, 3.0)
+        if math.isfinite(threshold) and threshold < best_threshold:
+            best, best_threshold = index, threshold
+    at = train.shape[1] - 1 if best is None else best
+    return fit_combined(null_train, train[:, at], null_calibration)
+
+
+def survey_patches(settings: Settings, instrument: str | None) -> float:
+    """Independent patches of the map's size in the instrument's survey (1: no
+    instrument, a single patch)."""
+    if instrument is None:
+        return 1.0
+    area = instrument_preset(instrument).area_deg2
+    return max(area / patch_area_deg2(settings), 1.0)
+
+
+def string_share(null: NullSky, indices: Sequence[int]) -> float:
+    """The strings' pixel variance at Gμ = :data:`G_MU_SIMULATED` over the CMB's
+    expected one: 1 − α = share·(Gμ/G_MU_SIMULATED)² for the paper's α."""
+    settings = null.settings
+    strings = np.mean([string_map(null, int(i)).var() for i in indices])
+    spectrum = compute_cmb_spectrum(settings.cosmology)
+    cmb = expected_pixel_variance(spectrum, settings.map.n_pixels, settings.map.pixel_arcmin)
+    return float(strings / cmb)
+
+
+def alpha_of(g_mu: float, share: float) -> float:
+    """The paper's α of the strings of ``g_mu`` (1 − α: their share of the CMB's power)."""
+    return 1.0 - share * (g_mu / G_MU_SIMULATED) ** 2 if math.isfinite(g_mu) else math.nan
+
+
+def limit_case(
+    settings: Settings,
+    instrument: str | None,
+    contaminants: bool,
+    sims: int,
+    grid: Sequence[float],
+    jobs: int = 1,
+    progress: Callable[[Iterable, int], Iterable] | None = None,
+) -> dict[str, pd.DataFrame]:
+    """One case of the limits study: ``sims`` null maps of ``instrument`` (with or without
+    ``contaminants``) with strings at every Gμ of ``grid`` (dense: its every other point
+    is the coarse grid, whose thresholds are kept beside to show the refinement's
+    effect). Returns the tables "curve" (per Gμ: the combined statistic's and the best
+    band's mean significance, per patch and for the survey) and "thresholds" (one row)."""
+    null = null_sky(settings, instrument, contaminants=contaminants)
+    grid = sorted(float(g) for g in grid)
+    full = [0.0, *grid]
+    kurtosis = injection_kurtosis(null, range(sims), full, settings, None, None, jobs, progress)
+    train, calibrate = kurtosis[0::2], kurtosis[1::2]
+    patches = survey_patches(settings, instrument)
+    # one statistic trained for a patch's threshold, one for the survey's (lower Gμ)
+    trained = {
+        name: _trained_statistic(train, calibrate[:, 0], grid, scale)
+        for name, scale in (("patch", 1.0), ("survey", math.sqrt(patches)))
+    }
+    statistics = {name: value(calibrate) for name, value in trained.items()}  # maps × full
+    z = band_significance(calibrate[:, 1:], calibrate[:, 0])  # maps × grid × bands
+    n_bands = int(np.isfinite(z[0, 0]).sum())
+    level = look_elsewhere_level(n_bands)
+    band_mean = np.nanmean(z, axis=0)  # grid × bands
+    labels = _band_labels(settings)
+    share = string_share(null, range(min(sims, 10)))
+
+    def best_band_threshold(scale: float) -> tuple[float, str]:
+        crossings = [crossing(grid, scale * band_mean[:, b], level) for b in range(z.shape[2])]
+        finite = [(c, b) for b, c in enumerate(crossings) if math.isfinite(c)]
+        if not finite:
+            return math.nan, ""
+        value, band = min(finite)
+        return value, labels[band]
+
+    rows = {}
+    for name, scale in (("patch", 1.0), ("survey", math.sqrt(patches))):
+        t = statistics[name][:, 1:]
+        for which, values in (("fine", t), ("coarse", t[:, ::2])):
+            points = grid if which == "fine" else grid[::2]
+            value, low, high = threshold_with_interval(points, values, 3.0, scale)
+            rows[f"{name}_combined_{which}"] = value
+            rows[f"{name}_combined_{which}_low"] = low
+            rows[f"{name}_combined_{which}_high"] = high
+        rows[f"{name}_best_band"], rows[f"{name}_best_band_name"] = best_band_threshold(scale)
+    # expected 95 % limits of a string-free sky: per patch by the Neyman belt of the
+    # simulations, for the survey from its mean and scatter (√N·μ_t/σ_t reaches 1.645)
+    patch_t = statistics["patch"]
+    patch_limits = [neyman_upper_limit(value, grid, patch_t[:, 1:]) for value in patch_t[:, 0]]
+    rows["patch_expected_limit"] = float(np.median(patch_limits))
+    survey_t = statistics["survey"][:, 1:]
+    survey_z = math.sqrt(patches) * survey_t.mean(axis=0) / survey_t.std(axis=0, ddof=1)
+    rows["survey_expected_limit"] = crossing(grid, survey_z, stats.norm.isf(1 - CONFIDENCE))
+    thresholds = pd.DataFrame(
+        [
+            {
+                "instrument": instrument or "none",
+                "contaminants": bool(contaminants),
+                "null": null.describe(),
+                "area_deg2": patches * patch_area_deg2(settings),
+                "patches": patches,
+                "sims": sims,
+                "look_elsewhere_level": level,
+                "string_share": share,
+                **rows,
+            }
+        ]
+    )
+    for column in [
+        c
+        for c in thresholds.columns
+        if c.endswith(("_combined_fine", "_best_band", "_expected_limit"))
+    ]:
+        thresholds[column.replace("_fine", "") + "_alpha"] = alpha_of(
+            thresholds[column].iloc[0], share
+        )
+    curve = pd.DataFrame(
+        {
+            "g_mu": grid,
+            "alpha": [alpha_of(g, share) for g in grid],
+            "patch_combined": patch_t[:, 1:].mean(axis=0),
+            "patch_combined_scatter": patch_t[:, 1:].std(axis=0, ddof=1),
+            "survey_combined": math.sqrt(patches) * survey_t.mean(axis=0),
+            "patch_best_band": np.nanmax(band_mean, axis=1),
+        }
+    )
+    return {"curve": curve, "thresholds": thresholds}
+
+
+def _band_labels(settings: Settings) -> list[str]:
+    instances = transform_instances(settings.transforms)
+    return [f"{i.table_name} {band}" for i in instances for band in i.band_labels]
+
+
+def literature_limits() -> pd.DataFrame:
+    """The published Gμ limits and sensitivities that docs/limits.md and the limits
+    table set beside ours (package data ``data/gmu_literature.csv``, cited there)."""
+    text = resources.files("nongauss").joinpath("data/gmu_literature.csv").read_text()
+    return pd.read_csv(io.StringIO(text), comment="#")
+
+
+#: What each threshold column of the limits table is.
+LIMIT_COLUMNS = {
+    "patch_best_band": "3σ, best band, per patch",
+    "patch_combined_fine": "3σ, combined, per patch",
+    "survey_best_band": "3σ, best band, survey",
+    "survey_combined_fine": "3σ, combined, survey",
+    "survey_expected_limit": "95 % limit, survey",
+}
+
+
+def _shown_threshold(values: dict, name: str) -> str:
+    value = values[name]
+    if not math.isfinite(value):
+        return "> grid"
+    text = f"{value:.2g}"
+    low, high = values.get(f"{name}_low"), values.get(f"{name}_high")
+    if low is not None and math.isfinite(low) and math.isfinite(high):
+        text += f" [{low:.2g}, {high:.2g}]"
+    if name.endswith("best_band"):
+        text += f" ({values[name + '_name']})"
+    return text
+
+
+def render_gmu_limits(thresholds: pd.DataFrame) -> str:
+    """The limits table in Markdown: per instrument and contaminants, the smallest Gμ
+    detected at 3σ per patch and for the survey (best band with its look-elsewhere
+    effect, the combined statistic with its bootstrap interval), the expected 95 %
+    limit of a string-free survey and the combined statistic's gain; then the
+    literature."""
+    header = ["instrument", "contaminants", "area (deg²)", *LIMIT_COLUMNS.values(), "gain"]
+    rows = []
+    for row in thresholds.itertuples(index=False):
+        values = row._asdict()
+        best, combined = values["survey_best_band"], values["survey_combined_fine"]
+        gain = best / combined if math.isfinite(best) and math.isfinite(combined) else math.nan
+        rows.append(
+            [
+                values["instrument"],
+                "with" if values["contaminants"] else "without",
+                f"{values['area_deg2']:,.0f}",
+                *(_shown_threshold(values, name) for name in LIMIT_COLUMNS),
+                "—" if not math.isfinite(gain) else f"{gain:.2g}×",
+            ]
+        )
+    literature = literature_limits()
+    published = [
+        [
+            r.reference,
+            r.instrument,
+            r.statistic,
+            r.string_model,
+            r.contaminants,
+            f"{r.g_mu:.2g}",
+            r.kind,
+        ]
+        for r in literature.itertuples(index=False)
+    ]
+    return "\n".join(
+        [
+            "# Gμ limits: measured thresholds per patch and per survey, beside the literature",
+            "",
+            "Strings (our Kaiser-Stebbins segments) injected into simulated string-free "
+            "skies; a patch is one map of the study's geometry; a survey holds its "
+            "instrument's area in independent patches. Gain: the best band's survey "
+            "threshold over the combined statistic's. Intervals: 16-84 % bootstrap over "
+            "the simulations (docs/limits.md).",
+            "",
+            *markdown_table(header, rows),
+            "",
+            "## Published",
+            "",
+            *markdown_table(
+                ["reference", "instrument", "statistic", "strings", "contaminants", "Gμ", "kind"],
+                published,
+            ),
+            "",
+        ]
+    )

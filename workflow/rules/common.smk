@@ -137,6 +137,8 @@ PAPER_COMPARISON = f"{RESULTS}/tables/paper_comparison.{{extension}}"
 SUMMARY = f"{RESULTS}/summary.md"
 FALSE_DETECTION_LEVEL = f"{RESULTS}/stats/false_detections/{{level}}.h5"
 FALSE_DETECTIONS = f"{RESULTS}/tables/false_detections.{{extension}}"
+LIMIT_CASE = f"{RESULTS}/stats/limits/{{case}}.h5"
+GMU_LIMITS = f"{RESULTS}/tables/gmu_limits.{{extension}}"
 FIGURE = f"{RESULTS}/figures/{{name}}.png"
 ALPHA_FIGURE = f"{RESULTS}/figures/{{name}}_alpha_{{alpha}}.png"
 
@@ -224,6 +226,28 @@ MIXTURE_CONFIG = smk_section(
     *CONTAMINANT_SECTIONS,
 )
 COMPONENT_TWINS = STUDY["statistics"]["component_twins"]
+# The limits study's cases: {name: (instrument preset or None, with contaminants)}.
+LIMIT_CASES = {
+    f"{name}_{'with' if dirty else 'without'}": (
+        None if name == "none" else name,
+        dirty,
+    )
+    for name in STUDY["limits"]["instruments"]
+    for dirty in STUDY["limits"]["contaminants"]
+}
+LIMIT_CONFIG = smk_section(
+    "map",
+    "root_seed",
+    "boundary",
+    "transforms",
+    "mask",
+    "cosmology",
+    "ksz",
+    "strings",
+    "sources",
+    "tsz",
+    "limits",
+)
 # The false-detection skies (nongauss.contaminants) and what they depend on.
 CONTAMINANT_LEVELS = list(CONTAMINANT_LEVEL_NAMES)
 FALSE_DETECTION_CONFIG = smk_section(
@@ -381,6 +405,26 @@ def smk_paper_tables():
 
 def smk_final_targets():
     return (
+        smk_paper_targets()
+        + (
+            expand(FALSE_DETECTIONS, extension=["csv", "md"])
+            if STUDY["false_detections"]["enabled"]
+            else []
+        )
+        + (
+            expand(GMU_LIMITS, extension=["csv", "md"])
+            + [FIGURE.format(name="gmu_limits")]
+            if STUDY["limits"]["enabled"]
+            else []
+        )
+    )
+
+
+def smk_paper_targets():
+    """The paper's study (config key paper_study)."""
+    if not STUDY["paper_study"]:
+        return []
+    return (
         [
             KURTOSIS_TABLE,
             PRODUCTS_TABLE,
@@ -398,11 +442,6 @@ def smk_final_targets():
                 FIGURE.format(name="detection_by_study"),
             ]
             if COMPARISON
-            else []
-        )
-        + (
-            expand(FALSE_DETECTIONS, extension=["csv", "md"])
-            if STUDY["false_detections"]["enabled"]
             else []
         )
     )
