@@ -599,6 +599,11 @@ def simulate_command(args: argparse.Namespace) -> int:
         check_map_size=False,
     )
     check_output_path(out, (args.config,), size=8 * settings.map.n_pixels**2)
+    if args.component == "tsz" and settings.tsz_residual == 0:
+        raise InputError(
+            "tsz: tsz.residual is 0 (the default), an empty map; give a --config with "
+            "tsz: {residual: 0.1}, say"
+        )
     started = time.perf_counter()
     spectrum = None
     if args.component == "cmb":  # CAMB's C_ℓ: computed once per cosmology, then from disk
@@ -806,11 +811,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     sim = commands.add_parser(
         "simulate",
-        help="one map of the CMB, kinetic SZ or cosmic strings with the study's settings",
+        help="one map of a sky component (CMB, KSZ, strings, sources, tSZ residual)",
         description="Simulate one map (uK), realisation SEED, with the study's settings "
         "(or --config).",
     )
-    sim.add_argument("component", help="cmb, ksz or cs")
+    sim.add_argument("component", help="cmb, ksz, cs, ps (point sources) or tsz (the tSZ residual)")
     sim.add_argument("--seed", type=int, required=True, help="realisation number (>= 0)")
     sim.add_argument("--out", required=True, help="output file: .npy, .h5 or .fits")
     sim.add_argument("--config", help="a YAML config overriding the study's settings")

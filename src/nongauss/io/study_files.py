@@ -501,8 +501,8 @@ def write_frames(
             node = _ordered_group(handle, name)
             for column in frame.columns:
                 values = frame[column].to_numpy()
-                if values.dtype == object:
-                    values = values.astype(str).astype("S")
+                if values.dtype == object:  # text as UTF-8 bytes (μ, ′), read back decoded
+                    values = np.array([str(value).encode("utf-8") for value in values])
                 node.create_dataset(column, data=values)
 
 
