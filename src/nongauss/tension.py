@@ -382,25 +382,32 @@ def limit_gmu(
 def _trained_statistic(
     train: np.ndarray, null_calibration: np.ndarray, grid: Sequence[float], scale: float = 1.0
 ) -> CombinedStatistic:
-    """The combined statistic trained on ``train`` (maps × [0, grid…] × bands): a Fisher
-    direction is fitted at every Gμ of ``grid`` (the response at low Gμ differs from
-    that at high Gμ: there the strings first dilute the contaminants' kurtosis), and the
-    one whose threshold — ``scale`` × its mean significance on the training maps
-    reaching 3σ (``scale`` √N for a survey of N patches) — is lowest is kept; it is
-    then standardised on ``null_calibration``, maps it was not chosen on."""
-    null_train = train[:, 0]
-    best, best_threshold = None, math.inf
+    """The combined statistic trained on ``train`` (maps × [0, grid…] × bands).
+
+    A Fisher direction can be fitted at every Gμ of ``grid``: the response at low Gμ
+    differs from that at high Gμ (there the strings first dilute the contaminants'
+    kurtosis). The Gμ kept is the one whose direction gives the lowest threshold —
+    ``scale`` × the mean significance reaching 3σ (``scale`` √N for a survey of N
+    patches) — judged by two-fold cross-validation within ``train`` (fitted on one half,
+    scored on the other), since at low Gμ a direction fitted to a handful of maps also
+    fits their noise. The chosen direction is fitted on all of ``train`` and
+    standardised on ``null_calibration``, maps it was not chosen on."""
+    folds = (np.arange(train.shape[0]) % 2 == 0, np.arange(train.shape[0]) % 2 == 1)
+    best, best_threshold = train.shape[1] - 1, math.inf
     for index in range(1, train.shape[1]):
-        try:
-            candidate = fit_combined(null_train, train[:, index], null_train)
-        except (ValueError, np.linalg.LinAlgError):
+        curves = []
+        for fit_on, score_on in (folds, folds[::-1]):
+            try:
+                candidate = fit_combined(train[fit_on, 0], train[fit_on, index], train[score_on, 0])
+            except (ValueError, np.linalg.LinAlgError):
+                break
+            curves.append(candidate(train[score_on, 1:]).mean(axis=0))
+        if len(curves) < 2:
             continue
-        mean = candidate(train[:, 1:]).mean(axis=0)
-        threshold = crossing(grid, scale * mean, 3.0)
+        threshold = crossing(grid, scale * np.mean(curves, axis=0), 3.0)
         if math.isfinite(threshold) and threshold < best_threshold:
             best, best_threshold = index, threshold
-    at = train.shape[1] - 1 if best is None else best
-    return fit_combined(null_train, train[:, at], null_calibration)
+    return fit_combined(train[:, 0], train[:, best], null_calibration)
 
 
 def survey_patches(settings: Settings, instrument: str | None) -> float:
@@ -440,7 +447,8 @@ def limit_case(
     ``contaminants``) with strings at every Gμ of ``grid`` (dense: its every other point
     is the coarse grid, whose thresholds are kept beside to show the refinement's
     effect). Returns the tables "curve" (per Gμ: the combined statistic's and the best
-    band's mean significance, per patch and for the survey) and "thresholds" (one row)."""
+    band's mean significance, per patch and for the survey), "thresholds" (one row) and
+    "kurtosis" (every map's bands at every Gμ: the cached band statistics)."""
     null = null_sky(settings, instrument, contaminants=contaminants)
     grid = sorted(float(g) for g in grid)
     full = [0.0, *grid]
@@ -519,7 +527,12 @@ def limit_case(
             "patch_best_band": np.nanmax(band_mean, axis=1),
         }
     )
-    return {"curve": curve, "thresholds": thresholds}
+    bands = [f"{label}" for label in labels]
+    grid_index = np.repeat(np.arange(len(full))[None, :], sims, axis=0).ravel()
+    raw = pd.DataFrame(kurtosis.reshape(sims * len(full), -1), columns=bands)
+    raw.insert(0, "g_mu", np.asarray(full)[grid_index])
+    raw.insert(0, "map", np.repeat(np.arange(sims), len(full)))
+    return {"curve": curve, "thresholds": thresholds, "kurtosis": raw}
 
 
 def _band_labels(settings: Settings) -> list[str]:
