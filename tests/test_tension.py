@@ -31,7 +31,10 @@ def test_a_crossing_is_interpolated_in_log_gmu_between_its_brackets():
     assert crossing(grid, [0.0, 3.0, 6.0], 3.0) == pytest.approx(1e-7)
     value = crossing(grid, [0.0, 2.0, 6.0], 3.0)
     assert 1e-7 < value < 1e-6
-    assert value == pytest.approx(10 ** (-7 + 0.25))
+    # both brackets positive: straight in log-log, exact on a power law of Gμ
+    assert value == pytest.approx(10 ** (-7 + math.log(1.5) / math.log(3)))
+    power_law = [3 * (g / 1e-7) ** 4 for g in (1e-8, 3e-7)]
+    assert crossing([1e-8, 3e-7], power_law, 3.0) == pytest.approx(1e-7)
     assert math.isnan(crossing(grid, [0.0, 1.0, 2.0], 3.0))
     assert crossing(grid, [4.0, 5.0, 6.0], 3.0) == 1e-8
 

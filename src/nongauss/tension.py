@@ -67,6 +67,7 @@ __all__ = [
     "injection_kurtosis",
     "alpha_of",
     "limit_case",
+    "limit_case_from_kurtosis",
     "literature_limits",
     "render_gmu_limits",
     "limit_gmu",
@@ -207,7 +208,10 @@ def fit_combined(
 
 def crossing(grid: Sequence[float], values: Sequence[float], level: float) -> float:
     """The first Gμ where ``values`` (rising with Gμ) reach ``level``, interpolated
-    linearly in log Gμ between the grid points that bracket it; NaN if never, and the
+    between the grid points that bracket it: straight in log value against log Gμ when
+    both values are positive (the significance rises as a power of Gμ: linear
+    interpolation of a steep rise moved ACT-like thresholds by 15 % between a grid of
+    three and of six points a decade), else linear in the value; NaN if never, and the
     first grid point if already there."""
     grid, values = np.asarray(grid, dtype=np.float64), np.asarray(values, dtype=np.float64)
     above = np.flatnonzero(values >= level)
@@ -217,7 +221,10 @@ def crossing(grid: Sequence[float], values: Sequence[float], level: float) -> fl
     if i == 0:
         return float(grid[0])
     low, high = values[i - 1], values[i]
-    fraction = (level - low) / (high - low)
+    if low > 0 and level > 0:  # a power law in Gμ between them: straight in log-log
+        fraction = (math.log(level) - math.log(low)) / (math.log(high) - math.log(low))
+    else:
+        fraction = (level - low) / (high - low)
     log_g = math.log(grid[i - 1]) + fraction * (math.log(grid[i]) - math.log(grid[i - 1]))
     return math.exp(log_g)
 
@@ -453,6 +460,24 @@ def limit_case(
     grid = sorted(float(g) for g in grid)
     full = [0.0, *grid]
     kurtosis = injection_kurtosis(null, range(sims), full, settings, None, None, jobs, progress)
+    share = string_share(null, range(min(sims, 10)))
+    return limit_case_from_kurtosis(settings, instrument, contaminants, grid, kurtosis, share)
+
+
+def limit_case_from_kurtosis(
+    settings: Settings,
+    instrument: str | None,
+    contaminants: bool,
+    grid: Sequence[float],
+    kurtosis: np.ndarray,
+    share: float,
+) -> dict[str, pd.DataFrame]:
+    """:func:`limit_case`'s tables from its cached band statistics: ``kurtosis`` (maps ×
+    [0, grid…] × bands) and the strings' ``share`` of the CMB's variance at 10⁻⁶."""
+    null = null_sky(settings, instrument, contaminants=contaminants)
+    grid = sorted(float(g) for g in grid)
+    full = [0.0, *grid]
+    sims = kurtosis.shape[0]
     train, calibrate = kurtosis[0::2], kurtosis[1::2]
     patches = survey_patches(settings, instrument)
     # one statistic trained for a patch's threshold, one for the survey's (lower Gμ)
@@ -466,7 +491,6 @@ def limit_case(
     level = look_elsewhere_level(n_bands)
     band_mean = np.nanmean(z, axis=0)  # grid × bands
     labels = _band_labels(settings)
-    share = string_share(null, range(min(sims, 10)))
 
     def best_band_threshold(scale: float) -> tuple[float, str]:
         crossings = [crossing(grid, scale * band_mean[:, b], level) for b in range(z.shape[2])]
