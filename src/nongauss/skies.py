@@ -84,7 +84,13 @@ class NullSky:
 @dataclass(frozen=True)
 class NullSimulations:
     """``count`` null maps of ``sky`` (:func:`simulate_null_map` of 0 … count − 1), for
-    :func:`nongauss.analysis.analyse_against_null`."""
+    :func:`nongauss.analysis.analyse_against_null`.
+
+    >>> from nongauss.settings import settings_from_config
+    >>> sky = null_sky(settings_from_config({"map": {"n_pixels": 64}}, check_map_size=False))
+    >>> NullSimulations(sky, 20).count
+    20
+    """
 
     sky: NullSky
     count: int
@@ -110,6 +116,11 @@ def null_sky(
 
     ``settings.config`` keeps its transforms, boundary and mask rules; its sky sections
     become the null's: ``cmb.lensed`` on, ``cosmology.lensed`` off.
+
+    >>> from nongauss.settings import settings_from_config
+    >>> settings = settings_from_config({"map": {"n_pixels": 64}}, check_map_size=False)
+    >>> null_sky(settings, "so_lat").describe()[:46]
+    'lensed CMB + KSZ + sources below 4.7 mJy + Sim'
     """
     if instrument is not None:
         instrument_preset(instrument)  # an unknown name stops here, in one line

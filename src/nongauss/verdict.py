@@ -185,7 +185,14 @@ def null_reading(bands: pd.DataFrame, false_alarm: float = FALSE_ALARM) -> NullR
     whose |𝒦| exceeds what a fraction ``false_alarm`` of the null's own maps reach in
     their largest band; "string-like" when a ridgelet or curvelet band leads, else
     "cluster-like" (something the null lacks that wavelets see best), or "consistent
-    with the null"."""
+    with the null".
+
+    >>> table = pd.DataFrame({"transform": ["owt", "curvelet"], "band": ["1,3", "1,1"],
+    ...                       "null_normalised_kurtosis": [1.2, 9.0]})
+    >>> table.attrs.update(null="a null", n_null=20, null_largest=[2.0, 3.0, 3.5, 2.5])
+    >>> null_reading(table).kind
+    'string-like'
+    """
     largest_null = np.asarray(bands.attrs["null_largest"], dtype=np.float64)
     largest_null = largest_null[np.isfinite(largest_null)]
     threshold = float(np.quantile(largest_null, 1 - false_alarm))
