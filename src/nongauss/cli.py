@@ -167,7 +167,14 @@ ANNOUNCE_SECONDS, ANNOUNCE_BYTES = 10.0, 1e9
 
 
 def check_analysis_cost(
-    shape, settings, chosen, n_twins: int, ignore_limit: bool, jobs: int = 1
+    shape,
+    settings,
+    chosen,
+    n_twins: int,
+    ignore_limit: bool,
+    jobs: int = 1,
+    what: str = "twins",
+    command: str = "analyse",
 ) -> None:
     """Say what a large analysis will cost before it starts; refuse it above the
     machine's available memory unless --ignore-memory-limit."""
@@ -178,7 +185,7 @@ def check_analysis_cost(
     cost = estimate_cost(shape, settings, chosen, n_maps=1 + n_twins)
     if cost.seconds > ANNOUNCE_SECONDS or cost.bytes > ANNOUNCE_BYTES:
         print(
-            f"nongauss analyse: a {shape[0]}×{shape[1]} map and {n_twins} twins: "
+            f"nongauss {command}: a {shape[0]}×{shape[1]} map and {n_twins} {what}: "
             f"{cost.describe()} (one core, estimated)",
             file=sys.stderr,
         )
@@ -554,7 +561,9 @@ def limit_command(args: argparse.Namespace) -> int:
         raise InputError(f"a limit needs a square map (the null skies are), got {image.shape}")
     settings = _settings(args.config, image.shape)
     grid = np.geomspace(low, high, int(points))
-    check_analysis_cost(image.shape, settings, None, args.sims * (len(grid) + 1), False, args.jobs)
+    analyses = args.sims * (len(grid) + 1)
+    what = "analyses (simulations × Gμ)"
+    check_analysis_cost(image.shape, settings, None, analyses, False, args.jobs, what, "limit")
     result = limit_gmu(
         image,
         settings,
