@@ -214,19 +214,26 @@ def crossing(grid: Sequence[float], values: Sequence[float], level: float) -> fl
     three and of six points a decade), else linear in the value; NaN if never, and the
     first grid point if already there."""
     grid, values = np.asarray(grid, dtype=np.float64), np.asarray(values, dtype=np.float64)
-    above = np.flatnonzero(values >= level)
-    if above.size == 0:
-        return math.nan
-    i = int(above[0])
-    if i == 0:
-        return float(grid[0])
+    i = _first(values >= level)
+    if i is None or i == 0:
+        return math.nan if i is None else float(grid[0])
     low, high = values[i - 1], values[i]
     if low > 0 and level > 0:  # a power law in Gμ between them: straight in log-log
         fraction = (math.log(level) - math.log(low)) / (math.log(high) - math.log(low))
     else:
         fraction = (level - low) / (high - low)
-    log_g = math.log(grid[i - 1]) + fraction * (math.log(grid[i]) - math.log(grid[i - 1]))
-    return math.exp(log_g)
+    return _between_in_log(grid, i, fraction)
+
+
+def _first(condition: np.ndarray) -> int | None:
+    """The first index where ``condition`` holds, None if nowhere."""
+    where = np.flatnonzero(condition)
+    return int(where[0]) if where.size else None
+
+
+def _between_in_log(grid: np.ndarray, i: int, fraction: float) -> float:
+    """The Gμ ``fraction`` of the way from grid point i − 1 to i, in log Gμ."""
+    return math.exp(math.log(grid[i - 1]) + fraction * (math.log(grid[i]) - math.log(grid[i - 1])))
 
 
 def threshold_with_interval(
@@ -263,15 +270,11 @@ def neyman_upper_limit(
 
 
 def _falling_crossing(grid: np.ndarray, fractions: np.ndarray, level: float) -> float:
-    at_or_below = np.flatnonzero(fractions <= level)
-    if at_or_below.size == 0:
-        return math.inf
-    i = int(at_or_below[0])
-    if i == 0:
-        return float(grid[0])
+    i = _first(fractions <= level)
+    if i is None or i == 0:
+        return math.inf if i is None else float(grid[0])
     high, low = fractions[i - 1], fractions[i]
-    fraction = (high - level) / (high - low)
-    return math.exp(math.log(grid[i - 1]) + fraction * (math.log(grid[i]) - math.log(grid[i - 1])))
+    return _between_in_log(grid, i, (high - level) / (high - low))
 
 
 @dataclass(frozen=True)
