@@ -304,9 +304,10 @@ def test_a_segment_along_an_axis_is_the_tent_step_at_the_pixel_centres():
     rows = np.arange(64) - 20.5
     expected_column = np.sign(rows) * np.clip(1 - np.abs(rows) / 8.0, 0, None)
     np.testing.assert_allclose(image[:, 32], -expected_column, atol=1e-6)
-    # the end at u = 10 cuts pixel 42 in half; pixel 43 is outside
-    np.testing.assert_allclose(image[:, 32 + 10], -0.5 * expected_column, atol=1e-3)
-    assert np.all(image[:, 32 + 11] == 0) and np.all(image[:, 32 - 11] == 0)
+    # the end at u = 10 cuts pixel 42 in half; pixel 43 is outside (zero to the
+    # rounding of the inverse Laplacian's FFTs)
+    np.testing.assert_allclose(image[:, 32 + 10], -0.5 * expected_column, atol=1e-12)
+    assert np.abs(image[:, [32 - 11, 32 + 11]]).max() < 1e-12
 
 
 @pytest.mark.parametrize("along", [(0.6, 0.8), (0.995, 0.0998749), (0.0, 1.0)])
@@ -320,6 +321,54 @@ def test_a_segment_is_its_pixel_average(along):
     assert np.sqrt((error**2).sum() / (reference**2).sum()) < 0.006
     assert np.abs(error).max() < 0.04
     assert (np.abs(error) > 0.01).sum() <= 4  # the four corners
+
+
+def _mixed_segments():
+    """Segments of every kind the painters meet: across the torus's edges, clipped ones
+    centred outside the map, along an axis and on pixel centres, exactly diagonal,
+    shorter than a pixel (both ends in one strip), long and narrow, wide and short."""
+    rng = np.random.default_rng(7)
+    angles = np.concatenate([[0.0, np.pi / 2, np.pi / 4, 3 * np.pi / 4], rng.uniform(0, np.pi, 16)])
+    along = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    centre = rng.uniform(0, 64, (20, 2))
+    centre[:2] = [[20.0, 31.0], [17.0, 40.0]]  # on pixel centres, along the axes
+    centre[2] = [63.7, 0.2]  # across the torus's corner
+    half_length = rng.uniform(0.05, 25, 20)
+    half_length[4:6] = [0.1, 0.6]  # shorter than the strips are wide
+    half_width = rng.uniform(2.0, 20, 20)
+    wraps = np.ones(20, bool)
+    wraps[-4:] = False  # clipped, some centred outside the map
+    centre[-2:] = [[-30.0, 20.0], [40.0, 90.0]]
+    half_length[-4:], half_width[-4:] = [60, 80, 70, 45], [50, 40, 35, 60]
+    return Segments(
+        slice_of=np.zeros(20, dtype=np.int64),
+        centre=centre,
+        along=along,
+        half_length=half_length,
+        half_width=half_width,
+        amplitude=rng.normal(0, 50, 20),
+        wraps=wraps,
+    )
+
+
+def test_the_painter_by_lines_equals_the_painter_by_windows():
+    # The map from each segment's five lines (pixel averages where a line crosses a
+    # pixel, the Laplacian's jumps between pixel centres, inverted on the torus, and the
+    # mean from one pixel) against the same pixel averages evaluated pixel by pixel
+    # over each segment's window (float32 positions there: ~1e-4 of a pixel).
+    from nongauss.sims.strings import _paint_sparse, _paint_windows
+
+    segments = _mixed_segments()
+    by_lines, by_windows = _paint_sparse(segments, 64), _paint_windows(segments, 64)
+    scale = np.abs(by_windows).max()
+    assert scale > 10
+    np.testing.assert_allclose(by_lines, by_windows, atol=2e-5 * scale)
+    # one segment at a time: each of them right alone, not only on the whole
+    for k in range(segments.slice_of.size):
+        one = Segments(*(getattr(segments, f)[k : k + 1] for f in Segments.__dataclass_fields__))
+        np.testing.assert_allclose(
+            _paint_sparse(one, 64), _paint_windows(one, 64), atol=2e-5 * scale, err_msg=str(k)
+        )
 
 
 def test_overlapping_windows_of_one_batch_add_up_and_wrap():

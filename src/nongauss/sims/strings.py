@@ -17,7 +17,7 @@ larger ones are drawn over the map and their reach and clipped at its edges.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 
 import numpy as np
@@ -181,14 +181,24 @@ def _ramp_moments(x: np.ndarray, h1: np.ndarray, h2: np.ndarray, ab: np.ndarray)
     """(C, R) at ``x``: the CDF of the trapezoid a pixel's coordinate across a line of
     direction (a, b) spreads over (widths a and b), and its integral (the smoothed ramp),
     as second differences of r²/2 and r³/6 (r = max(·, 0)); exact, stable for
-    |x| ≤ h1 = (a + b)/2, where alone they are used."""
+    |x| ≤ h1 = (a + b)/2, where alone they are used. A line along an axis (b < 10⁻⁶,
+    where the differences lose their digits) spreads a box of width a: its own, exact
+    to O(b), formulas."""
     c = np.zeros_like(x)
     r = np.zeros_like(x)
     for shift, sign in ((h1, 1.0), (h2, -1.0), (-h2, -1.0), (-h1, 1.0)):
         t = np.maximum(x + shift, 0.0)
         c += sign * t * t / 2
         r += sign * t * t * t / 6
-    return c / ab, r / ab
+    c /= np.maximum(ab, 1e-12)
+    r /= np.maximum(ab, 1e-12)
+    box = np.flatnonzero(h1 - h2 < 1e-6)
+    if box.size:
+        width = (h1 + h2)[box]
+        inside = np.clip(x[box] + 0.5 * width, 0.0, width)
+        c[box] = inside / width
+        r[box] = inside * inside / (2 * width)
+    return c, r
 
 
 def _smoothed_heaviside(x, h1, h2, ab):
@@ -212,7 +222,6 @@ def _pixel_profile(u, w, half_length, half_width, a, b):
     sign(w) − w/W + [r(w − W) − r(−w − W)]/W, and along, H(u + L) − H(u − L), each
     averaged over the pixel (the product of the two averages: exact but at the few
     pixels of a segment's corners). Float64, 1-D arrays of equal length."""
-    b = np.maximum(b, 1e-3)  # a line along an axis: a box of width 1 (the limit, to 1e-3)
     h1, h2, ab = 0.5 * (a + b), 0.5 * np.abs(a - b), a * b
     across = (
         2 * _smoothed_heaviside(w, h1, h2, ab)
@@ -279,6 +288,28 @@ def _paint_batch(image, segments: Segments, start: np.ndarray, side: int) -> Non
 def paint_segments(segments: Segments, n_pixels: int) -> np.ndarray:
     """The map (float64, μK) of ``segments``: each the pixel average of its tent-step.
 
+    Segments at least two pixels wide across (W ≥ 2: every one of a 1.5′ map) are
+    painted by their lines (_paint_sparse: the work goes with their lengths); narrower
+    ones window by window (_paint_windows: with their areas, which are then small).
+    """
+    image = np.zeros((n_pixels, n_pixels))
+    if segments.slice_of.size == 0:  # a sparse network: no string
+        return image
+    wide = segments.half_width >= _MIN_SPARSE_WIDTH
+    for chosen, painter in ((wide, _paint_sparse), (~wide, _paint_windows)):
+        if chosen.any():
+            fields = Segments.__dataclass_fields__
+            image += painter(Segments(*(getattr(segments, f)[chosen] for f in fields)), n_pixels)
+    return image
+
+
+_MIN_SPARSE_WIDTH = 2.0  # pixels: the lines across then lie ≥ 2 apart (see _strips)
+
+
+def _paint_windows(segments: Segments, n_pixels: int) -> np.ndarray:
+    """The map of ``segments`` painted over square windows, each pixel's value its
+    centre's where no line crosses it and the exact average where one does.
+
     Windows are squares: a wrapping segment's of side 2·reach + 1 around its centre, a
     clipped one's of the longer side of its square's overlap with the map. Segments are
     grouped by slice and by window (steps of 25 %) and painted in batches of bounded
@@ -319,6 +350,451 @@ def paint_segments(segments: Segments, n_pixels: int) -> np.ndarray:
             chosen = Segments(*(getattr(segments, f)[batch] for f in fields))
             _paint_batch(image, chosen, corner, group_side)
     return image
+
+
+# --- The sparse painter: a segment's imprint is linear but on five lines ---------------
+#
+# Each pixel of a map is P = Λ + E: Λ the imprint's value at the pixel's centre, E the
+# pixel average less that value. E is zero but in the pixels its lines cross (the step,
+# the tent's two edges, the two ends), and the 5-point Laplacian of Λ is zero but at
+# pixels whose neighbour lies in another linear piece (a jump of the piece across an
+# edge between two pixel centres). So the map is E plus the inverse Laplacian (on the
+# torus, by FFT) of those jumps, plus its mean, fixed by one pixel evaluated directly:
+# the work goes with the segments' lengths, not their areas (docs/simulations.md).
+
+_MARGIN = 0.01  # pixels: strips generated this much wider than the sources they own
+_NO_CLIP = 1 << 40
+
+
+def _lattice_points(centre, tangent, half_length, half_width, offset, low, high, walk):
+    """Lattice points x = (i, j) + ``offset`` within strips |(x − c)·t̂| ≤ ℓ,
+    |(x − c)·n̂| ≤ η (n̂ = t̂ rotated by 90°), i and j within [low, high] (per strip,
+    two columns each): (strip, i, j), each point of a strip once. Vectorised over
+    strips; ``walk`` "rows" or "columns" walks those (an edge lattice: one edge a line
+    crosses per row, or per column), "auto" the rows of strips along the rows and the
+    columns of the others (pixels: a few a row)."""
+    if walk == "auto":
+        along_rows = np.abs(tangent[:, 0]) >= np.abs(tangent[:, 1])
+    else:
+        along_rows = np.full(centre.shape[0], walk == "rows")
+    parts = []
+    for rows_major in (True, False):
+        chosen = np.flatnonzero(along_rows == rows_major)
+        if chosen.size == 0:
+            continue
+        axes = slice(None) if rows_major else slice(None, None, -1)
+        strip, first, second = _row_walk(
+            centre[chosen][:, axes],
+            tangent[chosen][:, axes],
+            half_length[chosen],
+            half_width[chosen],
+            offset[axes],
+            low[chosen][:, axes],
+            high[chosen][:, axes],
+        )
+        i, j = (first, second) if rows_major else (second, first)
+        parts.append((chosen[strip], i, j))
+    if not parts:
+        empty = np.zeros(0, np.int64)
+        return empty, empty, empty
+    return tuple(np.concatenate(p) for p in zip(*parts, strict=True))
+
+
+def _expand(lower: np.ndarray, upper: np.ndarray):
+    """(owner, value) of every integer in [lower_k, upper_k], each interval in turn."""
+    counts = np.maximum(upper - lower + 1, 0)
+    owner = np.repeat(np.arange(counts.size), counts)
+    starts = np.cumsum(counts) - counts
+    return owner, lower[owner] + (np.arange(owner.size) - starts[owner])
+
+
+def _interval(alpha, beta, bound):
+    """The z with |α + βz| ≤ bound: (low, high), every z or none when β is 0."""
+    flat = np.flatnonzero(np.abs(beta) < 1e-12)
+    if flat.size:
+        beta = beta.copy()
+        beta[flat] = 1.0
+    z_a, z_b = (-bound - alpha) / beta, (bound - alpha) / beta
+    low, high = np.minimum(z_a, z_b), np.maximum(z_a, z_b)
+    if flat.size:
+        inside = np.abs(alpha[flat]) <= bound[flat]
+        low[flat] = np.where(inside, -np.inf, np.inf)
+        high[flat] = np.where(inside, np.inf, -np.inf)
+    return low, high
+
+
+def _integers(low, high, first, last):
+    """ceil(low) and floor(high), within [first, last], as int64 (infinities bounded)."""
+    low = np.maximum(np.ceil(np.clip(low, -1e15, 1e15)), first)
+    high = np.minimum(np.floor(np.clip(high, -1e15, 1e15)), last)
+    return low.astype(np.int64), high.astype(np.int64)
+
+
+def _row_walk(centre, tangent, half_length, half_width, offset, low, high):
+    """_lattice_points walking rows: per row the interval of columns in the strip,
+    z ∈ y·m ± h for each of the two constraints (slopes and half-widths per strip)."""
+    t0, t1 = tangent[:, 0], tangent[:, 1]
+    reach = half_length * np.abs(t0) + half_width * np.abs(t1)
+    row_low, row_high = centre[:, 0] - reach - offset[0], centre[:, 0] + reach - offset[0]
+    # across, |−y t₁ + z t₀| ≤ η, and along, |y t₀ + z t₁| ≤ ℓ; a constraint whose
+    # z-coefficient is 0 bounds only y, which the rows' reach already does
+    flat_across, flat_along = np.abs(t0) < 1e-12, np.abs(t1) < 1e-12
+    slope_across = np.where(flat_across, 0.0, t1 / np.where(flat_across, 1.0, t0))
+    half_across = np.where(flat_across, np.inf, half_width / np.maximum(np.abs(t0), 1e-300))
+    slope_along = np.where(flat_along, 0.0, -t0 / np.where(flat_along, 1.0, t1))
+    half_along = np.where(flat_along, np.inf, half_length / np.maximum(np.abs(t1), 1e-300))
+    # only the rows where the strip's centre line is within reach of the allowed columns
+    # (a clipped segment's strips run far beyond the map)
+    shift = centre[:, 1] - offset[1]
+    middle, half = 0.5 * (low[:, 1] + high[:, 1]) - shift, 0.5 * (high[:, 1] - low[:, 1])
+    y_low, y_high = _interval(-middle, slope_across, half + 1 + half_across)
+    row_low = np.maximum(row_low, y_low + centre[:, 0] - offset[0])
+    row_high = np.minimum(row_high, y_high + centre[:, 0] - offset[0])
+    strip, rows = _expand(*_integers(row_low, row_high, low[:, 0], high[:, 0]))
+    y = rows + (offset[0] - centre[strip, 0])
+    z_across, z_along = y * slope_across[strip], y * slope_along[strip]
+    h_across, h_along, z_shift = half_across[strip], half_along[strip], shift[strip]
+    z_low = np.maximum(z_across - h_across, z_along - h_along) + z_shift
+    z_high = np.minimum(z_across + h_across, z_along + h_along) + z_shift
+    line, cols = _expand(*_integers(z_low, z_high, low[strip, 1], high[strip, 1]))
+    return strip[line], rows[line], cols
+
+
+def _frame(segments: Segments, index: np.ndarray):
+    """Per point: its segment's centre and direction (gathered once for many uses)."""
+    return (
+        segments.centre[index, 0],
+        segments.centre[index, 1],
+        segments.along[index, 0],
+        segments.along[index, 1],
+    )
+
+
+def _across_along(frame, rows, cols):
+    """(u, w) of points (rows, cols) in their segments' frames, pixels, float64: one
+    expression for every use, so that a pixel gets one piece wherever it is asked."""
+    c0, c1, a0, a1 = frame
+    d0 = rows - c0
+    d1 = cols - c1
+    return d0 * a0 + d1 * a1, d1 * a0 - d0 * a1
+
+
+def _piece(u, w, half_length, half_width):
+    """Which linear piece a point is in: +1 or −1 (the step's sides), 0 outside
+    (−L < u ≤ L and |w| < W, the conventions of the pixel averages' steps)."""
+    inside = (np.abs(w) < half_width) & (u > -half_length) & (u <= half_length)
+    return inside * (2.0 * (w > 0) - 1.0)
+
+
+def _piece_value(piece, w, half_width):
+    """The unit imprint's linear piece ``piece`` extended to a point at ``w``."""
+    return piece * (1.0 - piece * w / half_width)  # piece − w/W, or 0 outside
+
+
+def _deviations(x, h1, h2, ab, ramp: bool):
+    """A pixel average less the centre value, for a line at normal offset ``x``: of
+    the step, C(x) − H(x) (odd), and if ``ramp`` of max(x, 0), R(x) − max(x, 0) (even);
+    both exactly zero beyond h1 (x is clipped there, where they vanish)."""
+    x = np.clip(x, -h1, h1)
+    c, r = _ramp_moments(x, h1, h2, ab) if ramp else (_step_moment(x, h1, h2, ab), None)
+    c -= x > 0
+    if ramp:
+        r -= np.maximum(x, 0.0)
+    return c, r
+
+
+def _step_moment(x, h1, h2, ab):
+    """The first of _ramp_moments alone (the trapezoid's CDF; a box's along an axis)."""
+    c = np.zeros_like(x)
+    for shift, sign in ((h1, 0.5), (h2, -0.5), (-h2, -0.5), (-h1, 0.5)):
+        t = np.maximum(x + shift, 0.0)
+        c += sign * t * t
+    c /= np.maximum(ab, 1e-12)
+    box = np.flatnonzero(h1 - h2 < 1e-6)
+    if box.size:
+        width = (h1 + h2)[box]
+        c[box] = np.clip(x[box] + 0.5 * width, 0.0, width) / width
+    return c
+
+
+_LINES, _ENDS = (0, 1, 2), (3, 4)  # strip labels: w = −W, 0, W; the ends u ≥ 0, u < 0
+_LATTICES = (  # (offset of the lattice from the pixel centres, step to an edge's far end)
+    ((0.0, 0.0), None),
+    ((0.0, 0.5), (0, 1)),
+    ((0.5, 0.0), (1, 0)),
+)
+
+
+def _reaches(segments: Segments, step):
+    """(ρ_u, ρ_w): how far in u and in w a source of a lattice lies from the line that
+    makes it: a pixel's centre from a line crossing the pixel (its projection's
+    half-width, (|a₀| + |a₁|)/2, on either axis), an edge's midpoint from a line
+    crossing the edge (half the edge's length times its component on the axis)."""
+    a0, a1 = np.abs(segments.along[:, 0]), np.abs(segments.along[:, 1])
+    if step is None:
+        h1 = 0.5 * (a0 + a1)
+        return h1, h1
+    return (0.5 * a1, 0.5 * a0) if step == (0, 1) else (0.5 * a0, 0.5 * a1)
+
+
+@dataclass(frozen=True)
+class _Strips:
+    """Strips round a segment's five lines that together hold every source of a
+    lattice, and the rule that gives each point one strip: the lines (labels 0-2)
+    own |u| < τ, the ends (3: u ≥ 0, 4: u < 0) the rest. (The two end strips of a
+    segment shorter than they are wide overlap; u's sign still parts them.)"""
+
+    segment: np.ndarray
+    label: np.ndarray
+    centre: np.ndarray
+    tangent: np.ndarray
+    half_length: np.ndarray
+    half_width: np.ndarray
+    threshold: np.ndarray  # τ, per segment
+
+
+def _strips(segments: Segments, reach_u, reach_w, labels) -> _Strips:
+    """The strips of ``labels`` (see _Strips), with margins of _MARGIN."""
+    centre, along = segments.centre, segments.along
+    across = np.stack([-along[:, 1], along[:, 0]], axis=1)
+    length, width = segments.half_length, segments.half_width
+    thin_u, thin_w = reach_u + 2 * _MARGIN, reach_w + 2 * _MARGIN
+    threshold = length - reach_u - _MARGIN
+    every, lines = np.arange(length.size), np.flatnonzero(threshold > 0)
+    shift = length[:, None] * along
+    table = {  # label: (segments, centre, tangent, half-length, half-width)
+        3: (every, centre + shift, across, width + thin_w, thin_u),
+        4: (every, centre - shift, across, width + thin_w, thin_u),
+    }
+    for label in _LINES:
+        offset = (label - 1) * width[lines, None] * across[lines]
+        table[label] = (
+            lines,
+            centre[lines] + offset,
+            along[lines],
+            (threshold + _MARGIN)[lines],
+            thin_w[lines],
+        )
+    chosen = [table[label] for label in labels]
+    return _Strips(
+        np.concatenate([c[0] for c in chosen]),
+        np.concatenate(
+            [np.full(c[0].size, label) for label, c in zip(labels, chosen, strict=True)]
+        ),
+        *(np.concatenate([c[k] for c in chosen]) for k in range(1, 5)),
+        threshold,
+    )
+
+
+def _owned_points(segments: Segments, strips: _Strips, offset, step, n: int):
+    """The lattice points of ``strips`` that their strip owns: (segment, label, i, j, u,
+    w, frame), (u, w) at the point (a pixel's centre or an edge's midpoint)."""
+    wraps = segments.wraps[strips.segment]
+    low = np.where(wraps[:, None], -_NO_CLIP, np.zeros((1, 2), np.int64))
+    high = np.where(wraps[:, None], _NO_CLIP, np.full((1, 2), n - 1))
+    if step is not None:  # a clipped segment's edges with one end in the map
+        low = low - np.where(wraps[:, None], 0, np.array(step)[None, :])
+    walk = "auto" if step is None else ("rows" if step == (0, 1) else "columns")
+    strip, i, j = _lattice_points(
+        strips.centre,
+        strips.tangent,
+        strips.half_length,
+        strips.half_width,
+        np.array(offset),
+        low,
+        high,
+        walk,
+    )
+    k, label = strips.segment[strip], strips.label[strip]
+    frame = _frame(segments, k)
+    u, w = _across_along(frame, i + offset[0], j + offset[1])
+    # the owner (labels of _Strips), in arithmetic: np.where is slow on random masks
+    at_ends = np.abs(u) >= strips.threshold[k]
+    end = 3 + (u < 0)
+    half = 0.5 * segments.half_width[k]
+    line = 1 + (w > half).view(np.int8) - (w < -half).view(np.int8)
+    owner = line + at_ends * (end - line)
+    return k, owner == label, i, j, u, w, frame
+
+
+def _pixel_excess(segments: Segments, strips: _Strips, ends: bool, n: int):
+    """E, each pixel's average less its centre value, of the pixels the strips own
+    (strips of the lines alone, or of the ends): (flat indices, values)."""
+    k, owned, i, j, u, w, _ = _owned_points(segments, strips, (0.0, 0.0), None, n)
+    along = np.abs(segments.along[k])
+    a = np.maximum(along[:, 0], along[:, 1])
+    b = np.minimum(along[:, 0], along[:, 1])
+    h1, h2, ab = 0.5 * (a + b), 0.5 * np.abs(a - b), a * b
+    length, width = segments.half_length[k], segments.half_width[k]
+    # e_w: the across average's deviation at the nearest line across (w = sW)
+    sign = (w > 0.5 * width) * 1.0 - (w < -0.5 * width)
+    step_dev, ramp_dev = _deviations(w - sign * width, h1, h2, ab, ramp=True)
+    value = (sign == 0) * 2 * step_dev + ramp_dev * sign / width
+    if ends:  # E = A_c e_u + e_w (B_c + e_u); along the lines E = e_w
+        deviation_u = (
+            _deviations(u + length, h1, h2, ab, ramp=False)[0]
+            - _deviations(u - length, h1, h2, ab, ramp=False)[0]
+        )
+        across_centre = _piece_value((np.abs(w) < width) * (2.0 * (w > 0) - 1.0), w, width)
+        box = (u > -length) & (u <= length)  # the centre's, as _piece has it
+        value = across_centre * deviation_u + value * (box + deviation_u)
+    value *= 0.5 * segments.amplitude[k] * owned
+    return _flat_index(n, i, j, segments.wraps[k]), value
+
+
+def _edge_jumps(segments: Segments, strips: _Strips, offset, step, n: int):
+    """The 5-point Laplacian of the centre values from the edges (i, j)-(i, j) + ``step``
+    the strips own: at each end, the far end's value less its own piece's value
+    extended to the far end (zero but where the two ends lie in different pieces):
+    (flat indices, values)."""
+    k, owned, i, j, _, _, frame = _owned_points(segments, strips, offset, step, n)
+    i_far, j_far = i + step[0], j + step[1]
+    length, width = segments.half_length[k], segments.half_width[k]
+    u_near, w_near = _across_along(frame, i.astype(np.float64), j.astype(np.float64))
+    u_far, w_far = _across_along(frame, i_far.astype(np.float64), j_far.astype(np.float64))
+    near = _piece(u_near, w_near, length, width)
+    far = _piece(u_far, w_far, length, width)
+    scale, wraps = 0.5 * segments.amplitude[k] * owned, segments.wraps[k]
+    to_near = _piece_value(far, w_far, width) - _piece_value(near, w_far, width)
+    to_far = _piece_value(near, w_near, width) - _piece_value(far, w_near, width)
+    flat = np.concatenate([_flat_index(n, i, j, wraps), _flat_index(n, i_far, j_far, wraps)])
+    return flat, np.concatenate([scale * to_near, scale * to_far])
+
+
+_CHUNK = 1 << 17  # lattice points a chunk: its temporaries stay in cache
+
+
+def _chunks(strips: _Strips, n: int):
+    """The strips in consecutive runs of about _CHUNK lattice points (estimated)."""
+    t = np.abs(strips.tangent).max(axis=1)
+    rows = np.minimum(2 * (strips.half_length * t + strips.half_width) + 2, n + 3)
+    estimate = np.cumsum(rows * (3 * strips.half_width + 2))
+    bounds = np.searchsorted(estimate, np.arange(_CHUNK, estimate[-1], _CHUNK))
+    for start, stop in zip(
+        np.concatenate([[0], bounds]), np.concatenate([bounds, [estimate.size]]), strict=True
+    ):
+        if stop > start:
+            part = slice(start, stop)
+            yield replace(
+                strips,
+                segment=strips.segment[part],
+                label=strips.label[part],
+                centre=strips.centre[part],
+                tangent=strips.tangent[part],
+                half_length=strips.half_length[part],
+                half_width=strips.half_width[part],
+            )
+
+
+def _paint_sparse(segments: Segments, n_pixels: int) -> np.ndarray:
+    """The map of segments whose lines lie at least two pixels apart across (W ≥ 2)."""
+    n = n_pixels
+    sources = {"excess": ([], []), "jumps": ([], [])}  # E; the Laplacian of Λ
+    for offset, step in _LATTICES:
+        reach_u, reach_w = _reaches(segments, step)
+        groups = (_LINES, _ENDS) if step is None else (_LINES + _ENDS,)
+        for labels in groups:
+            strips = _strips(segments, reach_u, reach_w, labels)
+            if strips.segment.size == 0:
+                continue
+            for part in _chunks(strips, n):
+                if step is None:
+                    flat, value = _pixel_excess(segments, part, labels == _ENDS, n)
+                    target = sources["excess"]
+                else:
+                    flat, value = _edge_jumps(segments, part, offset, step, n)
+                    target = sources["jumps"]
+                target[0].append(flat)
+                target[1].append(value)
+    flat, value = _clipped_edges(segments, n)
+    sources["jumps"][0].append(flat)
+    sources["jumps"][1].append(value)
+    excess, jumps = (
+        np.bincount(np.concatenate(flat), weights=np.concatenate(value), minlength=n * n + 1)[
+            : n * n
+        ].reshape(n, n)
+        for flat, value in sources.values()
+    )
+    image = excess + _inverse_laplacian(jumps)
+    # the mean, which the Laplacian does not see: one pixel, (0, 0), evaluated directly
+    image += _pixel_value(segments, n, 0, 0) - image[0, 0]
+    return image
+
+
+def _flat_index(n: int, rows, cols, wraps) -> np.ndarray:
+    """Flat indices into an n² map, wrapped on the torus where ``wraps``, else n² (a
+    bin dropped) for a point outside the map."""
+    flat = (rows % n) * n + cols % n
+    outside = ~wraps & ((rows < 0) | (rows >= n) | (cols < 0) | (cols >= n))
+    if outside.any():
+        flat[outside] = n * n
+    return flat
+
+
+def _clipped_edges(segments: Segments, n: int):
+    """A clipped segment is cut at the map's edges, which the torus joins: at an edge
+    pixel the Laplacian takes the far side's centre value for the one beyond the edge
+    (flat indices, values)."""
+    clipped = np.flatnonzero(~segments.wraps)
+    k = np.repeat(clipped, n)
+    frame = _frame(segments, k)
+    line = np.tile(np.arange(n), clipped.size).astype(np.float64)
+    length, width = segments.half_length[k], segments.half_width[k]
+    scale = 0.5 * segments.amplitude[k]
+
+    def centre_value(rows, cols):
+        u, w = _across_along(frame, rows, cols)
+        return scale * _piece_value(_piece(u, w, length, width), w, width)
+
+    flat, values = [], []
+    for edge, beyond, far_side in ((n - 1, n, 0), (0, -1, n - 1)):
+        at = {
+            name: np.full(k.size, float(v))
+            for name, v in (("edge", edge), ("beyond", beyond), ("far", far_side))
+        }
+        for transpose in (False, True):
+
+            def point(name, transpose=transpose):
+                return (at[name], line) if transpose else (line, at[name])
+
+            values.append(centre_value(*point("far")) - centre_value(*point("beyond")))
+            rows, cols = point("edge")
+            flat.append(rows.astype(np.int64) * n + cols.astype(np.int64))
+    if not flat:
+        return np.zeros(0, np.int64), np.zeros(0)
+    return np.concatenate(flat), np.concatenate(values)
+
+
+@cache
+def _laplacian_symbol(n: int) -> np.ndarray:
+    """The 5-point Laplacian's eigenvalues on the n×n torus (rfft2 layout); 1 at k = 0."""
+    k0 = 2 * np.cos(2 * np.pi * np.fft.fftfreq(n))
+    k1 = 2 * np.cos(2 * np.pi * np.fft.rfftfreq(n))
+    symbol = k0[:, None] + k1[None, :] - 4.0
+    symbol[0, 0] = 1.0
+    return symbol
+
+
+def _inverse_laplacian(jumps: np.ndarray) -> np.ndarray:
+    """The zero-mean map whose 5-point Laplacian on the torus is ``jumps``."""
+    n = jumps.shape[0]
+    spectrum = np.fft.rfft2(jumps) / _laplacian_symbol(n)
+    spectrum[0, 0] = 0.0
+    return np.fft.irfft2(spectrum, s=jumps.shape)
+
+
+def _pixel_value(segments: Segments, n: int, row: int, col: int) -> float:
+    """The exact value of pixel (row, col): every segment's pixel average there."""
+    d0 = row - segments.centre[:, 0]
+    d1 = col - segments.centre[:, 1]
+    d0 = np.where(segments.wraps, (d0 + n / 2) % n - n / 2, d0)
+    d1 = np.where(segments.wraps, (d1 + n / 2) % n - n / 2, d1)
+    a0, a1 = segments.along[:, 0], segments.along[:, 1]
+    u, w = d0 * a0 + d1 * a1, d1 * a0 - d0 * a1
+    a = np.maximum(np.abs(a0), np.abs(a1))
+    b = np.minimum(np.abs(a0), np.abs(a1))
+    unit = _pixel_profile(u, w, segments.half_length, segments.half_width, a, b)
+    return float(np.sum(0.5 * segments.amplitude * unit))
 
 
 def synthesise_strings(
