@@ -738,30 +738,22 @@ def _clipped_edges(segments: Segments, n: int):
     clipped = np.flatnonzero(~segments.wraps)
     k = np.repeat(clipped, n)
     frame = _frame(segments, k)
-    line = np.tile(np.arange(n), clipped.size).astype(np.float64)
+    line = np.tile(np.arange(n), clipped.size)
     length, width = segments.half_length[k], segments.half_width[k]
     scale = 0.5 * segments.amplitude[k]
 
-    def centre_value(rows, cols):
-        u, w = _across_along(frame, rows, cols)
+    def centre_value(position, transpose):
+        rows, cols = (position, line) if transpose else (line, position)
+        u, w = _across_along(frame, rows.astype(np.float64), cols.astype(np.float64))
         return scale * _piece_value(_piece(u, w, length, width), w, width)
 
     flat, values = [], []
     for edge, beyond, far_side in ((n - 1, n, 0), (0, -1, n - 1)):
-        at = {
-            name: np.full(k.size, float(v))
-            for name, v in (("edge", edge), ("beyond", beyond), ("far", far_side))
-        }
+        at_edge, at_beyond, at_far = (np.full(k.size, v) for v in (edge, beyond, far_side))
         for transpose in (False, True):
-
-            def point(name, transpose=transpose):
-                return (at[name], line) if transpose else (line, at[name])
-
-            values.append(centre_value(*point("far")) - centre_value(*point("beyond")))
-            rows, cols = point("edge")
-            flat.append(rows.astype(np.int64) * n + cols.astype(np.int64))
-    if not flat:
-        return np.zeros(0, np.int64), np.zeros(0)
+            values.append(centre_value(at_far, transpose) - centre_value(at_beyond, transpose))
+            rows, cols = (at_edge, line) if transpose else (line, at_edge)
+            flat.append(rows * n + cols)
     return np.concatenate(flat), np.concatenate(values)
 
 
