@@ -364,6 +364,7 @@ def _paint_windows(segments: Segments, n_pixels: int) -> np.ndarray:
 
 _MARGIN = 0.01  # pixels: strips generated this much wider than the sources they own
 _NO_CLIP = 1 << 40
+_FAR = 1e15  # pixels: a bound that never binds, finite so that it floors to an int64
 
 
 def _lattice_points(centre, tangent, half_length, half_width, offset, low, high, walk):
@@ -404,8 +405,8 @@ def _expand(lower: np.ndarray, upper: np.ndarray):
     """(owner, value) of every integer in [lower_k, upper_k], each interval in turn."""
     counts = np.maximum(upper - lower + 1, 0)
     owner = np.repeat(np.arange(counts.size), counts)
-    starts = np.cumsum(counts) - counts
-    return owner, lower[owner] + (np.arange(owner.size) - starts[owner])
+    first_position = np.cumsum(counts) - counts - lower  # a value = its position − this
+    return owner, np.arange(owner.size) - first_position[owner]
 
 
 def _interval(alpha, beta, bound):
@@ -440,9 +441,9 @@ def _row_walk(centre, tangent, half_length, half_width, offset, low, high):
     # z-coefficient is 0 bounds only y, which the rows' reach already does
     flat_across, flat_along = np.abs(t0) < 1e-12, np.abs(t1) < 1e-12
     slope_across = np.where(flat_across, 0.0, t1 / np.where(flat_across, 1.0, t0))
-    half_across = np.where(flat_across, np.inf, half_width / np.maximum(np.abs(t0), 1e-300))
+    half_across = np.where(flat_across, _FAR, half_width / np.maximum(np.abs(t0), 1e-300))
     slope_along = np.where(flat_along, 0.0, -t0 / np.where(flat_along, 1.0, t1))
-    half_along = np.where(flat_along, np.inf, half_length / np.maximum(np.abs(t1), 1e-300))
+    half_along = np.where(flat_along, _FAR, half_length / np.maximum(np.abs(t1), 1e-300))
     # only the rows where the strip's centre line is within reach of the allowed columns
     # (a clipped segment's strips run far beyond the map)
     shift = centre[:, 1] - offset[1]
@@ -456,7 +457,9 @@ def _row_walk(centre, tangent, half_length, half_width, offset, low, high):
     h_across, h_along, z_shift = half_across[strip], half_along[strip], shift[strip]
     z_low = np.maximum(z_across - h_across, z_along - h_along) + z_shift
     z_high = np.minimum(z_across + h_across, z_along + h_along) + z_shift
-    line, cols = _expand(*_integers(z_low, z_high, low[strip, 1], high[strip, 1]))
+    first = np.maximum(np.ceil(z_low), low[strip, 1]).astype(np.int64)
+    last = np.minimum(np.floor(z_high), high[strip, 1]).astype(np.int64)
+    line, cols = _expand(first, last)
     return strip[line], rows[line], cols
 
 
@@ -496,25 +499,28 @@ def _deviations(x, h1, h2, ab, ramp: bool):
     the step, C(x) − H(x) (odd), and if ``ramp`` of max(x, 0), R(x) − max(x, 0) (even);
     both exactly zero beyond h1 (x is clipped there, where they vanish)."""
     x = np.clip(x, -h1, h1)
-    c, r = _ramp_moments(x, h1, h2, ab) if ramp else (_step_moment(x, h1, h2, ab), None)
+    # |x| ≤ h1: of _ramp_moments' four ramps, max(x + h1, 0) is x + h1, max(x − h1, 0) 0
+    outer = x + h1
+    inner_low, inner_high = np.maximum(x + h2, 0.0), np.maximum(x - h2, 0.0)
+    scale = 1.0 / np.maximum(ab, 1e-12)
+    c = (outer * outer - inner_low * inner_low - inner_high * inner_high) * (0.5 * scale)
+    r = None
+    if ramp:
+        r = outer * outer * outer
+        r -= inner_low * inner_low * inner_low
+        r -= inner_high * inner_high * inner_high
+        r *= scale / 6
+    box = np.flatnonzero(h1 - h2 < 1e-6)  # along an axis: a box (see _ramp_moments)
+    if box.size:
+        width = (h1 + h2)[box]
+        inside = x[box] + 0.5 * width
+        c[box] = inside / width
+        if ramp:
+            r[box] = inside * inside / (2 * width)
     c -= x > 0
     if ramp:
         r -= np.maximum(x, 0.0)
     return c, r
-
-
-def _step_moment(x, h1, h2, ab):
-    """The first of _ramp_moments alone (the trapezoid's CDF; a box's along an axis)."""
-    c = np.zeros_like(x)
-    for shift, sign in ((h1, 0.5), (h2, -0.5), (-h2, -0.5), (-h1, 0.5)):
-        t = np.maximum(x + shift, 0.0)
-        c += sign * t * t
-    c /= np.maximum(ab, 1e-12)
-    box = np.flatnonzero(h1 - h2 < 1e-6)
-    if box.size:
-        width = (h1 + h2)[box]
-        c[box] = np.clip(x[box] + 0.5 * width, 0.0, width) / width
-    return c
 
 
 _LINES, _ENDS = (0, 1, 2), (3, 4)  # strip labels: w = −W, 0, W; the ends u ≥ 0, u < 0
@@ -617,20 +623,26 @@ def _owned_points(segments: Segments, strips: _Strips, offset, step, n: int):
     return k, owner == label, i, j, u, w, frame
 
 
-def _pixel_excess(segments: Segments, strips: _Strips, ends: bool, n: int):
-    """E, each pixel's average less its centre value, of the pixels the strips own
-    (strips of the lines alone, or of the ends): (flat indices, values)."""
+def _pixel_excess(segments: Segments, strips: _Strips, kind: str, wraps: bool, n: int):
+    """E, each pixel's average less its centre value, of the pixels the strips own:
+    (flat indices, values). ``kind`` is the strips': "step" (the step's line, label 1:
+    E = 2A·(C − H)), "edges" (the tent's edges, labels 0 and 2: E = ±A·(R − r)/W),
+    "ends" (labels 3 and 4: across and along, E = A_c e_u + e_w (B_c + e_u))."""
     k, owned, i, j, u, w, _ = _owned_points(segments, strips, (0.0, 0.0), None, n)
-    along = np.abs(segments.along[k])
-    a = np.maximum(along[:, 0], along[:, 1])
-    b = np.minimum(along[:, 0], along[:, 1])
-    h1, h2, ab = 0.5 * (a + b), 0.5 * np.abs(a - b), a * b
-    length, width = segments.half_length[k], segments.half_width[k]
-    # e_w: the across average's deviation at the nearest line across (w = sW)
-    sign = (w > 0.5 * width) * 1.0 - (w < -0.5 * width)
-    step_dev, ramp_dev = _deviations(w - sign * width, h1, h2, ab, ramp=True)
-    value = (sign == 0) * 2 * step_dev + ramp_dev * sign / width
-    if ends:  # E = A_c e_u + e_w (B_c + e_u); along the lines E = e_w
+    along = np.abs(segments.along)
+    a, b = along.max(axis=1), along.min(axis=1)
+    h1, h2, ab = (0.5 * (a + b))[k], (0.5 * np.abs(a - b))[k], (a * b)[k]
+    width = segments.half_width[k]
+    if kind == "step":
+        value = 2 * _deviations(w, h1, h2, ab, ramp=False)[0]
+    elif kind == "edges":
+        sign = 2.0 * (w > 0) - 1.0
+        value = _deviations(w - sign * width, h1, h2, ab, ramp=True)[1] * sign / width
+    else:
+        length = segments.half_length[k]
+        sign = (w > 0.5 * width) * 1.0 - (w < -0.5 * width)  # the nearest line across
+        step_dev, ramp_dev = _deviations(w - sign * width, h1, h2, ab, ramp=True)
+        value = (sign == 0) * 2 * step_dev + ramp_dev * sign / width
         deviation_u = (
             _deviations(u + length, h1, h2, ab, ramp=False)[0]
             - _deviations(u - length, h1, h2, ab, ramp=False)[0]
@@ -639,10 +651,10 @@ def _pixel_excess(segments: Segments, strips: _Strips, ends: bool, n: int):
         box = (u > -length) & (u <= length)  # the centre's, as _piece has it
         value = across_centre * deviation_u + value * (box + deviation_u)
     value *= 0.5 * segments.amplitude[k] * owned
-    return _flat_index(n, i, j, segments.wraps[k]), value
+    return _flat_index(n, i, j, wraps), value
 
 
-def _edge_jumps(segments: Segments, strips: _Strips, offset, step, n: int):
+def _edge_jumps(segments: Segments, strips: _Strips, offset, step, wraps: bool, n: int):
     """The 5-point Laplacian of the centre values from the edges (i, j)-(i, j) + ``step``
     the strips own: at each end, the far end's value less its own piece's value
     extended to the far end (zero but where the two ends lie in different pieces):
@@ -654,36 +666,45 @@ def _edge_jumps(segments: Segments, strips: _Strips, offset, step, n: int):
     u_far, w_far = _across_along(frame, i_far.astype(np.float64), j_far.astype(np.float64))
     near = _piece(u_near, w_near, length, width)
     far = _piece(u_far, w_far, length, width)
-    scale, wraps = 0.5 * segments.amplitude[k] * owned, segments.wraps[k]
+    jump = np.flatnonzero(owned & (near != far))
+    k, near, far, width = k[jump], near[jump], far[jump], width[jump]
+    w_near, w_far, scale = w_near[jump], w_far[jump], 0.5 * segments.amplitude[k]
     to_near = _piece_value(far, w_far, width) - _piece_value(near, w_far, width)
     to_far = _piece_value(near, w_near, width) - _piece_value(far, w_near, width)
-    flat = np.concatenate([_flat_index(n, i, j, wraps), _flat_index(n, i_far, j_far, wraps)])
+    flat = np.concatenate(
+        [_flat_index(n, i[jump], j[jump], wraps), _flat_index(n, i_far[jump], j_far[jump], wraps)]
+    )
     return flat, np.concatenate([scale * to_near, scale * to_far])
 
 
-_CHUNK = 1 << 17  # lattice points a chunk: its temporaries stay in cache
+_CHUNK = 1 << 18  # lattice points a chunk: its temporaries stay in cache
+_PIXEL_GROUPS = {"step": (1,), "edges": (0, 2), "ends": _ENDS}  # see _pixel_excess
+
+
+def _subset(strips: _Strips, chosen) -> _Strips:
+    """The strips ``chosen`` (an index or a slice); τ stays per segment."""
+    return replace(
+        strips,
+        segment=strips.segment[chosen],
+        label=strips.label[chosen],
+        centre=strips.centre[chosen],
+        tangent=strips.tangent[chosen],
+        half_length=strips.half_length[chosen],
+        half_width=strips.half_width[chosen],
+    )
 
 
 def _chunks(strips: _Strips, n: int):
-    """The strips in consecutive runs of about _CHUNK lattice points (estimated)."""
-    t = np.abs(strips.tangent).max(axis=1)
-    rows = np.minimum(2 * (strips.half_length * t + strips.half_width) + 2, n + 3)
-    estimate = np.cumsum(rows * (3 * strips.half_width + 2))
+    """The strips in consecutive runs of about _CHUNK lattice points (estimated: a
+    strip's area, its length bounded by the map's for a clipped segment's)."""
+    length = np.minimum(strips.half_length, n)
+    estimate = np.cumsum(4 * (length + 0.5) * (strips.half_width + 0.5))
     bounds = np.searchsorted(estimate, np.arange(_CHUNK, estimate[-1], _CHUNK))
     for start, stop in zip(
         np.concatenate([[0], bounds]), np.concatenate([bounds, [estimate.size]]), strict=True
     ):
         if stop > start:
-            part = slice(start, stop)
-            yield replace(
-                strips,
-                segment=strips.segment[part],
-                label=strips.label[part],
-                centre=strips.centre[part],
-                tangent=strips.tangent[part],
-                half_length=strips.half_length[part],
-                half_width=strips.half_width[part],
-            )
+            yield _subset(strips, slice(start, stop))
 
 
 def _paint_sparse(segments: Segments, n_pixels: int) -> np.ndarray:
@@ -692,27 +713,27 @@ def _paint_sparse(segments: Segments, n_pixels: int) -> np.ndarray:
     sources = {"excess": ([], []), "jumps": ([], [])}  # E; the Laplacian of Λ
     for offset, step in _LATTICES:
         reach_u, reach_w = _reaches(segments, step)
-        groups = (_LINES, _ENDS) if step is None else (_LINES + _ENDS,)
-        for labels in groups:
+        groups = _PIXEL_GROUPS if step is None else {"all": _LINES + _ENDS}
+        for kind, labels in groups.items():
             strips = _strips(segments, reach_u, reach_w, labels)
-            if strips.segment.size == 0:
-                continue
-            for part in _chunks(strips, n):
-                if step is None:
-                    flat, value = _pixel_excess(segments, part, labels == _ENDS, n)
-                    target = sources["excess"]
-                else:
-                    flat, value = _edge_jumps(segments, part, offset, step, n)
-                    target = sources["jumps"]
-                target[0].append(flat)
-                target[1].append(value)
+            for wraps in (True, False):  # chunks of one kind: see _flat_index
+                chosen = np.flatnonzero(segments.wraps[strips.segment] == wraps)
+                if chosen.size == 0:
+                    continue
+                for part in _chunks(_subset(strips, chosen), n):
+                    if step is None:
+                        flat, value = _pixel_excess(segments, part, kind, wraps, n)
+                        target = sources["excess"]
+                    else:
+                        flat, value = _edge_jumps(segments, part, offset, step, wraps, n)
+                        target = sources["jumps"]
+                    target[0].append(flat)
+                    target[1].append(value)
     flat, value = _clipped_edges(segments, n)
     sources["jumps"][0].append(flat)
     sources["jumps"][1].append(value)
     excess, jumps = (
-        np.bincount(np.concatenate(flat), weights=np.concatenate(value), minlength=n * n + 1)[
-            : n * n
-        ].reshape(n, n)
+        _fold_canvas(np.concatenate(flat), np.concatenate(value), n)
         for flat, value in sources.values()
     )
     image = excess + _inverse_laplacian(jumps)
@@ -721,14 +742,21 @@ def _paint_sparse(segments: Segments, n_pixels: int) -> np.ndarray:
     return image
 
 
-def _flat_index(n: int, rows, cols, wraps) -> np.ndarray:
-    """Flat indices into an n² map, wrapped on the torus where ``wraps``, else n² (a
-    bin dropped) for a point outside the map."""
-    flat = (rows % n) * n + cols % n
-    outside = ~wraps & ((rows < 0) | (rows >= n) | (cols < 0) | (cols >= n))
-    if outside.any():
-        flat[outside] = n * n
+def _flat_index(n: int, rows, cols, wraps: bool) -> np.ndarray:
+    """Flat indices into a canvas of 3n × 3n pixels whose middle n × n is the map
+    (_fold_canvas wraps it onto the torus): a wrapping segment reaches less than n/2
+    from its centre. A clipped segment's points outside the map go to a bin dropped."""
+    flat = (rows + n) * (3 * n) + (cols + n)
+    if not wraps:
+        outside = (rows < 0) | (rows >= n) | (cols < 0) | (cols >= n)
+        flat[outside] = 9 * n * n
     return flat
+
+
+def _fold_canvas(flat: np.ndarray, values: np.ndarray, n: int) -> np.ndarray:
+    """The n × n torus map of values added at canvas indices (_flat_index)."""
+    canvas = np.bincount(flat, weights=values, minlength=9 * n * n + 1)[: 9 * n * n]
+    return canvas.reshape(3, n, 3, n).sum(axis=(0, 2))
 
 
 def _clipped_edges(segments: Segments, n: int):
@@ -753,7 +781,7 @@ def _clipped_edges(segments: Segments, n: int):
         for transpose in (False, True):
             values.append(centre_value(at_far, transpose) - centre_value(at_beyond, transpose))
             rows, cols = (at_edge, line) if transpose else (line, at_edge)
-            flat.append(rows * n + cols)
+            flat.append(_flat_index(n, rows, cols, wraps=True))  # in the map
     return np.concatenate(flat), np.concatenate(values)
 
 
