@@ -81,6 +81,20 @@ def test_expected_segment_count_is_the_models_integral(study_settings):
     assert counted < 0.02 * expected  # ~40 segments: each line of sight crosses few
 
 
+@pytest.mark.parametrize("z", [0.01, 0.5, 3.0, 30.0, 300.0, 1089.0])
+def test_the_background_is_colossuss_exact_integrals(study_settings, z):
+    # Age and comoving distance from one trapezoid grid in ln(1 + z) against colossus's
+    # adaptive quadrature at each redshift (its Gyr is the tropical year's).
+    from nongauss.sims.cosmo import age_gyr, colossus_cosmology, comoving_distance_mpc
+
+    cosmology = study_settings.cosmology
+    cosmo = colossus_cosmology(cosmology, interpolation=False)
+    colossus_age = float(cosmo.age(z)) * 3.15569252e16 / 3.15576e16
+    assert float(age_gyr(cosmology, z)) == pytest.approx(colossus_age, rel=2e-6)
+    colossus_distance = float(cosmo.comovingDistance(z_min=0.0, z_max=z)) / cosmology.h
+    assert float(comoving_distance_mpc(cosmology, z)) == pytest.approx(colossus_distance, rel=2e-6)
+
+
 def test_z_start_and_segment_length_set_the_slices_and_the_segments(study_settings):
     from nongauss.seeds import generator
     from nongauss.sims.cosmo import colossus_cosmology
@@ -89,7 +103,9 @@ def test_z_start_and_segment_length_set_the_slices_and_the_segments(study_settin
     cosmo = colossus_cosmology(study_settings.cosmology, interpolation=False)
     short = replace(study_settings.strings, z_start=9.0)
     slices = string_slices(study_settings.cosmology, short, MAP_SOLID_ANGLE)
-    assert slices.edges_gyr[0] == pytest.approx(float(cosmo.age(9.0)), rel=1e-9)
+    colossus_gyr_per_ours = 3.15576e16 / 3.15569252e16  # Julian years against colossus's
+    expected = float(cosmo.age(9.0)) / colossus_gyr_per_ours
+    assert slices.edges_gyr[0] == pytest.approx(expected, rel=1e-6)
     assert slices.redshift.max() < 9.0
     # ξ = segment_length: half-length ½ξ(ℓ_H/D)|ŝ_⊥|, half-width ½ℓ_H/D; E|ŝ_⊥| = π/4
     for length in (1.0, 2.0):

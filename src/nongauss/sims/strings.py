@@ -24,7 +24,7 @@ import numpy as np
 
 import nongauss.sims.cosmo as constants
 from nongauss.parameters import Cosmology, StringParameters
-from nongauss.sims.cosmo import colossus_cosmology
+from nongauss.sims.cosmo import age_gyr, comoving_distance_mpc
 
 __all__ = [
     "Segments",
@@ -70,13 +70,12 @@ def string_slices(
     slice's start and D at its far edge, as the first version did, gave 50 % more
     segments (10,651 a map instead of the model's 7,100).
     """
-    cosmo = colossus_cosmology(cosmology, interpolation=False)
     z_grid = np.concatenate([[0.0], np.geomspace(1e-4, parameters.z_last_scattering, 400)])
-    age = cosmo.age(z_grid)  # Gyr, decreasing with z
-    distance_grid = cosmo.comovingDistance(z_min=0.0, z_max=z_grid) / cosmology.h  # Mpc
+    age = age_gyr(cosmology, z_grid)  # Gyr, decreasing with z
+    distance_grid = comoving_distance_mpc(cosmology, z_grid)  # Mpc
     t_0 = age[0]
     # The earliest slice starts at last scattering, or at strings.z_start.
-    t_ls = age[-1] if parameters.z_start is None else float(cosmo.age(parameters.z_start))
+    t_ls = age[-1] if parameters.z_start is None else float(age_gyr(cosmology, parameters.z_start))
     n_slices = int(math.floor(math.log2(t_0 / t_ls))) + 1
     edges = np.append(t_ls * 2.0 ** np.arange(n_slices), t_0)
     # ln t nodes: the edges of each slice and _STEPS_PER_SLICE - 1 points between.
@@ -640,25 +639,38 @@ def _pixel_excess(segments: Segments, strips: _Strips, kind: str, wraps: bool, n
         value = _deviations(w - sign * width, h1, h2, ab, ramp=True)[1] * sign / width
     else:
         length = segments.half_length[k]
-        sign = (w > 0.5 * width) * 1.0 - (w < -0.5 * width)  # the nearest line across
-        step_dev, ramp_dev = _deviations(w - sign * width, h1, h2, ab, ramp=True)
-        value = (sign == 0) * 2 * step_dev + ramp_dev * sign / width
-        deviation_u = (
-            _deviations(u + length, h1, h2, ab, ramp=False)[0]
-            - _deviations(u - length, h1, h2, ab, ramp=False)[0]
-        )
+        # e_u: the along average's deviation, from the nearer end (both where the
+        # segment is shorter than a pixel's reach)
+        end = 2.0 * (u >= 0) - 1.0
+        deviation_u = -end * _deviations(u - end * length, h1, h2, ab, ramp=False)[0]
+        short = np.flatnonzero(length < h1)
+        if short.size:
+            far = u[short] + end[short] * length[short]
+            deviation_u[short] += (
+                end[short] * _deviations(far, h1[short], h2[short], ab[short], ramp=False)[0]
+            )
         across_centre = _piece_value((np.abs(w) < width) * (2.0 * (w > 0) - 1.0), w, width)
         box = (u > -length) & (u <= length)  # the centre's, as _piece has it
-        value = across_centre * deviation_u + value * (box + deviation_u)
+        value = across_centre * deviation_u
+        # e_w, at the corners only: where the nearest line across is within reach
+        sign = (w > 0.5 * width) * 1.0 - (w < -0.5 * width)
+        offset = w - sign * width
+        corner = np.flatnonzero(np.abs(offset) < h1)
+        step_dev, ramp_dev = _deviations(
+            offset[corner], h1[corner], h2[corner], ab[corner], ramp=True
+        )
+        s_c = sign[corner]
+        deviation_w = (s_c == 0) * 2 * step_dev + ramp_dev * s_c / width[corner]
+        value[corner] += deviation_w * (box[corner] + deviation_u[corner])
     value *= 0.5 * segments.amplitude[k] * owned
-    return _flat_index(n, i, j, wraps), value
+    return (_flat_index(n, i, j, wraps),), (value,)
 
 
 def _edge_jumps(segments: Segments, strips: _Strips, offset, step, wraps: bool, n: int):
     """The 5-point Laplacian of the centre values from the edges (i, j)-(i, j) + ``step``
     the strips own: at each end, the far end's value less its own piece's value
     extended to the far end (zero but where the two ends lie in different pieces):
-    (flat indices, values)."""
+    (canvas indices, values), each a pair of arrays (the near ends, the far ends)."""
     k, owned, i, j, _, _, frame = _owned_points(segments, strips, offset, step, n)
     i_far, j_far = i + step[0], j + step[1]
     length, width = segments.half_length[k], segments.half_width[k]
@@ -671,10 +683,11 @@ def _edge_jumps(segments: Segments, strips: _Strips, offset, step, wraps: bool, 
     w_near, w_far, scale = w_near[jump], w_far[jump], 0.5 * segments.amplitude[k]
     to_near = _piece_value(far, w_far, width) - _piece_value(near, w_far, width)
     to_far = _piece_value(near, w_near, width) - _piece_value(far, w_near, width)
-    flat = np.concatenate(
-        [_flat_index(n, i[jump], j[jump], wraps), _flat_index(n, i_far[jump], j_far[jump], wraps)]
+    flat = (
+        _flat_index(n, i[jump], j[jump], wraps),
+        _flat_index(n, i_far[jump], j_far[jump], wraps),
     )
-    return flat, np.concatenate([scale * to_near, scale * to_far])
+    return flat, (scale * to_near, scale * to_far)
 
 
 _CHUNK = 1 << 18  # lattice points a chunk: its temporaries stay in cache
@@ -727,8 +740,8 @@ def _paint_sparse(segments: Segments, n_pixels: int) -> np.ndarray:
                     else:
                         flat, value = _edge_jumps(segments, part, offset, step, wraps, n)
                         target = sources["jumps"]
-                    target[0].append(flat)
-                    target[1].append(value)
+                    target[0].extend(flat)
+                    target[1].extend(value)
     flat, value = _clipped_edges(segments, n)
     sources["jumps"][0].append(flat)
     sources["jumps"][1].append(value)
