@@ -45,6 +45,7 @@ groups:
   sky: maps
   sky_last: maps
   strings: maps
+  strings_last: maps
   analyse_d1: mixtures
   analyse_d1_last: mixtures
   analyse_mixtures: mixtures

@@ -57,7 +57,8 @@ def test_editing_a_ridgelet_setting_reruns_only_analyses_and_tables(tiny_run):
     # sky and strings jobs analyse the maps they simulate: their maps come out the same
     # bytes, and what reads maps only (the string normalisation, Figs. 1 and 2, ~7 s
     # together) is redone too; never CAMB or the cluster model.
-    analyses = {"sky_last": 1, "strings": 3, "analyse_d1_last": 1, "analyse_mixtures_last": 2}
+    analyses = {"sky_last": 1, "strings_last": 1, "analyse_d1_last": 1}
+    analyses["analyse_mixtures_last"] = 2
     analyses |= dict.fromkeys(["string_normalisation", "fig1_maps", "fig2_spectra"], 1)
     tables = dict.fromkeys(
         ["kurtosis_table", "paper_tables", "summary", "band_figures", "detection", "all"], 1
@@ -86,7 +87,7 @@ def test_editing_a_disabled_mask_reruns_nothing(tiny_run):
 def test_editing_the_root_seed_reruns_every_random_thing(tiny_run):
     edit = _edit(tiny_run, "seed.yaml", "root_seed: 7\n")
     jobs = scheduled_jobs(tiny_run, "config/tiny.yaml", edit)
-    assert jobs["sky_last"] == 1 and jobs["strings"] == 3
+    assert jobs["sky_last"] == 1 and jobs["strings_last"] == 1
     assert jobs["analyse_d1_last"] == 1 and jobs["analyse_mixtures_last"] == 2
     assert jobs["string_normalisation"] == 1
     assert {"fig1_maps", "fig2_spectra", "kurtosis_table", "summary"} <= set(jobs)

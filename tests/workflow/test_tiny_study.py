@@ -77,10 +77,10 @@ def test_every_job_left_a_log_and_a_benchmark(tiny_run):
         top = tiny_run / "results" / "tiny" / kind
         assert {p.relative_to(top).parts[0] for p in top.rglob(suffix)} == rules
     # Realisations go ten to a job (the 3 of the tiny study: one sky job for their CMB
-    # and KSZ maps, one for D1, one per (mixture, alpha) for D2 and D3), one job per
-    # string map.
+    # and KSZ maps, one for D1, one per (mixture, alpha) for D2 and D3), and string maps
+    # too (its 3: one job).
     benchmarks = tiny_run / "results" / "tiny" / "benchmarks"
-    counts = {"sky": 1, "strings": 3, "analyse_d1": 1, "analyse_mixtures": 2}
+    counts = {"sky": 1, "strings": 1, "analyse_d1": 1, "analyse_mixtures": 2}
     for rule, count in counts.items():
         assert len(list((benchmarks / rule).rglob("*.tsv"))) == count
 

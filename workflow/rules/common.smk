@@ -96,6 +96,11 @@ def smk_batch_realisations(wildcards):
     return BATCHES[wildcards.batch]
 
 
+def smk_string_batch_maps(wildcards):
+    """The string maps of batch {batch} (params of the strings jobs)."""
+    return STRING_BATCHES[wildcards.batch]
+
+
 def smk_batch_files(pattern, size):
     """pattern's files of realisations {batch}0 ... {batch}<size - 1>."""
     return [
@@ -105,6 +110,15 @@ def smk_batch_files(pattern, size):
 
 
 STRING_MAPS = smk_realisations(STUDY["strings"]["n_maps"])
+# String maps go in batches too (rules strings, strings_last): a job's start-up and
+# the string model's set-up are then paid once for ten maps.
+STRING_BATCHES = smk_batches(STRING_MAPS)
+FULL_STRING_BATCHES = [
+    b for b, labels in STRING_BATCHES.items() if len(labels) == BATCH_SIZE
+]
+LAST_STRING_BATCH = next(
+    (b for b, labels in STRING_BATCHES.items() if len(labels) < BATCH_SIZE), None
+)
 ALPHAS = [alpha_label(alpha) for alpha in STUDY["alphas"]]
 # The components (nongauss.registry): one map per realisation, or a shared ensemble.
 # Contaminants (point sources, tSZ residual) are drawn inside the mixture jobs.

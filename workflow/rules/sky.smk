@@ -78,18 +78,21 @@ if LAST_BATCH is not None:
 
 
 rule strings:
-    """String map {realisation} (of strings.n_maps), and every transform of it."""
+    """String maps of batch {batch} (ten of strings.n_maps; strings_last: the rest),
+    and every transform of each."""
     output:
-        **smk_component_outputs(ENSEMBLE_COMPONENTS),
+        **smk_component_outputs(ENSEMBLE_COMPONENTS, BATCH_SIZE),
     log:
-        smk_log("strings", "realisation"),
+        smk_log("strings", "batch"),
     benchmark:
-        smk_benchmark("strings", "realisation")
+        smk_benchmark("strings", "batch")
+    wildcard_constraints:
+        batch=smk_batch_constraint(FULL_STRING_BATCHES),
     priority: 1
     conda:
         ENV
     params:
-        realisations=lambda wildcards: [wildcards.realisation],
+        realisations=smk_string_batch_maps,
         components=ENSEMBLE_COMPONENTS,
         sky=smk_sky_configs(ENSEMBLE_COMPONENTS),
         sky_digests=smk_sky_digests(ENSEMBLE_COMPONENTS),
@@ -98,6 +101,17 @@ rule strings:
         component_twins=COMPONENT_TWINS,
     script:
         "../scripts/sky.py"
+
+
+if LAST_STRING_BATCH is not None:
+
+    use rule strings as strings_last with:
+        output:
+            **smk_component_outputs(
+                ENSEMBLE_COMPONENTS, len(STRING_BATCHES[LAST_STRING_BATCH])
+            ),
+        wildcard_constraints:
+            batch=LAST_STRING_BATCH,
 
 
 rule string_normalisation:
