@@ -14,6 +14,8 @@ import pytest
         ("scaling.py", ["--sizes", "100"], "--sizes 100: config key 'map.n_pixels' = 100"),
         ("transforms.py", ["--size", "50"], "--size 50: config key 'map.n_pixels' = 50"),
         ("transforms.py", ["--repeats", "2"], "--repeats must be >= 3"),
+        ("strings.py", ["--repeat", "0"], "--repeat must be >= 1"),
+        ("strings.py", ["--size", "4"], "--size 4: config key 'map.n_pixels' = 4"),
     ],
 )
 def test_bad_arguments_name_themselves(repo, script, arguments, message):
