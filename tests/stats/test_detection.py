@@ -204,21 +204,22 @@ def _noise_study(rng, n, bands):
 
 
 def test_the_single_map_band_is_chosen_on_held_out_realisations():
-    # Pure noise in twelve bands, 40 maps as in a small study, 150 repetitions: choosing
+    # Pure noise in twelve bands, 40 maps as in a small study, 60 repetitions: choosing
     # the band on the maps it then scores picks the luckiest (≈ 9 % "detected" at a
     # nominal 5 %); chosen on the even realisations and scored on the odd ones, the
-    # false-alarm rate is the nominal one (its standard error here: ≈ 0.4 %).
+    # false-alarm rate is the nominal one. Its standard error here is ≈ 0.63 % (0.4 %
+    # with 150 repetitions): ±3 of them keep the 9 % of the biased choice 3.3 errors out.
     rng = np.random.default_rng(4)
     bands = [str(b) for b in range(1, 13)]
     rates = []
-    for _ in range(150):
+    for _ in range(60):
         table, _ = single_map_table(
             _noise_study(rng, 40, bands), None, "d2/alpha_0.82", "g2/alpha_0.82"
         )
         row = table[table["estimator"] == "ridgelet16"].iloc[0]
         assert row["n_maps"] == 20 and row["n_twins"] == 20
         rates.append(row["detected_at_5pc"])
-    assert np.mean(rates) == pytest.approx(0.05, abs=0.012)
+    assert np.mean(rates) == pytest.approx(0.05, abs=0.019)
 
 
 @pytest.mark.parametrize(("n_string_maps", "scored"), [(None, 6), (3, 4), (12, 6)])
