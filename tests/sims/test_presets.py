@@ -46,7 +46,7 @@ def _kurtosis(images, transform, band):
 
 @pytest.mark.slow
 def test_paper_kurtosis_strings_alone_have_the_papers_owt_kurtosis():
-    # Paper Table 3: OWT 1,3 K̄ = 51.4. Measured 49.4, a scatter of 14 a map.
+    # Paper Table 3: OWT 1,3 K̄ = 51.4. Measured 55.6, a scatter of 15 a map (maps 0-5).
     settings = settings_from_config(_preset("strings/paper_kurtosis.yaml"))
     maps = [simulate("cs", i, settings) for i in range(6)]
     mean, error = _kurtosis(maps, owt, 2)

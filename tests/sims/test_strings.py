@@ -220,10 +220,10 @@ def sky_slope(image, pixel_arcmin, low=2000.0, high=6000.0):
     return np.polyfit(np.log(centres), np.log(spectrum), 1)[0]
 
 
-#: The sky slope of the pixel-true maps, measured on the study's maps 0-5: −0.918 with
-#: a scatter of 0.017 a map (docs/simulations.md; Nambu-Goto maps, Fraisse et al. 2008:
+#: The sky slope of the pixel-true maps, measured on the study's maps 0-5: −0.916 with
+#: a scatter of 0.011 a map (docs/simulations.md; Nambu-Goto maps, Fraisse et al. 2008:
 #: −0.889).
-SKY_SLOPE, SKY_SLOPE_SCATTER = -0.918, 0.017
+SKY_SLOPE, SKY_SLOPE_SCATTER = -0.916, 0.011
 
 
 def test_the_sky_slope_between_2000_and_6000_is_the_measured_one(string_maps):
