@@ -670,7 +670,7 @@ def _edge_jumps(segments: Segments, strips: _Strips, offset, step, wraps: bool, 
     """The 5-point Laplacian of the centre values from the edges (i, j)-(i, j) + ``step``
     the strips own: at each end, the far end's value less its own piece's value
     extended to the far end (zero but where the two ends lie in different pieces):
-    (canvas indices, values), each a pair of arrays (the near ends, the far ends)."""
+    (flat indices, values), each a pair of arrays (the near ends, the far ends)."""
     k, owned, i, j, _, _, frame = _owned_points(segments, strips, offset, step, n)
     i_far, j_far = i + step[0], j + step[1]
     length, width = segments.half_length[k], segments.half_width[k]
@@ -746,7 +746,7 @@ def _paint_sparse(segments: Segments, n_pixels: int) -> np.ndarray:
     sources["jumps"][0].append(flat)
     sources["jumps"][1].append(value)
     excess, jumps = (
-        _fold_canvas(np.concatenate(flat), np.concatenate(value), n)
+        _summed_map(np.concatenate(flat), np.concatenate(value), n)
         for flat, value in sources.values()
     )
     image = excess + _inverse_laplacian(jumps)
@@ -756,20 +756,21 @@ def _paint_sparse(segments: Segments, n_pixels: int) -> np.ndarray:
 
 
 def _flat_index(n: int, rows, cols, wraps: bool) -> np.ndarray:
-    """Flat indices into a canvas of 3n × 3n pixels whose middle n × n is the map
-    (_fold_canvas wraps it onto the torus): a wrapping segment reaches less than n/2
-    from its centre. A clipped segment's points outside the map go to a bin dropped."""
-    flat = (rows + n) * (3 * n) + (cols + n)
-    if not wraps:
-        outside = (rows < 0) | (rows >= n) | (cols < 0) | (cols >= n)
-        flat[outside] = 9 * n * n
+    """Flat indices into the n × n map: wrapped on the torus for wrapping segments (they
+    reach less than n/2 from a centre inside the map: one period at most, in arithmetic,
+    cheaper than a modulo), else n² (a bin dropped) for a point outside the map."""
+    if wraps:
+        rows = rows + n * (rows < 0) - n * (rows >= n)
+        cols = cols + n * (cols < 0) - n * (cols >= n)
+        return rows * n + cols
+    flat = rows * n + cols
+    flat[(rows < 0) | (rows >= n) | (cols < 0) | (cols >= n)] = n * n
     return flat
 
 
-def _fold_canvas(flat: np.ndarray, values: np.ndarray, n: int) -> np.ndarray:
-    """The n × n torus map of values added at canvas indices (_flat_index)."""
-    canvas = np.bincount(flat, weights=values, minlength=9 * n * n + 1)[: 9 * n * n]
-    return canvas.reshape(3, n, 3, n).sum(axis=(0, 2))
+def _summed_map(flat: np.ndarray, values: np.ndarray, n: int) -> np.ndarray:
+    """The n × n map of values added at flat indices (_flat_index)."""
+    return np.bincount(flat, weights=values, minlength=n * n + 1)[: n * n].reshape(n, n)
 
 
 def _clipped_edges(segments: Segments, n: int):
