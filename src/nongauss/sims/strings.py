@@ -12,6 +12,11 @@ A = 8πGμ·γv·ẑ·(v̂ × ŝ)·T_CMB across its projection (half-length ½ξ
 half-width (a tent). Each pixel holds the imprint's average over the pixel, as the
 CMB's and the KSZ's do. Segments are never shrunk: those that fit wrap on the torus,
 larger ones are drawn over the map and their reach and clipped at its edges.
+
+Two painters give those averages: by the segments' lines (``_paint_sparse``: the
+pixels a line crosses and the Laplacian's jumps between pixel centres, inverted on the
+torus; the work goes with the lines' length) and window by window (``_paint_windows``,
+for segments narrower than two pixels across, and the second method of the tests).
 """
 
 from __future__ import annotations
