@@ -597,8 +597,10 @@ def _strips(segments: Segments, reach_u, reach_w, labels) -> _Strips:
 
 
 def _owned_points(segments: Segments, strips: _Strips, offset, step, n: int):
-    """The lattice points of ``strips`` that their strip owns: (segment, label, i, j, u,
-    w, frame), (u, w) at the point (a pixel's centre or an edge's midpoint)."""
+    """The lattice points of ``strips`` and whether their strip owns them: (segment,
+    owned, i, j, points). ``points`` is ((u, w),) at a pixel's centre, or an edge's
+    ((u, w) at (i, j), (u, w) at (i, j) + step), whose midpoint, the mean of the two,
+    decides its owner: the same numbers whichever strip walks the edge."""
     wraps = segments.wraps[strips.segment]
     low = np.where(wraps[:, None], -_NO_CLIP, np.zeros((1, 2), np.int64))
     high = np.where(wraps[:, None], _NO_CLIP, np.full((1, 2), n - 1))
@@ -617,14 +619,24 @@ def _owned_points(segments: Segments, strips: _Strips, offset, step, n: int):
     )
     k, label = strips.segment[strip], strips.label[strip]
     frame = _frame(segments, k)
-    u, w = _across_along(frame, i + offset[0], j + offset[1])
+    if step is None:
+        points = (_across_along(frame, i.astype(np.float64), j.astype(np.float64)),)
+        u, w = points[0]
+    else:
+        points = (
+            _across_along(frame, i.astype(np.float64), j.astype(np.float64)),
+            _across_along(
+                frame, (i + step[0]).astype(np.float64), (j + step[1]).astype(np.float64)
+            ),
+        )
+        u, w = 0.5 * (points[0][0] + points[1][0]), 0.5 * (points[0][1] + points[1][1])
     # the owner (labels of _Strips), in arithmetic: np.where is slow on random masks
     at_ends = np.abs(u) >= strips.threshold[k]
     end = 3 + (u < 0)
     half = 0.5 * segments.half_width[k]
     line = 1 + (w > half).view(np.int8) - (w < -half).view(np.int8)
     owner = line + at_ends * (end - line)
-    return k, owner == label, i, j, u, w, frame
+    return k, owner == label, i, j, points
 
 
 def _pixel_excess(segments: Segments, strips: _Strips, kind: str, wraps: bool, n: int):
@@ -632,7 +644,7 @@ def _pixel_excess(segments: Segments, strips: _Strips, kind: str, wraps: bool, n
     (flat indices, values). ``kind`` is the strips': "step" (the step's line, label 1:
     E = 2A·(C − H)), "edges" (the tent's edges, labels 0 and 2: E = ±A·(R − r)/W),
     "ends" (labels 3 and 4: across and along, E = A_c e_u + e_w (B_c + e_u))."""
-    k, owned, i, j, u, w, _ = _owned_points(segments, strips, (0.0, 0.0), None, n)
+    k, owned, i, j, ((u, w),) = _owned_points(segments, strips, (0.0, 0.0), None, n)
     along = np.abs(segments.along)
     a, b = along.max(axis=1), along.min(axis=1)
     h1, h2, ab = (0.5 * (a + b))[k], (0.5 * np.abs(a - b))[k], (a * b)[k]
@@ -676,11 +688,11 @@ def _edge_jumps(segments: Segments, strips: _Strips, offset, step, wraps: bool, 
     the strips own: at each end, the far end's value less its own piece's value
     extended to the far end (zero but where the two ends lie in different pieces):
     (flat indices, values), each a pair of arrays (the near ends, the far ends)."""
-    k, owned, i, j, _, _, frame = _owned_points(segments, strips, offset, step, n)
+    k, owned, i, j, ((u_near, w_near), (u_far, w_far)) = _owned_points(
+        segments, strips, offset, step, n
+    )
     i_far, j_far = i + step[0], j + step[1]
     length, width = segments.half_length[k], segments.half_width[k]
-    u_near, w_near = _across_along(frame, i.astype(np.float64), j.astype(np.float64))
-    u_far, w_far = _across_along(frame, i_far.astype(np.float64), j_far.astype(np.float64))
     near = _piece(u_near, w_near, length, width)
     far = _piece(u_far, w_far, length, width)
     jump = np.flatnonzero(owned & (near != far))
@@ -761,15 +773,13 @@ def _paint_sparse(segments: Segments, n_pixels: int) -> np.ndarray:
 
 
 def _flat_index(n: int, rows, cols, wraps: bool) -> np.ndarray:
-    """Flat indices into the n × n map: wrapped on the torus for wrapping segments (they
-    reach less than n/2 from a centre inside the map: one period at most, in arithmetic,
-    cheaper than a modulo), else n² (a bin dropped) for a point outside the map."""
-    if wraps:
-        rows = rows + n * (rows < 0) - n * (rows >= n)
-        cols = cols + n * (cols < 0) - n * (cols >= n)
-        return rows * n + cols
+    """Flat indices into the n × n map: wrapped on the torus for wrapping segments (the
+    few points beyond an edge, by a modulo on them alone), else n² (a bin dropped) for a
+    point outside the map."""
     flat = rows * n + cols
-    flat[(rows < 0) | (rows >= n) | (cols < 0) | (cols >= n)] = n * n
+    outside = np.flatnonzero((rows < 0) | (rows >= n) | (cols < 0) | (cols >= n))
+    if outside.size:
+        flat[outside] = (rows[outside] % n) * n + cols[outside] % n if wraps else n * n
     return flat
 
 
