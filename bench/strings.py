@@ -26,7 +26,7 @@ import numpy as np
 
 from nongauss.seeds import generator
 from nongauss.settings import ConfigError, settings_from_config
-from nongauss.sims import strings
+from nongauss.sims import string_painting, strings
 
 
 def timed(function, repeat: int) -> list[float]:
@@ -62,7 +62,7 @@ def main() -> None:
         settings.cosmology.t_cmb * 1e6,
         generator(settings.root_seed, "cs", args.seed),
     )
-    painted = timed(lambda: strings.paint_segments(segments, args.size), args.repeat)
+    painted = timed(lambda: string_painting.paint_segments(segments, args.size), args.repeat)
     image = np.random.default_rng(0).standard_normal((args.size, args.size))
     rfft2 = min(timed(lambda: np.fft.rfft2(image), 20))
     figures = {
@@ -79,9 +79,11 @@ def main() -> None:
         f" s of {args.repeat}), {figures['rfft2_multiples']:.0f} × rfft2 ({rfft2 * 1e3:.2f} ms)"
     )
     if args.windows:
-        by_lines = strings.paint_segments(segments, args.size)
-        windows = timed(lambda: strings._paint_windows(segments, args.size), 1)
-        difference = float(np.abs(strings._paint_windows(segments, args.size) - by_lines).max())
+        by_lines = string_painting.paint_segments(segments, args.size)
+        windows = timed(lambda: string_painting._paint_windows(segments, args.size), 1)
+        difference = float(
+            np.abs(string_painting._paint_windows(segments, args.size) - by_lines).max()
+        )
         figures |= {"windows_s": round(min(windows), 3), "largest_difference_uk": difference}
         print(
             f"window by window: {figures['windows_s']:.2f} s; largest difference "

@@ -11,7 +11,8 @@ from nongauss.flatsky import binned_power_spectrum
 from nongauss.settings import ConfigError, settings_from_config
 from nongauss.sims import gaussian_twin
 from nongauss.sims.cosmo import MPC_PER_GYR_C
-from nongauss.sims.strings import Segments, paint_segments, string_slices
+from nongauss.sims.string_painting import Segments, paint_segments
+from nongauss.sims.strings import string_slices
 from nongauss.stats import excess_kurtosis, moments
 
 
@@ -372,7 +373,7 @@ def test_the_painter_by_lines_equals_the_painter_by_windows():
     # pixel, the Laplacian's jumps between pixel centres, inverted on the torus, and the
     # mean from one pixel) against the same pixel averages evaluated pixel by pixel
     # over each segment's window (float32 positions there: ~1e-4 of a pixel).
-    from nongauss.sims.strings import _paint_sparse, _paint_windows
+    from nongauss.sims.string_painting import _paint_sparse, _paint_windows
 
     segments = _mixed_segments()
     by_lines, by_windows = _paint_sparse(segments, 64), _paint_windows(segments, 64)
