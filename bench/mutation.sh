@@ -1,23 +1,35 @@
 #!/usr/bin/env bash
 # Mutation testing of one package against its own quick tests (docs/mutation.md).
 #
-#   bash bench/mutation.sh stats|transforms|sims [mutant pattern]
+#   bash bench/mutation.sh stats|transforms|sims|masks|sky|analysis|tables|paper [pattern]
 #
 # mutmut (configured in pyproject.toml) runs in a temporary copy of the committed tree,
-# mutating src/nongauss/<package> and running, for each mutant, the tests of that
+# mutating src/nongauss/<package> (or the module <package>.py) and running, for each mutant, the tests of that
 # package that reach the mutated function (tests/<package>, and for transforms the
 # public defaults). It prints each surviving mutant, the counts and the score
 # (killed / all). MUTMUT_CHILDREN sets the parallel children (default: the cores);
 # MUTMUT_KEEP=folder keeps the run (its mutants and results) in that folder.
 # Not in CI: a package takes hours.
 set -euo pipefail
-package=${1:?usage: bash bench/mutation.sh stats|transforms|sims [mutant pattern]}
+usage="bash bench/mutation.sh stats|transforms|sims|masks|sky|analysis|tables|paper [mutant pattern]"
+package=${1:?usage: $usage}
 pattern=${2:-nongauss.$package.*}
+# what is mutated (a package's folder, or one module) and the quick tests run against it
+source_glob="src/nongauss/$package/*"
 case $package in
     stats) tests='"tests/stats"' ;;
     transforms) tests='"tests/transforms", "tests/test_public_defaults.py", "tests/test_masks.py"' ;;
     sims) tests='"tests/sims"' ;;
-    *) echo "bench/mutation.sh: unknown package '$package': expected stats, transforms or sims" >&2; exit 2 ;;
+    masks) source_glob=src/nongauss/masks.py
+        tests='"tests/test_masks.py", "tests/transforms/test_mask_reach.py", "tests/transforms/test_user_map_path.py"' ;;
+    sky) source_glob=src/nongauss/sky.py; tests='"tests/test_sky.py"' ;;
+    analysis) source_glob=src/nongauss/analysis.py
+        tests='"tests/transforms/test_analysis.py", "tests/transforms/test_user_map_path.py", "tests/test_workers.py", "tests/test_null.py"' ;;
+    tables) source_glob=src/nongauss/tables.py
+        tests='"tests/test_tables.py", "tests/test_error_columns.py", "tests/stats/test_golden_summary.py"' ;;
+    paper) source_glob=src/nongauss/paper.py
+        tests='"tests/test_tables.py", "tests/test_error_columns.py", "tests/stats/test_golden_summary.py"' ;;
+    *) echo "bench/mutation.sh: unknown package '$package': expected one of $usage" >&2; exit 2 ;;
 esac
 command -v mutmut >/dev/null || { echo "bench/mutation.sh: pip install mutmut first" >&2; exit 2; }
 repo=$(git rev-parse --show-toplevel)
@@ -28,7 +40,7 @@ mkdir -p "$work"
 git -C "$repo" archive HEAD | tar -x -C "$work"
 cd "$work"
 sed -i \
-    -e "s|^only_mutate = .*|only_mutate = [\"src/nongauss/$package/*\"]|" \
+    -e "s|^only_mutate = .*|only_mutate = [\"$source_glob\"]|" \
     -e "s|^pytest_add_cli_args_test_selection = .*|pytest_add_cli_args_test_selection = [$tests]|" \
     pyproject.toml
 # CAMB's spectrum once for the whole run, not once per mutant; failing property tests

@@ -15,12 +15,26 @@ settings.register_profile("mutation", phases=[Phase.explicit, Phase.reuse, Phase
 settings.load_profile(os.environ.get("NONGAUSS_HYPOTHESIS_PROFILE", "default"))
 
 
+#: Session fixtures too costly to build once per xdist worker: the tests that use one
+#: run on a single worker (pyproject's --dist loadgroup), e.g. the tiny study's (~30 s).
+SHARED_SESSION_FIXTURES = ("tiny_run",)
+
+
+@pytest.hookimpl(tryfirst=True)  # before xdist reads the groups
+def pytest_collection_modifyitems(items):
+    for item in items:
+        for name in SHARED_SESSION_FIXTURES:
+            if name in getattr(item, "fixturenames", ()):
+                item.add_marker(pytest.mark.xdist_group(name))
+
+
 def _clear_caches() -> None:
     import functools
     import sys
 
-    # the packages mutmut mutates (config's schema and the paper's tables stay cached)
-    packages = ("nongauss.transforms", "nongauss.stats", "nongauss.sims")
+    # the packages and modules bench/mutation.sh mutates (config's schema stays cached)
+    packages = ("nongauss.transforms", "nongauss.stats", "nongauss.sims", "nongauss.masks")
+    packages += ("nongauss.sky", "nongauss.analysis", "nongauss.tables", "nongauss.paper")
     for name, module in list(sys.modules.items()):
         if name.startswith(packages) and module is not None:
             for value in list(vars(module).values()):

@@ -141,9 +141,10 @@ def _directions(lon: float, lat: float, n_pixels: int, pixel_arcmin: float) -> n
 
 
 def _unobserved(values: np.ndarray) -> np.ndarray:
-
+    """NaN, ±inf or UNSEEN (to 10⁻⁶, as np.isclose's rtol, without its passes)."""
     with np.errstate(invalid="ignore"):
-        return ~np.isfinite(values) | np.isclose(values, HEALPIX_UNSEEN, rtol=1e-6)
+        unseen = np.abs(values - HEALPIX_UNSEEN) <= 1e-6 * abs(HEALPIX_UNSEEN)
+    return ~np.isfinite(values) | unseen
 
 
 def _healpix_unobserved(sky: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
@@ -159,10 +160,13 @@ def _healpix_unobserved(sky: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
 def healpix_alm(sky: np.ndarray, mask: np.ndarray | None = None) -> np.ndarray:
     """The a_ℓm (healpy's order, ℓ ≤ 3·nside − 1) of HEALPix map ``sky``, its unobserved
     pixels (UNSEEN, NaN, a 0 of ``mask``) filled with the observed mean first."""
-    healpy = _healpy()
     sky = np.asarray(sky, dtype=np.float64)
+    return _healpix_alm(sky, _healpix_unobserved(sky, mask))
+
+
+def _healpix_alm(sky: np.ndarray, bad: np.ndarray) -> np.ndarray:
+    healpy = _healpy()
     nside = healpy.npix2nside(sky.size)
-    bad = _healpix_unobserved(sky, mask)
     if bad.all():
         raise ValueError("no pixel of the HEALPix map is observed")
     filled = np.where(bad, sky[~bad].mean(), sky)
@@ -213,15 +217,30 @@ def healpix_patch(
     every HEALPix pixel it draws on is (harmonic: the four nearest, and
     :data:`HARMONIC_MARGIN` patch pixels around).
     """
-    healpy = _healpy()
     if interpolation not in ("harmonic", "bilinear", "nearest"):
         raise ValueError(
             f"interpolation {interpolation!r}: expected 'harmonic', 'bilinear' or 'nearest'"
         )
     sky = np.asarray(sky, dtype=np.float64)
-    nside = healpy.npix2nside(sky.size)
-    x, y, z = _directions(lon, lat, n_pixels, pixel_arcmin)
     bad = _healpix_unobserved(sky, mask)
+    directions = _directions(lon, lat, n_pixels, pixel_arcmin)
+    return _healpix_patch(sky, bad, lon, lat, directions, interpolation, alm)
+
+
+def _healpix_patch(
+    sky: np.ndarray,
+    bad: np.ndarray,
+    lon: float,
+    lat: float,
+    directions: np.ndarray,
+    interpolation: str,
+    alm: np.ndarray | None,
+) -> Patch:
+    """:func:`healpix_patch` given the sky's unobserved pixels and the patch's pixel
+    directions (3, n, n), which :func:`patches_of_healpix` computes once."""
+    healpy = _healpy()
+    nside = healpy.npix2nside(sky.size)
+    x, y, z = directions
     if interpolation == "nearest":
         pixels = healpy.vec2pix(nside, x, y, z)
         image, observed = sky[pixels], ~bad[pixels]
@@ -234,7 +253,7 @@ def healpix_patch(
         image = (clean[neighbours] * weights).sum(axis=0).reshape(x.shape)
     else:
         if alm is None:
-            alm = healpix_alm(sky, mask)
+            alm = _healpix_alm(sky, bad)
         image = _synthesis(alm, theta, phi, 3 * nside - 1).reshape(x.shape)
         if not observed.all():
             from scipy.ndimage import binary_dilation
@@ -273,6 +292,8 @@ def car_patch(
     shape = (n_pixels, n_pixels)
     inside = (row >= 0) & (row <= image.shape[0] - 1) & (column >= 0)
     inside &= column <= image.shape[1] - 1
+    if not inside.any():  # off the map (most of a tiling's centres): nothing to resample
+        return Patch(lon, lat, np.zeros(shape), np.zeros(shape, dtype=bool))
     coordinates = np.stack(
         [np.clip(row, 0, image.shape[0] - 1), np.clip(column, 0, image.shape[1] - 1)]
     )
@@ -321,7 +342,19 @@ def owned_pixels(
     """The pixels of the patch centred on (lon, lat) whose direction is nearer its centre
     than any other of ``centres`` (ties to the first): disjoint patches that, with
     :func:`patch_centres`, cover the sphere."""
-    directions = _directions(lon, lat, n_pixels, pixel_arcmin).reshape(3, -1)
+    directions = _directions(lon, lat, n_pixels, pixel_arcmin)
+    return _owned_pixels(lon, lat, n_pixels, pixel_arcmin, centres, directions)
+
+
+def _owned_pixels(
+    lon: float,
+    lat: float,
+    n_pixels: int,
+    pixel_arcmin: float,
+    centres: list[tuple[float, float]],
+    directions: np.ndarray,
+) -> np.ndarray:
+    directions = directions.reshape(3, -1)
     vectors = _unit_vectors(centres)
     own = _unit_vectors([(lon, lat)])[:, 0]
     # only the centres whose patch can reach this one's (two diagonals apart)
@@ -348,16 +381,34 @@ def patches_of_healpix(
     only the pixels it owns (:func:`owned_pixels`), so that the patches are disjoint;
     given ``centres`` are cut whole. The a_ℓm are computed once for all patches.
     """
+    if interpolation not in ("harmonic", "bilinear", "nearest"):
+        raise ValueError(
+            f"interpolation {interpolation!r}: expected 'harmonic', 'bilinear' or 'nearest'"
+        )
+    healpy = _healpy()
+    sky = np.asarray(sky, dtype=np.float64)
+    bad = _healpix_unobserved(sky, mask)  # once: a full sky's pass costs ~0.1 s
+    nside = healpy.npix2nside(sky.size)
+    # a patch pixel's nearest HEALPix pixel lies within the patch's half-diagonal and
+    # one HEALPix pixel of its centre: a disc without an observed pixel is skipped whole
+    half_diagonal = np.arctan(np.sqrt(2) * np.radians(n_pixels * pixel_arcmin / 120.0))
+    reach = float(half_diagonal) + 2 * healpy.nside2resol(nside)
     tiled = centres is None
     centres = patch_centres(n_pixels, pixel_arcmin) if tiled else centres
-    alm = healpix_alm(sky, mask) if interpolation == "harmonic" else None
+    alm = _healpix_alm(sky, bad) if interpolation == "harmonic" else None
     for lon, lat in centres:
-        owned = owned_pixels(lon, lat, n_pixels, pixel_arcmin, centres) if tiled else None
+        disc = healpy.query_disc(nside, healpy.ang2vec(lon, lat, lonlat=True), reach)
+        if bad[disc].all():
+            continue
+        directions = _directions(lon, lat, n_pixels, pixel_arcmin)
+        owned = None
+        if tiled:
+            owned = _owned_pixels(lon, lat, n_pixels, pixel_arcmin, centres, directions)
         # a cheap look-up first: a patch too little observed is not synthesised
-        probe = healpix_patch(sky, lon, lat, n_pixels, pixel_arcmin, mask, "nearest")
+        probe = _healpix_patch(sky, bad, lon, lat, directions, "nearest", None)
         if (probe if owned is None else probe.owning(owned)).observed_fraction < min_observed:
             continue
-        patch = healpix_patch(sky, lon, lat, n_pixels, pixel_arcmin, mask, interpolation, alm)
+        patch = _healpix_patch(sky, bad, lon, lat, directions, interpolation, alm)
         if owned is not None:
             patch = patch.owning(owned)
         if patch.observed_fraction >= min_observed:

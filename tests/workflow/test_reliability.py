@@ -20,8 +20,11 @@ TABLES = (Path("results/tiny/tables/kurtosis.h5"), Path("results/tiny/tables/pro
 
 def test_killed_run_resumes_to_the_same_bytes(repo, tiny_run, tmp_path):
     folder = copy_workflow(repo, tmp_path / "killed")
+    # the tables only (what the test compares): the figures read them, drawing nothing
+    tables = [str(table) for table in TABLES]
+    run = ["--cores", "2", "--configfile", "config/tiny.yaml"]
     process = subprocess.Popen(
-        [sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", "config/tiny.yaml"],
+        [sys.executable, "-m", "snakemake", *run, "--", *tables],
         cwd=folder,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -41,7 +44,7 @@ def test_killed_run_resumes_to_the_same_bytes(repo, tiny_run, tmp_path):
         read_stats(path)
     # A killed Snakemake leaves its lock: release it, then resume (README, "Interrupted runs").
     run_snakemake(folder, "--configfile", "config/tiny.yaml", "--unlock")
-    run_snakemake(folder, "--cores", "2", "--configfile", "config/tiny.yaml", "--rerun-incomplete")
+    run_snakemake(folder, *run, "--rerun-incomplete", "--", *tables)
     for table in TABLES:
         assert (folder / table).read_bytes() == (tiny_run / table).read_bytes()
 

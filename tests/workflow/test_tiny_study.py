@@ -184,10 +184,12 @@ def test_second_run_does_nothing(tiny_run):
 
 
 def test_one_core_gives_the_same_bytes(repo, tiny_run, tmp_path):
+    # the tables only: the figures and the report read them and draw nothing at random
     folder = copy_workflow(repo, tmp_path / "one_core")
-    run_snakemake(folder, "--cores", "1", "--configfile", "config/tiny.yaml")
-    table = Path("results/tiny/tables/kurtosis.h5")
-    assert (folder / table).read_bytes() == (tiny_run / table).read_bytes()
+    tables = ("results/tiny/tables/kurtosis.h5", "results/tiny/tables/products.h5")
+    run_snakemake(folder, "--cores", "1", "--configfile", "config/tiny.yaml", "--", *tables)
+    for table in tables:
+        assert (folder / table).read_bytes() == (tiny_run / table).read_bytes(), table
 
 
 @pytest.mark.parametrize(
