@@ -14,6 +14,7 @@ from nongauss.masks import (
     MIN_COEFFICIENTS,
     MaskRule,
     check_mask,
+    disc_holes,
     fill_masked,
     observed_pixels,
     point_source_mask,
@@ -157,6 +158,136 @@ def test_the_study_mask_is_fixed_by_the_root_seed():
     other = study_mask(settings_from_config({**config, "root_seed": 7}))
     assert not np.array_equal(first, other)
     assert study_mask(settings_from_config({"map": {"n_pixels": 256}})) is None
+
+
+def test_check_mask_names_the_wrong_dtype_and_the_first_wrong_values():
+    with pytest.raises(ValueError, match=r"^mask has shape \(2,\), expected the map's \(1, 2\)"):
+        check_mask(np.ones(2), (1, 2))
+    for bad in (np.array([["0", "1"]]), np.array([[1 + 0j, 0j]])):
+        with pytest.raises(ValueError, match=f"^mask must hold 0 and 1, got dtype {bad.dtype}$"):
+            check_mask(bad, (1, 2))
+    # the first three values that are neither 0 nor 1, in increasing order
+    found = r"only 0 \(masked\) and 1 \(observed\), found -1, 0.3, 2$"
+    with pytest.raises(ValueError, match=found):
+        check_mask(np.array([[0, 1, 2, 0.3], [-1, 5, 1, 0]]), (2, 4))
+
+
+def _jacobi_reference(image, observed, sweeps):
+    """The diffusion fill by hand: each masked pixel replaced by the mean of its four
+    neighbours, mirrored at the edges (pixel -1 is pixel 1, pixel n is n - 2)."""
+    filled = np.where(observed, image, image[observed].mean())
+    padded_rows = np.r_[1, np.arange(image.shape[0]), image.shape[0] - 2]
+    padded_cols = np.r_[1, np.arange(image.shape[1]), image.shape[1] - 2]
+    for _ in range(sweeps):
+        padded = filled[np.ix_(padded_rows, padded_cols)]
+        vertical = padded[:-2, 1:-1] + padded[2:, 1:-1]
+        average = 0.25 * (vertical + padded[1:-1, :-2] + padded[1:-1, 2:])
+        filled = np.where(observed, image, average)
+    return filled
+
+
+def test_the_diffusion_fill_is_jacobis_mirrored_at_every_edge():
+    image = np.random.default_rng(3).standard_normal((9, 12))
+    observed = np.ones(image.shape, dtype=bool)
+    # single pixels at the four edges, the corners and inside, and a hole of 3 × 3
+    for row, col in [(0, 5), (8, 6), (4, 0), (3, 11), (0, 0), (8, 11), (0, 11), (2, 6)]:
+        observed[row, col] = False
+    observed[4:7, 3:6] = False
+    for sweeps in (1, 7):
+        expected = _jacobi_reference(image, observed, sweeps)
+        np.testing.assert_allclose(fill_masked(image, observed, iterations=sweeps), expected)
+    # 200 sweeps by default; a fill is float64 even of an integer map, its mean exact
+    default = fill_masked(image, observed)
+    assert np.array_equal(default, fill_masked(image, observed, iterations=200))
+    assert not np.array_equal(default, fill_masked(image, observed, iterations=201))
+    integers = np.arange(4).reshape(2, 2)
+    filled = fill_masked(integers, np.array([[True, True], [True, False]]), "mean")
+    assert filled.dtype == np.float64 and filled[1, 1] == 1.0
+    expected_methods = r"^fill method 'median': expected one of \['diffusion', 'mean'\]$"
+    with pytest.raises(ValueError, match=expected_methods):
+        fill_masked(image, observed, "median")
+
+
+def _discs_by_brute_force(shape, centres, radii):
+    rows, cols = np.mgrid[: shape[0], : shape[1]] + 0.5  # pixel centres
+    holes = np.zeros(shape, dtype=bool)
+    for (c0, c1), radius in zip(centres, radii, strict=True):
+        holes |= np.hypot(rows - c0, cols - c1) <= radius
+    return holes
+
+
+@pytest.mark.parametrize("n_discs", [0, 1, 40])
+def test_disc_holes_are_the_pixels_whose_centre_lies_within_a_radius(n_discs):
+    rng = np.random.default_rng(n_discs)
+    shape = (23, 37)  # not square: rows and columns are not interchangeable
+    # centres beyond every edge too: the discs are clipped, not wrapped
+    centres = rng.uniform((-3, -3), (26, 40), (n_discs, 2))
+    radii = rng.uniform(0.5, 6.5, n_discs)
+    holes = disc_holes(shape, centres, radii)
+    np.testing.assert_array_equal(holes, _discs_by_brute_force(shape, centres, radii))
+    # a pixel centre exactly one radius away is inside (≤)
+    on_the_rim = disc_holes(shape, np.array([[5.5, 5.5]]), np.array([1.0]))
+    assert on_the_rim[6, 5] and on_the_rim[4, 5] and on_the_rim[5, 6] and not on_the_rim[6, 6]
+    # a disc centred on the first row and column reaches pixel (0, 0)
+    assert disc_holes(shape, np.array([[0.2, 0.2]]), np.array([1.0]))[0, 0]
+
+
+def test_point_source_mask_defaults_are_200_holes_and_no_edge():
+    shape = (64, 64)
+    default = point_source_mask(shape, np.random.default_rng(4))
+    explicit = point_source_mask(shape, np.random.default_rng(4), 200, (2.0, 6.7), 0)
+    assert np.array_equal(default, explicit) and default[:, -1].any()
+    more = point_source_mask(shape, np.random.default_rng(4), 201, (2.0, 6.7), 0)
+    assert not np.array_equal(default, more)
+
+
+def test_observed_pixels_combines_every_source_of_a_mask():
+    image = _field(side=8)
+    array_mask = np.ones((8, 8), dtype=bool)
+    array_mask[0, 0] = False
+    masked = np.ma.masked_array(image, mask=np.zeros((8, 8), dtype=bool))
+    masked.mask[1, 1] = True
+    _, observed = observed_pixels(masked, array_mask)  # both taken away
+    assert not observed[0, 0] and not observed[1, 1] and observed.sum() == 62
+    with_nan = masked.copy()
+    with_nan.data[2, 2] = np.nan
+    _, observed = observed_pixels(with_nan, "unseen")
+    assert not observed[1, 1] and not observed[2, 2] and observed.sum() == 62
+    # UNSEEN to 10⁻⁶ relative: a value 5·10⁻⁶ away is a (strange) observed value
+    near = image.copy()
+    near[3, 3], near[4, 4] = HEALPIX_UNSEEN * (1 + 5e-7), HEALPIX_UNSEEN * (1 + 5e-6)
+    _, observed = observed_pixels(near, "unseen")
+    assert not observed[3, 3] and observed[4, 4]
+
+
+@pytest.mark.parametrize(
+    ("image", "message"),
+    [
+        (np.array([["a", "b"], ["c", "d"]]), "^image must hold real numbers, got dtype <U1$"),
+        (np.zeros(10), r"^image must be a 2-D array of the mask's shape, got \(10,\)$"),
+        (np.full((4, 4), np.nan), "^the mask observes no pixel of the map$"),
+    ],
+)
+def test_observed_pixels_refuses_what_it_cannot_mask(image, message):
+    with pytest.raises(ValueError, match=message):
+        observed_pixels(image, "unseen")
+
+
+def test_the_study_mask_is_the_configs_holes_and_edge_in_pixels():
+    from nongauss.seeds import generator
+
+    # one hole of 3′ (2 pixels of 1.5′) at the centre the study's mask stream draws
+    # first, and a survey edge of 15′ (10 columns)
+    config = {
+        "map": {"n_pixels": 256},
+        "mask": {"enabled": True, "holes": 1, "radius_arcmin": [3.0, 3.0], "edge_arcmin": 15.0},
+    }
+    settings = settings_from_config(config)
+    centre = generator(settings.root_seed, "mask", 0).uniform(0, 1, (1, 2)) * 256
+    expected = ~_discs_by_brute_force((256, 256), centre, [2.0])
+    expected[:, -10:] = False
+    np.testing.assert_array_equal(study_mask(settings), expected)
+    assert 0 < (~expected[:, :-10]).sum() <= 13  # 13 pixel centres within 2 pixels
 
 
 @pytest.mark.slow
