@@ -250,9 +250,12 @@ def test_observed_pixels_combines_every_source_of_a_mask():
     _, observed = observed_pixels(masked, array_mask)  # both taken away
     assert not observed[0, 0] and not observed[1, 1] and observed.sum() == 62
     with_nan = masked.copy()
-    with_nan.data[2, 2] = np.nan
+    with_nan.data[2, 2], with_nan.data[5, 5], with_nan.data[6, 6] = np.nan, np.inf, -np.inf
     _, observed = observed_pixels(with_nan, "unseen")
-    assert not observed[1, 1] and not observed[2, 2] and observed.sum() == 62
+    assert not observed[[1, 2, 5, 6], [1, 2, 5, 6]].any() and observed.sum() == 60
+    # an integer map is a map (no pixel of it can be UNSEEN)
+    _, observed = observed_pixels(np.arange(16).reshape(4, 4), "unseen")
+    assert observed.all()
     # UNSEEN to 10⁻⁶ relative: a value 5·10⁻⁶ away is a (strange) observed value
     near = image.copy()
     near[3, 3], near[4, 4] = HEALPIX_UNSEEN * (1 + 5e-7), HEALPIX_UNSEEN * (1 + 5e-6)
@@ -276,18 +279,20 @@ def test_observed_pixels_refuses_what_it_cannot_mask(image, message):
 def test_the_study_mask_is_the_configs_holes_and_edge_in_pixels():
     from nongauss.seeds import generator
 
-    # one hole of 3′ (2 pixels of 1.5′) at the centre the study's mask stream draws
-    # first, and a survey edge of 15′ (10 columns)
+    # one hole of 3′-6′ (2-4 pixels of 1.5′) where the study's mask stream draws it
+    # (its centre, then its radius), and a survey edge of 15′ (10 columns)
     config = {
         "map": {"n_pixels": 256},
-        "mask": {"enabled": True, "holes": 1, "radius_arcmin": [3.0, 3.0], "edge_arcmin": 15.0},
+        "mask": {"enabled": True, "holes": 1, "radius_arcmin": [3.0, 6.0], "edge_arcmin": 15.0},
     }
     settings = settings_from_config(config)
-    centre = generator(settings.root_seed, "mask", 0).uniform(0, 1, (1, 2)) * 256
-    expected = ~_discs_by_brute_force((256, 256), centre, [2.0])
+    stream = generator(settings.root_seed, "mask", 0)
+    centre = stream.uniform(0, 1, (1, 2)) * 256
+    radius = stream.uniform(2.0, 4.0, 1)
+    expected = ~_discs_by_brute_force((256, 256), centre, radius)
     expected[:, -10:] = False
     np.testing.assert_array_equal(study_mask(settings), expected)
-    assert 0 < (~expected[:, :-10]).sum() <= 13  # 13 pixel centres within 2 pixels
+    assert 0 < (~expected[:, :-10]).sum() <= np.pi * 4.5**2
 
 
 @pytest.mark.slow

@@ -185,8 +185,7 @@ def observed_pixels(image: Any, mask: Any = None) -> tuple[np.ndarray, np.ndarra
             raise ValueError(f"mask {mask!r}: expected an array of 0 and 1, or 'unseen'")
         if not np.issubdtype(array.dtype, np.number):
             raise ValueError(f"image must hold real numbers, got dtype {array.dtype}")
-        with np.errstate(invalid="ignore"):
-            given = np.isfinite(array) & ~np.isclose(array, HEALPIX_UNSEEN, rtol=1e-6)
+        given = np.isfinite(array) & ~np.isclose(array, HEALPIX_UNSEEN, rtol=1e-6)
         observed = given if observed is None else observed & given
     elif mask is not None:
         given = check_mask(mask, array.shape)
