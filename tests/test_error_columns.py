@@ -156,3 +156,92 @@ def test_the_products_tables_put_each_mixtures_error_beside_its_value(study):
             (source,) = rows[rows["value"] == entry[title]].itertuples()
             assert entry["bands"] == f"{source.band_a} - {source.band_b}"
             assert entry[f"{title} error"] == source.error, (title, entry["bands"])
+
+
+def test_the_papers_values_are_the_csv_as_written_with_empty_notes_blank():
+    import csv
+    from importlib import resources
+
+    with resources.files("nongauss").joinpath("data/paper_tables.csv").open() as handle:
+        written = list(csv.DictReader(handle))
+    values = paper_values()
+    assert len(values) == len(written)
+    assert list(values["note"]) == [row["note"] for row in written]  # "" where none
+    assert list(values["value"]) == [float(row["value"]) for row in written]
+    assert list(values["band"]) == [row["band"] for row in written]
+
+
+@pytest.mark.parametrize("n", [1, 2])
+def test_a_band_of_one_map_has_no_error_and_of_two_maps_has_one(study, n):
+    summary, products = study
+    summary = summary.assign(n_realisations=n)
+    comparison = paper_comparison(summary, products, ALPHA)
+    moments = comparison["quantity"].isin(
+        ["kurtosis_mean", "kurtosis_std", "kurtosis_over_sigma_gaussian"]
+    )
+    for _, row in comparison[moments].iterrows():
+        with np.errstate(divide="ignore"):  # the definition's 1/0 at n = 1
+            value, error = _expected(row, summary, products)
+        value = abs(value) if "unsigned" in row["note"] else value
+        assert row["ours"] == pytest.approx(value, rel=1e-12)  # the value stands either way
+        if n == 1:
+            assert np.isnan(row["error"]) and np.isnan(row["pull"])
+        else:
+            assert row["error"] == pytest.approx(error, rel=1e-12)
+
+
+def test_a_component_of_zero_mean_kurtosis_has_no_error_on_its_ratio_to_sigma(study):
+    # K̄/σ_KG's error is its scale (K̄/σ_KG)/K̄ times σ_K/√n: undefined at K̄ = 0.
+    summary, products = study
+    summary = summary.assign(kurtosis_mean=0.0)
+    comparison = paper_comparison(summary, products, ALPHA)
+    rows = comparison[comparison["quantity"] == "kurtosis_over_sigma_gaussian"]
+    assert len(rows) > 0 and rows["error"].isna().all() and rows["pull"].isna().all()
+    means = comparison[comparison["quantity"] == "kurtosis_mean"]
+    assert (means["ours"] == 0).all() and (means["error"] > 0).all()
+
+
+def test_the_comparisons_numbers_are_floats_with_nan_where_undefined(study):
+    summary, products = study
+    comparison = paper_comparison(summary, products.assign(error=0.0), ALPHA)
+    for column in ("paper", "ours", "error", "ratio", "pull"):
+        assert comparison[column].dtype == np.float64, column
+    assert comparison["ratio"][comparison["paper"] == 0].isna().all()
+
+
+def test_the_comparison_page_has_one_table_per_paper_table_with_its_numbers_formatted():
+    from nongauss.paper import render_comparison
+
+    comparison = pd.DataFrame(
+        [
+            ("2", "ksz", "atrous", "1", "kurtosis_mean", 80.4, 61.23456, 3.21, 0.7616, -5.9, ""),
+            ("2", "ksz", "owt", "1,3", "kurtosis_std", 7.0, np.nan, np.nan, np.nan, np.nan, ""),
+            ("A1", "d2", "atrous_x_curvelet", "1 - 1,1", "product", 424.0, 56.0, 12.0,
+             0.13207547, -30.666, "unsigned"),
+        ],
+        columns=["table", "dataset", "transform", "band", "quantity", "paper", "ours",
+                 "error", "ratio", "pull", "note"],
+    )  # fmt: skip
+    page = render_comparison(comparison, "0.5")
+    header = "| dataset | transform | band | quantity | paper | ours | error | ours/paper | pull | note |"
+    assert page.startswith("# The paper's numbers beside ours\n\n")
+    assert "(D2, D3 at α = 0.5)" in page
+    expected = [
+        "## Table 2",
+        "",
+        header,
+        "|" + "---|" * 10,
+        "| KSZ | atrous | 1 | kurtosis_mean | 80.4 | 61.23 | 3.2 | 0.762 | -5.9 |  |",
+        "| KSZ | owt | 1,3 | kurtosis_std | 7 |  |  |  |  |  |",
+        "",
+        "## Table A1",
+        "",
+        header,
+        "|" + "---|" * 10,
+        "| D2 | atrous_x_curvelet | 1 - 1,1 | product | 424 | 56 | 12 | 0.132 | -30.7 | unsigned |",
+        "",
+    ]
+    lines = page.split("\n")
+    start = lines.index("## Table 2")
+    assert lines[start:] == expected
+    assert page.count("## Table") == 2

@@ -60,7 +60,6 @@ def _ours(
     """Our value of a paper row and its error (NaN, NaN where we have none)."""
     group = _group(row["dataset"], alpha_label)
     if row["quantity"] == "product":
-        first, _, second = row["transform"].partition("_x_")
         band_a, _, band_b = row["band"].partition(" - ")
         hit = products[
             (products["group"] == group)
@@ -82,8 +81,8 @@ def _ours(
     n = float(band["n_realisations"])
     quantity = row["quantity"]
     if quantity in {"kurtosis_mean", "kurtosis_std", "kurtosis_over_sigma_gaussian"} and n < 2:
-        # Empty maps (a KSZ without clusters): no moments, no error.
-        return float(band[quantity]) if quantity in band else math.nan, math.nan
+        # One map or none (a KSZ without clusters): no scatter, so no error.
+        return float(band[quantity]), math.nan
     if quantity == "kurtosis_mean":
         return float(band["kurtosis_mean"]), float(band["kurtosis_std"]) / math.sqrt(n)
     if quantity == "kurtosis_std":
@@ -109,16 +108,15 @@ def paper_comparison(
     """
     table = paper_values()
     values = [_ours(row, summary, products, alpha_label) for _, row in table.iterrows()]
-    ours = np.array([v for v, _ in values], dtype=float)
-    error = np.array([e for _, e in values], dtype=float)
+    ours, error = np.array(values, dtype=float).reshape(-1, 2).T
     unsigned = table["note"].str.contains("unsigned").to_numpy()
     ours = np.where(unsigned, np.abs(ours), ours)
     paper = table["value"].to_numpy(dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        table["ours"] = ours
-        table["error"] = error
-        table["ratio"] = np.where(paper != 0, ours / paper, np.nan)
-        table["pull"] = np.where(error > 0, (ours - paper) / error, np.nan)
+    table["ours"] = ours
+    table["error"] = error
+    # The paper's zeros have no ratio, a value without an error no pull: NaN, not inf.
+    table["ratio"] = np.divide(ours, paper, out=np.full(len(table), np.nan), where=paper != 0)
+    table["pull"] = np.divide(ours - paper, error, out=np.full(len(table), np.nan), where=error > 0)
     columns = [*KEY_COLUMNS, "paper", "ours", "error", "ratio", "pull", "note"]
     return table.rename(columns={"value": "paper"})[columns]
 

@@ -236,7 +236,8 @@ def mask_comparison(
 
     For each transform, the unmasked study's best band (largest normalised kurtosis 𝒦)
     with its 𝒦 ± error in both studies, the masked study's own best band and 𝒦, and the
-    share of the unmasked best 𝒦 that the mask keeps.
+    share of the unmasked best 𝒦 that the mask keeps. A band the masked study lacks (or
+    leaves undefined) is NaN, a masked study with no defined band has best band "".
     """
     rows = []
     for group in groups:
@@ -260,7 +261,8 @@ def mask_comparison(
                     "unmasked_error": float(best["normalised_kurtosis_error"]),
                     "masked": value,
                     "masked_error": error,
-                    "masked_best_band": None if top is None else top["band"],
+                    # "" where the mask leaves no defined band (pandas would read None as NaN)
+                    "masked_best_band": "" if top is None else top["band"],
                     "masked_best": float("nan")
                     if top is None
                     else float(top["normalised_kurtosis"]),
