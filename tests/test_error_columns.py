@@ -223,7 +223,10 @@ def test_the_comparison_page_has_one_table_per_paper_table_with_its_numbers_form
                  "error", "ratio", "pull", "note"],
     )  # fmt: skip
     page = render_comparison(comparison, "0.5")
-    header = "| dataset | transform | band | quantity | paper | ours | error | ours/paper | pull | note |"
+    header = (
+        "| dataset | transform | band | quantity | paper | ours | error | ours/paper | pull "
+        "| note |"
+    )
     assert page.startswith("# The paper's numbers beside ours\n\n")
     assert "(D2, D3 at α = 0.5)" in page
     expected = [
