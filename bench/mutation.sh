@@ -22,7 +22,7 @@ case $package in
     sims) tests='"tests/sims"' ;;
     masks) source_glob=src/nongauss/masks.py
         tests='"tests/test_masks.py", "tests/transforms/test_mask_reach.py", "tests/transforms/test_user_map_path.py"' ;;
-    sky) source_glob=src/nongauss/sky.py; tests='"tests/test_sky.py"' ;;
+    sky) source_glob=src/nongauss/sky.py; tests='"tests/test_sky.py", "tests/test_sky_patches.py"' ;;
     analysis) source_glob=src/nongauss/analysis.py
         tests='"tests/transforms/test_analysis.py", "tests/transforms/test_user_map_path.py", "tests/test_workers.py", "tests/test_null.py"' ;;
     tables) source_glob=src/nongauss/tables.py

@@ -72,10 +72,10 @@ def default_patch_pixels(pixel_arcmin: float) -> int:
 def check_patch_geometry(n_pixels: int, pixel_arcmin: float) -> None:
     """Refuse a patch too large for the tangent plane or too small for the transforms,
     naming the sizes that fit."""
-    side = n_pixels * pixel_arcmin / 60.0
-    fit = int(np.floor(MAX_SIDE_DEG * 60.0 / pixel_arcmin))
     if not 0 < pixel_arcmin <= 60:
         raise ValueError(f"patch pixel {pixel_arcmin}′: expected (0, 60]′")
+    side = n_pixels * pixel_arcmin / 60.0
+    fit = int(np.floor(MAX_SIDE_DEG * 60.0 / pixel_arcmin))
     if fit < MIN_PATCH_PIXELS:
         raise ValueError(
             f"patch pixels of {pixel_arcmin:.3g}′: {MIN_PATCH_PIXELS} of them span "
@@ -142,8 +142,7 @@ def _directions(lon: float, lat: float, n_pixels: int, pixel_arcmin: float) -> n
 
 def _unobserved(values: np.ndarray) -> np.ndarray:
     """NaN, ±inf or UNSEEN (to 10⁻⁶, as np.isclose's rtol, without its passes)."""
-    with np.errstate(invalid="ignore"):
-        unseen = np.abs(values - HEALPIX_UNSEEN) <= 1e-6 * abs(HEALPIX_UNSEEN)
+    unseen = np.abs(values - HEALPIX_UNSEEN) <= 1e-6 * abs(HEALPIX_UNSEEN)
     return ~np.isfinite(values) | unseen
 
 
@@ -292,12 +291,13 @@ def car_patch(
     shape = (n_pixels, n_pixels)
     inside = (row >= 0) & (row <= image.shape[0] - 1) & (column >= 0)
     inside &= column <= image.shape[1] - 1
-    if not inside.any():  # off the map (most of a tiling's centres): nothing to resample
+    if not inside.any() or bad.all():  # off the map (most of a tiling's centres), or
+        # nothing observed in it: nothing to resample
         return Patch(lon, lat, np.zeros(shape), np.zeros(shape, dtype=bool))
-    coordinates = np.stack(
-        [np.clip(row, 0, image.shape[0] - 1), np.clip(column, 0, image.shape[1] - 1)]
-    )
-    filled = np.where(bad, image[~bad].mean() if (~bad).any() else 0.0, image)
+    # the spline reads beyond the map's edge as its edge ("nearest"): those pixels are
+    # outside, unobserved, so their coordinates need no clipping
+    coordinates = np.stack([row, column])
+    filled = np.where(bad, image[~bad].mean(), image)
     values = map_coordinates(filled, coordinates, order=3, mode="nearest")
     # a patch pixel is observed when none of its four neighbours in the map is masked,
     # nor any within the spline's reach (the margin)

@@ -1,0 +1,373 @@
+"""Sky patches on small skies, each rule against a second computation: the geometry's
+limits, what is unobserved, the three resamplings and their margins, the tiling's
+centres, the tiled cut of a masked HEALPix sky and the patches' combination."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+from scipy.ndimage import distance_transform_cdt, map_coordinates
+
+healpy = pytest.importorskip("healpy")
+
+from nongauss import sky  # noqa: E402
+from nongauss.analysis import analyse_against_twins  # noqa: E402
+from nongauss.flatsky import HEALPIX_UNSEEN  # noqa: E402
+
+NSIDE = 64
+
+
+def _sky(nside: int = NSIDE, seed: int = 0) -> np.ndarray:
+    """A band-limited random sky (ℓ ≤ 2·nside), smooth on the patches' pixels."""
+    lmax = 2 * nside
+    noise = np.random.default_rng(seed).standard_normal(healpy.nside2npix(nside))
+    alm = healpy.map2alm(noise, lmax=lmax, iter=0)
+    return healpy.alm2map(healpy.almxfl(alm, 1.0 / (1.0 + np.arange(lmax + 1))), nside)
+
+
+def _directions(lon: float, lat: float, n: int, pixel: float) -> np.ndarray:
+    projector = healpy.projector.GnomonicProj(rot=(lon, lat, 0.0), xsize=n, ysize=n, reso=pixel)
+    return np.asarray(projector.xy2vec(*projector.ij2xy()))
+
+
+def _with_margin(unobserved: np.ndarray, margin: int) -> np.ndarray:
+    """Unobserved, or within ``margin`` steps along rows and columns of an unobserved pixel."""
+    if not unobserved.any():
+        return unobserved
+    return distance_transform_cdt(~unobserved, metric="taxicab") <= margin
+
+
+# -- the geometry's limits -------------------------------------------------------------
+
+
+def test_patch_geometry_accepts_its_limits_and_refuses_beyond_them_in_words():
+    sky.check_patch_geometry(800, 1.5)  # 20° exactly
+    sky.check_patch_geometry(64, 1.5)  # the transforms' minimum
+    sky.check_patch_geometry(64, 18.75)  # 64 pixels of 18.75′ are 20°
+    sky.check_patch_geometry(500, 0.5)
+    message = (
+        "patches of 801 pixels of 1.5′ (20.0° a side): expected 64 to 800 pixels (20° at "
+        "most: the tangent plane distorts larger patches)"
+    )
+    with pytest.raises(ValueError, match=re.escape(message)):
+        sky.check_patch_geometry(801, 1.5)
+    with pytest.raises(ValueError, match=re.escape("patches of 63 pixels of 1.5′ (1.6° a side)")):
+        sky.check_patch_geometry(63, 1.5)
+    message = (
+        "patch pixels of 60′: 64 of them span 64.0°, more than the 20° a gnomonic patch "
+        "may; give pixels of at most 18.8′ (a finer map, or --pixel-arcmin)"
+    )
+    with pytest.raises(ValueError, match=re.escape(message)):
+        sky.check_patch_geometry(64, 60)
+    for pixel in (0, -1.5, 60.5):
+        with pytest.raises(ValueError, match=re.escape(f"patch pixel {pixel}′: expected (0, 60]′")):
+            sky.check_patch_geometry(64, pixel)
+    with pytest.raises(ValueError, match="patch pixels of 18.8′"):
+        sky.check_patch_geometry(64, 18.76)  # 63 of them fit
+
+
+def test_the_default_patch_is_the_maps_pixel_and_at_most_500_or_20_degrees():
+    assert sky.default_pixel_arcmin(3) == 3.0 and isinstance(sky.default_pixel_arcmin(3), float)
+    assert [sky.default_patch_pixels(p) for p in (1.5, 2.4, 3.0, 18.75)] == [500, 500, 400, 64]
+
+
+# -- what is unobserved ----------------------------------------------------------------
+
+
+def test_unseen_nan_and_infinities_are_unobserved_to_a_millionth_of_unseen():
+    values = np.array(
+        [0.0, np.nan, np.inf, -np.inf, HEALPIX_UNSEEN, HEALPIX_UNSEEN * (1 + 0.9e-6)]
+        + [HEALPIX_UNSEEN * (1 - 0.9e-6), HEALPIX_UNSEEN * (1 + 1.1e-6), -HEALPIX_UNSEEN, 1e30]
+    )
+    expected = [False, True, True, True, True, True, True, False, False, False]
+    assert list(sky._unobserved(values)) == expected
+
+
+def test_a_healpix_mask_hides_its_zeros_halves_and_nans_and_must_fit_the_map():
+    values = np.zeros(12)
+    mask = np.array([1, 0, 0.5, 0.51, np.nan, 2, 1, 1, 1, 1, 1, 1])
+    values[6] = np.nan
+    bad = sky._healpix_unobserved(values, mask)
+    assert list(np.flatnonzero(bad)) == [1, 2, 4, 6]
+    assert list(np.flatnonzero(sky._healpix_unobserved(values, None))) == [6]
+    with pytest.raises(ValueError, match="mask has 10 pixels, the HEALPix map 12"):
+        sky._healpix_unobserved(values, np.ones(10))
+
+
+def test_the_alm_are_three_iterations_of_the_sky_filled_with_its_observed_mean():
+    values = _sky()
+    mask = np.ones_like(values)
+    mask[:5000] = 0
+    values[100] = HEALPIX_UNSEEN
+    observed = mask > 0
+    filled = np.where(observed, values, values[observed].mean())
+    expected = healpy.map2alm(filled, lmax=3 * NSIDE - 1, iter=3, use_pixel_weights=False)
+    np.testing.assert_allclose(sky.healpix_alm(values, mask), expected, rtol=0, atol=1e-14)
+    with pytest.raises(ValueError, match="^no pixel of the HEALPix map is observed$"):
+        sky.healpix_alm(values, np.zeros_like(values))
+
+
+# -- the three resamplings -------------------------------------------------------------
+
+
+def _holed_sky() -> tuple[np.ndarray, np.ndarray]:
+    values = _sky()
+    mask = np.ones_like(values)
+    mask[healpy.query_disc(NSIDE, healpy.ang2vec(40.0, 30.0, lonlat=True), np.radians(2.0))] = 0
+    return values, mask
+
+
+def test_a_nearest_patch_takes_the_pixel_holding_each_direction():
+    values, mask = _holed_sky()
+    patch = sky.healpix_patch(values, 40.0, 30.0, 64, 15.0, mask=mask, interpolation="nearest")
+    pixels = healpy.vec2pix(NSIDE, *_directions(40.0, 30.0, 64, 15.0))
+    observed = mask[pixels] > 0
+    assert (patch.lon, patch.lat) == (40.0, 30.0) and patch.owned is None
+    np.testing.assert_array_equal(patch.observed, observed)
+    np.testing.assert_array_equal(patch.image, np.where(observed, values[pixels], 0.0))
+    assert 0.5 < observed.mean() < 0.99
+
+
+def test_a_bilinear_patch_is_healpys_interpolation_where_all_four_pixels_are_observed():
+    values, mask = _holed_sky()
+    patch = sky.healpix_patch(values, 40.0, 30.0, 64, 15.0, mask=mask, interpolation="bilinear")
+    theta, phi = healpy.vec2ang(_directions(40.0, 30.0, 64, 15.0).reshape(3, -1).T)
+    neighbours, _ = healpy.get_interp_weights(NSIDE, theta, phi)
+    observed = (mask[neighbours] > 0).all(axis=0).reshape(64, 64)
+    interpolated = healpy.get_interp_val(values, theta, phi).reshape(64, 64)
+    np.testing.assert_array_equal(patch.observed, observed)
+    np.testing.assert_allclose(patch.image[observed], interpolated[observed], rtol=1e-12)
+    assert (patch.image[~observed] == 0).all() and 0.5 < observed.mean() < 0.99
+
+
+def test_a_harmonic_patch_synthesises_the_given_alm_and_widens_the_hole_by_its_margin():
+    values, mask = _holed_sky()
+    bilinear = sky.healpix_patch(values, 40.0, 30.0, 64, 15.0, mask=mask, interpolation="bilinear")
+    patch = sky.healpix_patch(values, 40.0, 30.0, 64, 15.0, mask=mask)
+    observed = ~_with_margin(~bilinear.observed, sky.HARMONIC_MARGIN)
+    assert sky.HARMONIC_MARGIN == 2
+    np.testing.assert_array_equal(patch.observed, observed)
+    assert (patch.lon, patch.lat) == (40.0, 30.0) and (patch.image[~observed] == 0).all()
+    # given a_ℓm are used as they are: those of another sky give that sky
+    other = _sky(seed=1)
+    alm = healpy.map2alm(other, lmax=3 * NSIDE - 1, iter=3)
+    given = sky.healpix_patch(values, 40.0, 30.0, 64, 15.0, mask=mask, alm=alm)
+    expected = sky.healpix_patch(other, 40.0, 30.0, 64, 15.0).image
+    np.testing.assert_allclose(given.image[observed], expected[observed], rtol=0, atol=1e-12)
+    assert np.abs(patch.image - expected)[observed].max() > other.std()
+    # a whole sky has no margin
+    assert sky.healpix_patch(values, 40.0, 30.0, 64, 15.0).observed.all()
+
+
+def test_an_interpolation_that_does_not_exist_is_named():
+    for cut in (
+        lambda: sky.healpix_patch(np.zeros(12), 0.0, 0.0, 64, 15.0, interpolation="cubic"),
+        lambda: next(sky.patches_of_healpix(np.zeros(12), 64, 15.0, interpolation="cubic")),
+    ):
+        message = "interpolation 'cubic': expected 'harmonic', 'bilinear' or 'nearest'"
+        with pytest.raises(ValueError, match=re.escape(message)):
+            cut()
+
+
+# -- CAR maps ----------------------------------------------------------------------------
+
+
+def _car() -> tuple[np.ndarray, object]:
+    from astropy.wcs import WCS
+
+    wcs = WCS(naxis=2)
+    wcs.wcs.ctype = ["RA---CAR", "DEC--CAR"]
+    wcs.wcs.cdelt = [-0.25, 0.25]
+    wcs.wcs.crval = [40.0, 0.0]
+    wcs.wcs.crpix = [121, 61]
+    rows, columns = np.mgrid[:120, :240]
+    lon, lat = wcs.pixel_to_world_values(columns, rows)
+    lon, lat = np.radians(lon), np.radians(lat)
+    return np.sin(3 * lat) + np.cos(2 * lon) * np.cos(lat), wcs
+
+
+def test_a_car_patch_is_the_cubic_spline_inside_the_footprint_and_off_a_margin_of_holes():
+    image, wcs = _car()
+    mask = np.ones_like(image)
+    mask[55:65, 115:125] = 0.5  # a hole at the centre (a half is not observed)
+    mask[0:3, :] = 0.51  # observed
+    patch = sky.car_patch(image, wcs, 40.0, 10.0, 64, 30.0, mask=mask)
+    theta, phi = healpy.vec2ang(_directions(40.0, 10.0, 64, 30.0).reshape(3, -1).T)
+    column, row = wcs.world_to_pixel_values(np.degrees(phi), 90 - np.degrees(theta))
+    inside = (row >= 0) & (row <= 119) & (column >= 0) & (column <= 239)
+    # a patch pixel draws on the four map pixels around it: on the hole's when it lies
+    # strictly between the rows (columns) next to the hole's first and last
+    hole = (row > 54) & (row < 65) & (column > 114) & (column < 125)
+    observed = ~_with_margin(~(inside & ~hole).reshape(64, 64), sky.HARMONIC_MARGIN)
+    np.testing.assert_array_equal(patch.observed, observed)
+    bad = mask <= 0.5
+    filled = np.where(bad, image[~bad].mean(), image)
+    spline = map_coordinates(filled, np.stack([row, column]), order=3, mode="nearest")
+    np.testing.assert_allclose(patch.image[observed], spline.reshape(64, 64)[observed], rtol=1e-12)
+    assert (patch.image[~observed] == 0).all()
+    assert (patch.lon, patch.lat) == (40.0, 10.0) and 0.3 < observed.mean() < 0.9
+    # an integer map is read as numbers
+    integer = sky.car_patch(np.rint(10 * image).astype(int), wcs, 40.0, 10.0, 64, 30.0, mask=mask)
+    assert integer.image.dtype == np.float64 and integer.observed.sum() == observed.sum()
+
+
+def test_a_car_patch_off_the_map_or_of_a_map_without_data_is_empty():
+    image, wcs = _car()
+    for patch in (
+        sky.car_patch(image, wcs, 220.0, 0.0, 64, 30.0),  # the far side of the sky
+        sky.car_patch(np.full_like(image, np.nan), wcs, 40.0, 0.0, 64, 30.0),
+    ):
+        assert patch.image.shape == (64, 64) and patch.observed.dtype == bool
+        assert not patch.observed.any() and (patch.image == 0).all()
+        assert (patch.lon, patch.lat) in ((220.0, 0.0), (40.0, 0.0))
+    with pytest.raises(ValueError, match=re.escape("mask has shape (3, 3), the map (120, 240)")):
+        sky.car_patch(image, wcs, 40.0, 0.0, 64, 30.0, mask=np.ones((3, 3)))
+
+
+# -- the tiling ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("n_pixels", "pixel"), [(500, 1.5), (64, 18.0), (200, 6.0)])
+def test_the_tiling_has_the_fewest_rings_and_patches_a_step_allows(n_pixels, pixel):
+    """Poles, then rings equally spaced in latitude, each with its patches equally
+    spaced from longitude 0: no gap larger than 0.75 side (along a ring, at its edge
+    nearer the equator), and one ring or one patch fewer would leave one."""
+    centres = sky.patch_centres(n_pixels, pixel)
+    step = sky.TILING_STEP * n_pixels * pixel / 60
+    assert centres[0] == (0.0, -90.0) and centres[-1] == (0.0, 90.0)
+    rings = sorted({lat for _, lat in centres[1:-1]})
+    gaps = np.diff([-90.0, *rings, 90.0])
+    np.testing.assert_allclose(gaps, gaps[0], rtol=1e-12)
+    assert gaps[0] <= step < 180 / (len(gaps) - 1)
+    for lat in rings:
+        lons = [lon for lon, ring in centres if ring == lat]
+        count = len(lons)
+        np.testing.assert_allclose(lons, 360.0 * np.arange(count) / count, rtol=0, atol=1e-12)
+        stretch = np.cos(np.radians(max(abs(lat) - gaps[0] / 2, 0.0)))
+        assert 360 * stretch / count <= step
+        assert count == 1 or step < 360 * stretch / (count - 1) * (1 + 1e-9)  # ceil's rounding
+    assert sky.patch_centres() == sky.patch_centres(500, 1.5)
+
+
+def test_a_patch_owns_the_pixels_nearest_its_centre_among_all_centres():
+    centres = sky.patch_centres(64, 18.0)
+    lon, lat = centres[7]
+    owned = sky.owned_pixels(lon, lat, 64, 18.0, centres)
+    directions = _directions(lon, lat, 64, 18.0).reshape(3, -1)
+    vectors = sky._unit_vectors(centres)
+    np.testing.assert_allclose(vectors[:, 7], healpy.ang2vec(lon, lat, lonlat=True), atol=1e-15)
+    nearest = np.argmax(vectors.T @ directions, axis=0)  # every centre, no shortcut
+    np.testing.assert_array_equal(owned, (nearest == 7).reshape(64, 64))
+    assert 0.3 < owned.mean() < 1
+
+
+# -- the tiled cut of a masked sky -----------------------------------------------------
+
+
+def test_the_tiled_cut_keeps_the_owned_patches_observed_enough_and_only_them():
+    nside = 32  # few pixels, few patches: the rules, not the resolution
+    values = _sky(nside)
+    theta, _ = healpy.pix2ang(nside, np.arange(values.size))
+    mask = (theta < np.radians(100)).astype(float)  # the sky north of −10°
+    values[mask == 0] = 0.0
+    n, pixel = 64, 18.0
+    centres = sky.patch_centres(n, pixel)
+    alm = sky.healpix_alm(values, mask)
+    expected = []
+    for lon, lat in centres:  # every centre, cut one by one
+        whole = sky.healpix_patch(values, lon, lat, n, pixel, mask=mask, alm=alm)
+        patch = whole.owning(sky.owned_pixels(lon, lat, n, pixel, centres))
+        if patch.observed_fraction >= 0.6:
+            expected.append(patch)
+    patches = list(sky.patches_of_healpix(values, n, pixel, mask=mask, min_observed=0.6))
+    assert [(p.lon, p.lat) for p in patches] == [(p.lon, p.lat) for p in expected]
+    assert len(expected) > len(centres) / 3 and min(p.lat for p in patches) < 0
+    assert any(p.observed_fraction < 1 for p in patches)
+    for got, want in zip(patches, expected, strict=True):
+        np.testing.assert_array_equal(got.observed, want.observed)
+        np.testing.assert_array_equal(got.owned, want.owned)
+        np.testing.assert_allclose(got.image, want.image, rtol=0, atol=1e-12)
+    # given centres are cut whole; one in the masked south is not observed enough
+    given = [(30.0, 40.0), (10.0, -60.0), (200.0, 5.0)]
+    cut = list(sky.patches_of_healpix(values, n, pixel, mask=mask, centres=given))
+    assert [(p.lon, p.lat, p.owned) for p in cut] == [(30.0, 40.0, None), (200.0, 5.0, None)]
+    whole = sky.healpix_patch(values, 200.0, 5.0, n, pixel, mask=mask, interpolation="nearest")
+    nearest = list(
+        sky.patches_of_healpix(values, n, pixel, mask, centres=given, interpolation="nearest")
+    )
+    np.testing.assert_array_equal(nearest[-1].image, whole.image)
+
+
+def test_an_owned_patch_counts_its_observed_share_of_what_it_owns():
+    image = np.arange(16.0).reshape(4, 4)
+    observed = np.ones((4, 4), dtype=bool)
+    observed[0] = False
+    patch = sky.Patch(1.0, 2.0, image, observed)
+    assert patch.observed_fraction == 0.75
+    owned = np.zeros((4, 4), dtype=bool)
+    owned[:2] = True
+    mine = patch.owning(owned)
+    assert (mine.lon, mine.lat) == (1.0, 2.0) and mine.observed_fraction == 0.5
+    np.testing.assert_array_equal(mine.observed, observed & owned)
+    np.testing.assert_array_equal(mine.image, np.where(observed & owned, image, 0.0))
+    assert patch.owning(np.zeros((4, 4), dtype=bool)).observed_fraction == 0.0
+
+
+# -- the patches' combination ------------------------------------------------------------
+
+
+def test_patches_are_each_analysed_through_their_mask_and_combined_by_stouffer():
+    rng = np.random.default_rng(5)
+    images = [rng.standard_normal((64, 64)) for _ in range(3)]
+    observed = np.ones((64, 64), dtype=bool)
+    observed[:, :20] = False
+    masks = [np.ones((64, 64), dtype=bool), observed, np.ones((64, 64), dtype=bool)]
+    patches = [
+        sky.Patch(10.0 * k, -5.0 * k, np.where(m, im, 0.0), m)
+        for k, (im, m) in enumerate(zip(images, masks, strict=True))
+    ]
+    settings = {"transforms": {"atrous": {"n_scales": 3}}}  # not the default 5
+    calls = []
+
+    def progress(steps, total):
+        calls.append(total)
+        return list(steps)
+
+    per_patch, combined = sky.analyse_patches(
+        patches, 3, np.random.default_rng(9), settings, ["atrous"], progress=progress
+    )
+    assert calls == [3]
+    # the same patches one by one, from the same generator in the same order
+    generator = np.random.default_rng(9)
+    tables = []
+    for patch in patches:
+        mask = None if patch.observed.all() else patch.observed
+        table, _ = analyse_against_twins(patch.image, 3, generator, settings, ["atrous"], mask=mask)
+        tables.append(table)
+    n_bands = len(tables[0])
+    assert n_bands == 3
+    assert list(per_patch.columns[:4]) == ["patch", "lon", "lat", "observed_fraction"]
+    assert list(per_patch.index) == list(range(3 * n_bands))
+    assert list(per_patch["patch"]) == [0] * n_bands + [1] * n_bands + [2] * n_bands
+    assert list(per_patch["lat"][::n_bands]) == [0.0, -5.0, -10.0]
+    assert list(per_patch["lon"][::n_bands]) == [0.0, 10.0, 20.0]
+    assert list(per_patch["observed_fraction"][::n_bands]) == [1.0, 44 / 64, 1.0]
+    for index, table in enumerate(tables):
+        rows = per_patch[per_patch["patch"] == index]
+        np.testing.assert_array_equal(rows["kurtosis"], table["kurtosis"])
+        np.testing.assert_array_equal(rows["normalised_kurtosis"], table["normalised_kurtosis"])
+    kurtosis = np.array([t["kurtosis"] for t in tables])
+    normalised = np.array([t["normalised_kurtosis"] for t in tables])
+    assert list(combined["band"]) == list(tables[0]["band"])  # the bands' own order
+    assert list(combined["n_patches"]) == [3] * n_bands
+    np.testing.assert_allclose(combined["kurtosis"], kurtosis.mean(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(
+        combined["kurtosis_error"], kurtosis.std(axis=0, ddof=1) / np.sqrt(3), rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        combined["combined_normalised_kurtosis"], normalised.sum(axis=0) / np.sqrt(3), rtol=1e-12
+    )
+    with pytest.raises(ValueError, match="^no patch is observed enough: lower the minimum"):
+        sky.analyse_patches([], 3, np.random.default_rng(0))
