@@ -144,3 +144,20 @@ def data_module():
         return module
 
     return load
+
+
+@pytest.fixture(scope="session")
+def car_wcs():
+    """A plain CAR (plate carrée) WCS: ``car_wcs(step, crval, crpix)`` in degrees, RA
+    increasing to the left as on the sky."""
+    from astropy.wcs import WCS
+
+    def make(step: float, crval: tuple[float, float], crpix: tuple[float, float]):
+        wcs = WCS(naxis=2)
+        wcs.wcs.ctype = ["RA---CAR", "DEC--CAR"]
+        wcs.wcs.cdelt = [-step, step]
+        wcs.wcs.crval = list(crval)
+        wcs.wcs.crpix = list(crpix)
+        return wcs
+
+    return make

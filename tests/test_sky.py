@@ -42,14 +42,8 @@ def test_a_healpix_patch_samples_the_sky_at_its_pixels_directions():
     assert lat[64, 64] == pytest.approx(30.0, abs=0.1)
 
 
-def test_a_car_patch_samples_the_map_at_its_pixels_directions():
-    from astropy.wcs import WCS
-
-    wcs = WCS(naxis=2)
-    wcs.wcs.ctype = ["RA---CAR", "DEC--CAR"]
-    wcs.wcs.cdelt = [-0.05, 0.05]
-    wcs.wcs.crval = [40.0, 0.0]
-    wcs.wcs.crpix = [601, 301]
+def test_a_car_patch_samples_the_map_at_its_pixels_directions(car_wcs):
+    wcs = car_wcs(0.05, (40.0, 0.0), (601, 301))
     rows, cols = np.mgrid[:600, :1200]
     lon, lat = wcs.pixel_to_world_values(cols, rows)
     image = _z_of(lon, lat)
@@ -267,7 +261,7 @@ def test_a_car_stokes_cube_is_analysed_through_its_intensity(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_a_gaussian_car_sky_far_from_the_equator_is_gaussian_patch_by_patch(tmp_path):
+def test_a_gaussian_car_sky_far_from_the_equator_is_gaussian_patch_by_patch(tmp_path, car_wcs):
     """Issue 29: a band-limited Gaussian sky sampled at the pixel centres of a CAR map of
     4′ pixels, RA 0-60°, Dec 10-70° (its pixels 3× narrower in RA at the top than at
     the bottom): the cubic-spline patches, tiled over the footprint, detect nothing."""
@@ -290,11 +284,8 @@ def test_a_gaussian_car_sky_far_from_the_equator_is_gaussian_patch_by_patch(tmp_
     values = ducc0.sht.synthesis_general(
         alm=alm[None, :], spin=0, lmax=lmax, loc=locations, epsilon=1e-10, nthreads=2
     )[0].reshape(n_dec, n_ra)
-    wcs = WCS(naxis=2)
-    wcs.wcs.ctype = ["RA---CAR", "DEC--CAR"]
-    wcs.wcs.cdelt = [-step, step]
-    wcs.wcs.crval = [0.0, 0.0]  # the reference on the equator: a plain CAR grid
-    wcs.wcs.crpix = [1.0 + ra[0] / step, 1.0 - dec[0] / step]
+    # the reference on the equator: a plain CAR grid
+    wcs = car_wcs(step, (0.0, 0.0), (1.0 + ra[0] / step, 1.0 - dec[0] / step))
     fits.PrimaryHDU(values, header=wcs.to_header()).writeto(tmp_path / "car.fits")
     # the WCS places every pixel where it was synthesised
     world = WCS(fits.getheader(tmp_path / "car.fits")).pixel_to_world_values([0, 899], [0, 899])

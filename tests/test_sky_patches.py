@@ -42,30 +42,30 @@ def _with_margin(unobserved: np.ndarray, margin: int) -> np.ndarray:
 # -- the geometry's limits -------------------------------------------------------------
 
 
-def test_patch_geometry_accepts_its_limits_and_refuses_beyond_them_in_words():
+def test_patch_geometry_accepts_its_limits():
     sky.check_patch_geometry(800, 1.5)  # 20° exactly
     sky.check_patch_geometry(64, 1.5)  # the transforms' minimum
     sky.check_patch_geometry(64, 18.75)  # 64 pixels of 18.75′ are 20°
     sky.check_patch_geometry(500, 0.5)
-    message = (
-        "patches of 801 pixels of 1.5′ (20.0° a side): expected 64 to 800 pixels (20° at "
-        "most: the tangent plane distorts larger patches)"
-    )
+
+
+@pytest.mark.parametrize(
+    ("n_pixels", "pixel", "message"),
+    [
+        (801, 1.5, "patches of 801 pixels of 1.5′ (20.0° a side): expected 64 to 800 pixels "
+         "(20° at most: the tangent plane distorts larger patches)"),
+        (63, 1.5, "patches of 63 pixels of 1.5′ (1.6° a side)"),
+        (64, 60, "patch pixels of 60′: 64 of them span 64.0°, more than the 20° a gnomonic "
+         "patch may; give pixels of at most 18.8′ (a finer map, or --pixel-arcmin)"),
+        (64, 18.76, "patch pixels of 18.8′"),  # 63 of them fit
+        (64, 0, "patch pixel 0′: expected (0, 60]′"),
+        (64, -1.5, "patch pixel -1.5′: expected (0, 60]′"),
+        (64, 60.5, "patch pixel 60.5′: expected (0, 60]′"),
+    ],
+)  # fmt: skip
+def test_patch_geometry_beyond_its_limits_is_refused_in_words(n_pixels, pixel, message):
     with pytest.raises(ValueError, match=re.escape(message)):
-        sky.check_patch_geometry(801, 1.5)
-    with pytest.raises(ValueError, match=re.escape("patches of 63 pixels of 1.5′ (1.6° a side)")):
-        sky.check_patch_geometry(63, 1.5)
-    message = (
-        "patch pixels of 60′: 64 of them span 64.0°, more than the 20° a gnomonic patch "
-        "may; give pixels of at most 18.8′ (a finer map, or --pixel-arcmin)"
-    )
-    with pytest.raises(ValueError, match=re.escape(message)):
-        sky.check_patch_geometry(64, 60)
-    for pixel in (0, -1.5, 60.5):
-        with pytest.raises(ValueError, match=re.escape(f"patch pixel {pixel}′: expected (0, 60]′")):
-            sky.check_patch_geometry(64, pixel)
-    with pytest.raises(ValueError, match="patch pixels of 18.8′"):
-        sky.check_patch_geometry(64, 18.76)  # 63 of them fit
+        sky.check_patch_geometry(n_pixels, pixel)
 
 
 def test_the_default_patch_is_the_maps_pixel_and_at_most_500_or_20_degrees():
@@ -174,22 +174,16 @@ def test_an_interpolation_that_does_not_exist_is_named():
 # -- CAR maps ----------------------------------------------------------------------------
 
 
-def _car() -> tuple[np.ndarray, object]:
-    from astropy.wcs import WCS
-
-    wcs = WCS(naxis=2)
-    wcs.wcs.ctype = ["RA---CAR", "DEC--CAR"]
-    wcs.wcs.cdelt = [-0.25, 0.25]
-    wcs.wcs.crval = [40.0, 0.0]
-    wcs.wcs.crpix = [121, 61]
+def _car(car_wcs) -> tuple[np.ndarray, object]:
+    wcs = car_wcs(0.25, (40.0, 0.0), (121, 61))
     rows, columns = np.mgrid[:120, :240]
     lon, lat = wcs.pixel_to_world_values(columns, rows)
     lon, lat = np.radians(lon), np.radians(lat)
     return np.sin(3 * lat) + np.cos(2 * lon) * np.cos(lat), wcs
 
 
-def test_a_car_patch_is_the_cubic_spline_inside_the_footprint_and_off_a_margin_of_holes():
-    image, wcs = _car()
+def test_a_car_patch_is_the_cubic_spline_inside_the_footprint_and_off_a_margin_of_holes(car_wcs):
+    image, wcs = _car(car_wcs)
     mask = np.ones_like(image)
     mask[55:65, 115:125] = 0.5  # a hole at the centre (a half is not observed)
     mask[0:3, :] = 0.51  # observed
@@ -213,8 +207,8 @@ def test_a_car_patch_is_the_cubic_spline_inside_the_footprint_and_off_a_margin_o
     assert integer.image.dtype == np.float64 and integer.observed.sum() == observed.sum()
 
 
-def test_a_car_patch_off_the_map_or_of_a_map_without_data_is_empty():
-    image, wcs = _car()
+def test_a_car_patch_off_the_map_or_of_a_map_without_data_is_empty(car_wcs):
+    image, wcs = _car(car_wcs)
     for patch in (
         sky.car_patch(image, wcs, 220.0, 0.0, 64, 30.0),  # the far side of the sky
         sky.car_patch(np.full_like(image, np.nan), wcs, 40.0, 0.0, 64, 30.0),
