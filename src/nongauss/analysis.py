@@ -348,8 +348,7 @@ def null_kurtosis(item: Any, work: tuple) -> list[float]:
     null, settings, transforms, observed = work
     given = null is None
     image = check_map(item, "null map") if given else simulate_null_map(null, int(item))
-    if observed is not None:
-        image = np.where(observed, image, 0.0)
+    # its masked pixels are filled from its observed ones in band_columns, as the map's
     return band_columns(image, settings, transforms, observed)["kurtosis"]
 
 
