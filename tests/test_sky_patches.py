@@ -182,29 +182,67 @@ def _car(car_wcs) -> tuple[np.ndarray, object]:
     return np.sin(3 * lat) + np.cos(2 * lon) * np.cos(lat), wcs
 
 
-def test_a_car_patch_is_the_cubic_spline_inside_the_footprint_and_off_a_margin_of_holes(car_wcs):
+@pytest.mark.parametrize("centre", [(40.0, 10.0), (68.0, -12.0)], ids=["top", "corner"])
+def test_a_car_patch_is_the_cubic_spline_inside_the_footprint_and_off_a_margin_of_holes(
+    car_wcs, centre
+):
+    # the map spans longitudes 10-70° (column 0 at 70°) and latitudes ±15°; a patch of
+    # 32° crosses its top edge, or its bottom and left edges in the corner
     image, wcs = _car(car_wcs)
+    image[20, 200] = np.nan  # unobserved without the mask's say
     mask = np.ones_like(image)
     mask[55:65, 115:125] = 0.5  # a hole at the centre (a half is not observed)
     mask[0:3, :] = 0.51  # observed
-    patch = sky.car_patch(image, wcs, 40.0, 10.0, 64, 30.0, mask=mask)
-    theta, phi = healpy.vec2ang(_directions(40.0, 10.0, 64, 30.0).reshape(3, -1).T)
+    lon, lat = centre
+    patch = sky.car_patch(image, wcs, lon, lat, 64, 30.0, mask=mask)
+    theta, phi = healpy.vec2ang(_directions(lon, lat, 64, 30.0).reshape(3, -1).T)
     column, row = wcs.world_to_pixel_values(np.degrees(phi), 90 - np.degrees(theta))
     inside = (row >= 0) & (row <= 119) & (column >= 0) & (column <= 239)
-    # a patch pixel draws on the four map pixels around it: on the hole's when it lies
+    # a patch pixel draws on the four map pixels around it: on a hole's when it lies
     # strictly between the rows (columns) next to the hole's first and last
     hole = (row > 54) & (row < 65) & (column > 114) & (column < 125)
+    hole |= (row > 19) & (row < 21) & (column > 199) & (column < 201)
     observed = ~_with_margin(~(inside & ~hole).reshape(64, 64), sky.HARMONIC_MARGIN)
     np.testing.assert_array_equal(patch.observed, observed)
-    bad = mask <= 0.5
+    bad = (mask <= 0.5) | np.isnan(image)
     filled = np.where(bad, image[~bad].mean(), image)
     spline = map_coordinates(filled, np.stack([row, column]), order=3, mode="nearest")
     np.testing.assert_allclose(patch.image[observed], spline.reshape(64, 64)[observed], rtol=1e-12)
     assert (patch.image[~observed] == 0).all()
-    assert (patch.lon, patch.lat) == (40.0, 10.0) and 0.3 < observed.mean() < 0.9
+    assert (patch.lon, patch.lat) == centre and 0.2 < observed.mean() < 0.9
     # an integer map is read as numbers
-    integer = sky.car_patch(np.rint(10 * image).astype(int), wcs, 40.0, 10.0, 64, 30.0, mask=mask)
-    assert integer.image.dtype == np.float64 and integer.observed.sum() == observed.sum()
+    integer = sky.car_patch(np.rint(10 * filled).astype(int), wcs, lon, lat, 64, 30.0, mask=mask)
+    assert integer.image.dtype == np.float64 and integer.observed.sum() >= observed.sum()
+
+
+def test_the_patches_defaults_are_500_pixels_of_1_5_arcmin(car_wcs):
+    values = _sky(32)
+    default = sky.healpix_patch(values, 20.0, 10.0, interpolation="nearest")
+    explicit = sky.healpix_patch(values, 20.0, 10.0, 500, 1.5, interpolation="nearest")
+    assert default.image.shape == (500, 500)
+    np.testing.assert_array_equal(default.image, explicit.image)
+    (tiled,) = sky.patches_of_healpix(values, centres=[(20.0, 10.0)], interpolation="nearest")
+    np.testing.assert_array_equal(tiled.image, explicit.image)
+    image, wcs = _car(car_wcs)
+    np.testing.assert_array_equal(
+        sky.car_patch(image, wcs, 40.0, 0.0).image,
+        sky.car_patch(image, wcs, 40.0, 0.0, 500, 1.5).image,
+    )
+    assert sky.car_patch(image, wcs, 40.0, 0.0).image.shape == (500, 500)
+
+
+def test_without_healpy_or_ducc0_the_sky_says_what_to_install(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "healpy", None)  # import healpy now fails
+    with pytest.raises(
+        ImportError, match=re.escape("sky maps need healpy: pip install -e '.[sky]'")
+    ):
+        sky.healpix_alm(np.zeros(12))
+    monkeypatch.setitem(sys.modules, "ducc0", None)
+    message = "harmonic resampling needs ducc0: pip install -e '.[sky]' (or pip install ducc0)"
+    with pytest.raises(ImportError, match=re.escape(message)):
+        sky._synthesis(np.zeros(3, complex), np.zeros(1), np.zeros(1), 1)
 
 
 def test_a_car_patch_off_the_map_or_of_a_map_without_data_is_empty(car_wcs):
@@ -292,6 +330,27 @@ def test_the_tiled_cut_keeps_the_owned_patches_observed_enough_and_only_them():
         sky.patches_of_healpix(values, n, pixel, mask, centres=given, interpolation="nearest")
     )
     np.testing.assert_array_equal(nearest[-1].image, whole.image)
+    bilinear = list(
+        sky.patches_of_healpix(values, n, pixel, mask, centres=given, interpolation="bilinear")
+    )
+    assert [(p.lon, p.lat) for p in bilinear] == [(30.0, 40.0), (200.0, 5.0)]
+    # a whole patch is observed enough at a minimum of 1 (≥, not >)
+    (full,) = sky.patches_of_healpix(values, n, pixel, mask, 1.0, [(30.0, 40.0)])
+    assert full.observed.all()
+
+
+def test_a_patch_observed_only_in_its_corner_is_not_skipped():
+    # the cut skips a patch whose disc (half-diagonal + 2 HEALPix pixels) sees nothing
+    # observed: a small observed spot in a corner is inside that disc
+    nside, n, pixel = 32, 64, 18.0
+    corner = _directions(0.0, 0.0, n, pixel)[:, 3, 3]
+    mask = np.zeros(healpy.nside2npix(nside))
+    mask[healpy.query_disc(nside, corner, np.radians(2.5))] = 1
+    values = _sky(nside)
+    (patch,) = sky.patches_of_healpix(
+        values, n, pixel, mask, 1e-4, [(0.0, 0.0)], interpolation="nearest"
+    )
+    assert patch.observed[:8, :8].any() and not patch.observed[16:, 16:].any()
 
 
 def test_an_owned_patch_counts_its_observed_share_of_what_it_owns():
@@ -322,7 +381,9 @@ def test_patches_are_each_analysed_through_their_mask_and_combined_by_stouffer()
         sky.Patch(10.0 * k, -5.0 * k, np.where(m, im, 0.0), m)
         for k, (im, m) in enumerate(zip(images, masks, strict=True))
     ]
-    settings = {"transforms": {"atrous": {"n_scales": 3}}}  # not the default 5
+    # not the defaults (5 scales); the OWT before the à trous: the bands keep that order
+    settings = {"transforms": {"atrous": {"n_scales": 3}, "owt": {"n_scales": 2}}}
+    names = ["owt", "atrous"]
     calls = []
 
     def progress(steps, total):
@@ -330,7 +391,7 @@ def test_patches_are_each_analysed_through_their_mask_and_combined_by_stouffer()
         return list(steps)
 
     per_patch, combined = sky.analyse_patches(
-        patches, 3, np.random.default_rng(9), settings, ["atrous"], progress=progress
+        patches, 3, np.random.default_rng(9), settings, names, progress=progress
     )
     assert calls == [3]
     # the same patches one by one, from the same generator in the same order
@@ -338,10 +399,10 @@ def test_patches_are_each_analysed_through_their_mask_and_combined_by_stouffer()
     tables = []
     for patch in patches:
         mask = None if patch.observed.all() else patch.observed
-        table, _ = analyse_against_twins(patch.image, 3, generator, settings, ["atrous"], mask=mask)
+        table, _ = analyse_against_twins(patch.image, 3, generator, settings, names, mask=mask)
         tables.append(table)
     n_bands = len(tables[0])
-    assert n_bands == 3
+    assert n_bands == 6 + 3
     assert list(per_patch.columns[:4]) == ["patch", "lon", "lat", "observed_fraction"]
     assert list(per_patch.index) == list(range(3 * n_bands))
     assert list(per_patch["patch"]) == [0] * n_bands + [1] * n_bands + [2] * n_bands
@@ -355,13 +416,17 @@ def test_patches_are_each_analysed_through_their_mask_and_combined_by_stouffer()
     kurtosis = np.array([t["kurtosis"] for t in tables])
     normalised = np.array([t["normalised_kurtosis"] for t in tables])
     assert list(combined["band"]) == list(tables[0]["band"])  # the bands' own order
-    assert list(combined["n_patches"]) == [3] * n_bands
-    np.testing.assert_allclose(combined["kurtosis"], kurtosis.mean(axis=0), rtol=1e-12)
-    np.testing.assert_allclose(
-        combined["kurtosis_error"], kurtosis.std(axis=0, ddof=1) / np.sqrt(3), rtol=1e-12
-    )
-    np.testing.assert_allclose(
-        combined["combined_normalised_kurtosis"], normalised.sum(axis=0) / np.sqrt(3), rtol=1e-12
-    )
+    assert list(combined["transform"]) == list(tables[0]["transform"])
+    # a band the mask leaves too few coefficients has no kurtosis in that patch: the
+    # combination is over the patches that have one
+    counts = np.isfinite(kurtosis).sum(axis=0)
+    assert list(combined["n_patches"]) == list(counts) and counts.min() == 2 < counts.max()
+    np.testing.assert_allclose(combined["kurtosis"], np.nanmean(kurtosis, axis=0), rtol=1e-12)
+    scatter = np.nanstd(kurtosis, axis=0, ddof=1)
+    np.testing.assert_allclose(combined["kurtosis_error"], scatter / np.sqrt(counts), rtol=1e-12)
+    stouffer = np.nansum(normalised, axis=0) / np.sqrt(np.isfinite(normalised).sum(axis=0))
+    np.testing.assert_allclose(combined["combined_normalised_kurtosis"], stouffer, rtol=1e-12)
+    alone, _ = sky.analyse_patches(patches[:1], 2, np.random.default_rng(1), settings, names)
+    assert list(alone["patch"].unique()) == [0]  # without a progress
     with pytest.raises(ValueError, match="^no patch is observed enough: lower the minimum"):
         sky.analyse_patches([], 3, np.random.default_rng(0))
