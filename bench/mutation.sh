@@ -24,7 +24,7 @@ case $package in
         tests='"tests/test_masks.py", "tests/transforms/test_mask_reach.py", "tests/transforms/test_user_map_path.py"' ;;
     sky) source_glob=src/nongauss/sky.py; tests='"tests/test_sky.py", "tests/test_sky_patches.py"' ;;
     analysis) source_glob=src/nongauss/analysis.py
-        tests='"tests/transforms/test_analysis.py", "tests/transforms/test_user_map_path.py", "tests/test_workers.py", "tests/test_null.py", "tests/test_analysis_paths.py", "tests/test_limits.py"' ;;
+        tests='"tests/transforms/test_analysis.py", "tests/transforms/test_user_map_path.py", "tests/test_workers.py", "tests/test_null.py", "tests/test_analysis_paths.py"' ;;
     tables) source_glob=src/nongauss/tables.py
         tests='"tests/test_tables.py", "tests/test_error_columns.py", "tests/stats/test_golden_summary.py"' ;;
     paper) source_glob=src/nongauss/paper.py

@@ -179,3 +179,66 @@ def test_a_users_settings_need_not_fit_the_studys_map():
         bands["kurtosis"], analyse_map(image, SETTINGS, ["atrous"])["kurtosis"]
     )
     assert len(analyse_against_twins(image, 2, np.random.default_rng(1), small, ["atrous"])[0]) == 3
+
+
+def test_the_cost_adds_the_transforms_times_and_scales_with_the_maps():
+    from nongauss.analysis import estimate_cost
+
+    shape = (256, 256)
+    owt, atrous = (estimate_cost(shape, SETTINGS, [name]) for name in ("owt", "atrous"))
+    both = estimate_cost(shape, SETTINGS, ["owt", "atrous"])
+    assert both.seconds == pytest.approx(owt.seconds + atrous.seconds, rel=1e-12)
+    assert both.bytes > max(owt.bytes, atrous.bytes)
+    assert estimate_cost(shape, SETTINGS, ["owt"], n_maps=3).seconds == pytest.approx(
+        3 * owt.seconds, rel=1e-12
+    )
+    # the settings say which transforms run: one ridgelet block size costs less than two
+    one_block = {"transforms": {"ridgelet": {"block_sizes": [16]}}}
+    assert estimate_cost(shape, one_block).seconds < estimate_cost(shape).seconds
+
+
+def test_a_map_above_the_memory_is_refused_on_every_path_with_its_shape_and_remedy(
+    monkeypatch,
+):
+    from nongauss.analysis import estimate_cost
+    from nongauss.limits import MEMORY_VARIABLE, MemoryLimitError
+
+    image = np.random.default_rng(11).standard_normal((128, 192))  # rows × columns
+    null = _maps(3, 12)
+    null = [np.resize(m, (128, 192)) for m in null]
+    needed = estimate_cost(image.shape, SETTINGS, ["atrous"]).bytes / 1e9
+    monkeypatch.setenv(MEMORY_VARIABLE, "1e5")
+    remedy = (
+        "GB available: cut it into patches, run fewer transforms, or pass "
+        "ignore_memory_limit=True to go on anyway"
+    )
+    # (the path, what it says of its parallel jobs): twins and null maps run in
+    # min(jobs, their number) processes at once; one job says nothing of jobs
+    paths = [
+        (lambda **kw: analyse_map(image, SETTINGS, ["atrous"], **kw), ""),
+        (
+            lambda **kw: analyse_against_twins(
+                image, 3, np.random.default_rng(0), SETTINGS, ["atrous"], jobs=2, **kw
+            ),
+            " × 2 jobs at once",
+        ),
+        (
+            lambda **kw: analyse_against_twins(
+                image, 1, np.random.default_rng(0), SETTINGS, ["atrous"], jobs=2, **kw
+            ),
+            "",
+        ),
+        (
+            lambda **kw: analyse_against_null(image, null, SETTINGS, ["atrous"], jobs=2, **kw),
+            " × 2 jobs at once",
+        ),
+    ]
+    for analyse, jobs in paths:
+        with pytest.raises(MemoryLimitError) as refused:
+            analyse()
+        message = str(refused.value)
+        start = f"analysing a 128×192 map needs about {needed:.2g} GB{jobs} but this machine"
+        assert message.startswith(start) and message.endswith(remedy), message
+    for analyse, _ in paths[:1] + paths[2:3]:  # the flag goes on under the same limit
+        result = analyse(ignore_memory_limit=True)
+        assert len(result if isinstance(result, pd.DataFrame) else result[0]) == 3
