@@ -212,39 +212,44 @@ def test_the_comparisons_numbers_are_floats_with_nan_where_undefined(study):
 def test_the_comparison_page_has_one_table_per_paper_table_with_its_numbers_formatted():
     from nongauss.paper import render_comparison
 
+    # Table A1 first: the page keeps the comparison's order, not the tables' names'
     comparison = pd.DataFrame(
         [
-            ("2", "ksz", "atrous", "1", "kurtosis_mean", 80.4, 61.23456, 3.21, 0.7616, -5.9, ""),
+            ("A1", "d2", "atrous_x_curvelet", "1 - 1,1", "product", 424.0, 123456.0, 12.0,
+             2.5e-5, -30.666, "unsigned"),
+            ("2", "ksz", "atrous", "1", "kurtosis_mean", 80.4, 61.23456, 3.21e-7, 0.7616,
+             1.5e7, ""),
             ("2", "ksz", "owt", "1,3", "kurtosis_std", 7.0, np.nan, np.nan, np.nan, np.nan, ""),
-            ("A1", "d2", "atrous_x_curvelet", "1 - 1,1", "product", 424.0, 56.0, 12.0,
-             0.13207547, -30.666, "unsigned"),
         ],
         columns=["table", "dataset", "transform", "band", "quantity", "paper", "ours",
                  "error", "ratio", "pull", "note"],
     )  # fmt: skip
-    page = render_comparison(comparison, "0.5")
     header = (
         "| dataset | transform | band | quantity | paper | ours | error | ours/paper | pull "
         "| note |"
     )
-    assert page.startswith("# The paper's numbers beside ours\n\n")
-    assert "(D2, D3 at α = 0.5)" in page
+    rule = "|" + "---|" * 10
     expected = [
-        "## Table 2",
+        "# The paper's numbers beside ours",
         "",
-        header,
-        "|" + "---|" * 10,
-        "| KSZ | atrous | 1 | kurtosis_mean | 80.4 | 61.23 | 3.2 | 0.762 | -5.9 |  |",
-        "| KSZ | owt | 1,3 | kurtosis_std | 7 |  |  |  |  |  |",
+        "Every value of Starck, Aghanim & Forni (2004), Tables 1-7 and A1-A4, beside this "
+        "run's (D2, D3 at α = 0.5): our value, its error (K̄: σ_K/√n; σ_K: σ_K/√(2(n−1)); 𝒦 "
+        "and products: bootstrap), ours/paper and the pull (ours − paper)/error. The maxima "
+        "tables are compared at the band the paper printed.",
         "",
         "## Table A1",
         "",
         header,
-        "|" + "---|" * 10,
-        "| D2 | atrous_x_curvelet | 1 - 1,1 | product | 424 | 56 | 12 | 0.132 | -30.7 | unsigned |",
+        rule,
+        "| D2 | atrous_x_curvelet | 1 - 1,1 | product | 424 | 1.235e+05 | 12 | 2.5e-05 | -30.7 "
+        "| unsigned |",
+        "",
+        "## Table 2",
+        "",
+        header,
+        rule,
+        "| KSZ | atrous | 1 | kurtosis_mean | 80.4 | 61.23 | 3.2e-07 | 0.762 | 1.5e+07 |  |",
+        "| KSZ | owt | 1,3 | kurtosis_std | 7 |  |  |  |  |  |",
         "",
     ]
-    lines = page.split("\n")
-    start = lines.index("## Table 2")
-    assert lines[start:] == expected
-    assert page.count("## Table") == 2
+    assert render_comparison(comparison, "0.5").split("\n") == expected
