@@ -24,6 +24,8 @@ from nongauss.stats.reduce import kurtosis_products
 #: Not the defaults (5 scales): a path that drops the settings shows.
 SETTINGS = {"transforms": {"atrous": {"n_scales": 3}, "owt": {"n_scales": 2}}}
 SIZE = 128
+#: à trous and ridgelet bands: their products (paper Table 7) are made too.
+NAMES = ["atrous", "ridgelet16"]
 
 
 def _maps(count: int, seed: int) -> list[np.ndarray]:
@@ -49,14 +51,14 @@ def test_a_masked_map_against_given_null_maps_is_each_map_through_the_same_mask(
     image[hole] = np.nan  # a NaN under the mask is no matter
     calls, progress = _counting_progress()
     bands, products = analyse_against_null(
-        image, null, SETTINGS, ["atrous"], mask=mask, progress=progress, threshold=1.0
+        image, null, SETTINGS, NAMES, mask=mask, progress=progress, threshold=1.0
     )
-    assert calls == [5] and len(bands) == 3
+    assert calls == [5] and len(bands) == 3 + 2  # à trous 1-3, ridgelet 1-2
     observed = mask
-    mine = analyse_map(np.where(observed, image, 0.0), SETTINGS, ["atrous"], mask=observed)
+    mine = analyse_map(np.where(observed, image, 0.0), SETTINGS, NAMES, mask=observed)
     np.testing.assert_array_equal(bands["kurtosis"], mine["kurtosis"])
-    each = np.array([analyse_map(m, SETTINGS, ["atrous"], mask=observed)["kurtosis"] for m in null])
-    unmasked = np.array([analyse_map(m, SETTINGS, ["atrous"])["kurtosis"] for m in null])
+    each = np.array([analyse_map(m, SETTINGS, NAMES, mask=observed)["kurtosis"] for m in null])
+    unmasked = np.array([analyse_map(m, SETTINGS, NAMES)["kurtosis"] for m in null])
     assert np.abs(each - unmasked).max() > 1e-3  # the mask matters to these bands
     np.testing.assert_allclose(bands["null_kurtosis_mean"], each.mean(axis=0), rtol=1e-12)
     np.testing.assert_allclose(bands["null_kurtosis_std"], each.std(axis=0, ddof=1), rtol=1e-12)
@@ -75,6 +77,7 @@ def test_a_masked_map_against_given_null_maps_is_each_map_through_the_same_mask(
     np.testing.assert_allclose(bands.attrs["null_largest"], own.max(axis=1), rtol=1e-12)
     expected = kurtosis_products(bands[["transform", "band"]], normalised.to_numpy())
     pd.testing.assert_frame_equal(products, expected.drop(columns="error"))
+    assert len(products) > 0
 
 
 def test_the_null_tail_counts_only_beyond_the_threshold():
@@ -239,6 +242,59 @@ def test_a_map_above_the_memory_is_refused_on_every_path_with_its_shape_and_reme
         message = str(refused.value)
         start = f"analysing a 128×192 map needs about {needed:.2g} GB{jobs} but this machine"
         assert message.startswith(start) and message.endswith(remedy), message
+    # the user's settings are costed, not the defaults: one ridgelet block size is less
+    one_block = {"transforms": {"ridgelet": {"block_sizes": [16]}}}
+    needed = estimate_cost(image.shape, one_block).bytes / 1e9
+    assert needed != pytest.approx(estimate_cost(image.shape).bytes / 1e9, rel=1e-3)
+    for analyse in (
+        lambda: analyse_map(image, one_block),
+        lambda: analyse_against_twins(image, 1, np.random.default_rng(0), one_block),
+        lambda: analyse_against_null(image, null, one_block),
+    ):
+        with pytest.raises(MemoryLimitError, match=f"needs about {needed:.2g} GB but"):
+            analyse()
     for analyse, _ in paths[:1] + paths[2:3]:  # the flag goes on under the same limit
         result = analyse(ignore_memory_limit=True)
         assert len(result if isinstance(result, pd.DataFrame) else result[0]) == 3
+
+
+def test_the_rounding_note_reads_float64_bands_of_two_values_or_more_without_a_note():
+    from nongauss.analysis import _note_rounding_noise
+    from nongauss.transforms import Band
+
+    tiny = np.array([1e-20, -1e-20, 3e-20])
+    bands = [
+        Band("a", tiny),  # noted
+        Band("b", tiny),  # already has a note: kept
+        Band("c", tiny[:1]),  # one value: no rms
+        Band("d", tiny.astype(np.float32)),  # float32 (MAD-renormalised): no scale
+        Band("e", tiny[:2]),  # two values: noted
+        Band("f", np.array([1e200, -1e200])),  # its variance overflows: inf, no note
+    ]
+    notes = ["", "fewer than 9 unmasked coefficients", "", "", "", ""]
+    columns = {"note": list(notes)}
+    image = np.array([[0.0, 1.0], [0.5, 0.5]])  # its largest deviation from the mean: 0.5
+    _note_rounding_noise(columns, bands, image)
+    rms = [np.std(tiny) / 0.5, np.std(tiny[:2]) / 0.5]
+    expected = [f"rounding noise only: rms {r:.1e} of the map's largest deviation" for r in rms]
+    assert columns["note"] == [expected[0], notes[1], "", "", expected[1], ""]
+    # a constant map has no deviation: no band is noted against it (no 1/0)
+    columns = {"note": [""] * 6}
+    _note_rounding_noise(columns, bands, np.full((2, 2), 3.0))
+    assert columns["note"] == [""] * 6
+
+
+def test_the_twins_of_a_masked_map_are_drawn_from_the_settings_fill():
+    from nongauss.masks import fill_masked
+    from nongauss.sims.mixtures import gaussian_twin
+
+    (image,) = _maps(1, 13)
+    mask = point_source_mask(image.shape, np.random.default_rng(3), 8, (3.0, 6.0), 8)
+    mean_fill = {**SETTINGS, "mask": {"fill": "mean"}}  # not the default diffusion
+    bands, _ = analyse_against_twins(
+        image, 1, np.random.default_rng(4), mean_fill, ["atrous"], mask=mask
+    )
+    (generator,) = np.random.default_rng(4).spawn(1)
+    twin = gaussian_twin(fill_masked(image, mask, "mean"), generator)
+    expected = analyse_map(twin, mean_fill, ["atrous"], mask=mask)["kurtosis"]
+    np.testing.assert_array_equal(bands["twin_kurtosis_mean"], expected)

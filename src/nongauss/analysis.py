@@ -347,7 +347,8 @@ def null_kurtosis(item: Any, work: tuple) -> list[float]:
     ``work`` = (null sky or None, settings, transforms, observed pixels or None)."""
     null, settings, transforms, observed = work
     given = null is None
-    image = check_map(item, "null map") if given else simulate_null_map(null, int(item))
+    # given maps were checked (check_map) by analyse_against_null before any work
+    image = item if given else simulate_null_map(null, int(item))
     # its masked pixels are filled from its observed ones in band_columns, as the map's
     return band_columns(image, settings, transforms, observed)["kurtosis"]
 

@@ -60,7 +60,7 @@ def test_chunked_sums_equal_the_one_pass_moments_of_scipy():
     assert kurt == pytest.approx(stats.kurtosis(x, fisher=True, bias=True), rel=1e-10)
 
 
-@pytest.mark.parametrize("scale", [1e-160, 1e-100, 1e100, 1e160])
+@pytest.mark.parametrize("scale", [1e-310, 1e-300, 1e-160, 1e-100, 1e100, 1e160, 1e300])
 def test_moments_of_tiny_and_huge_samples(scale):
     # m2² of 10⁻¹⁶⁰ values underflows and m4 of 10¹⁶⁰ overflows unless the deviations
     # are scaled first (issue 21: ZeroDivisionError at 10⁻¹⁰⁰, OverflowError at 10⁸⁰)
@@ -141,3 +141,11 @@ def test_a_first_piece_far_from_the_mean_is_not_the_centre(seed):
     skew, kurt = moments(x)
     skew32, kurt32 = moments(x.astype(np.float32))
     assert abs(kurt32 - kurt) < 3e-6 and abs(skew32 - skew) < 1e-6
+
+
+def test_moments_of_subnormal_samples_are_finite_and_scale_free():
+    # a map of 10⁻³⁰⁰'s rounding-noise bands hold values of ~10⁻³¹⁶: 1/largest overflows,
+    # so the deviations are divided by it, not multiplied by its reciprocal (no warning)
+    values = np.random.default_rng(0).standard_normal(10_000) ** 3
+    subnormal = 1e-318 * values  # ~5 significant digits left
+    np.testing.assert_allclose(moments(subnormal), moments(values), rtol=1e-3)

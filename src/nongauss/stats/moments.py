@@ -87,13 +87,15 @@ def _power_sums(
     length = max(piece.size for piece in pieces)
     deviation, square = np.empty(length, dtype), np.empty(length, dtype)
     ones = np.ones(length, dtype)
-    centre, factor = dtype(centre), dtype(1.0 / scale)  # operands of the work's precision
+    # operands of the work's precision; a divisor, as 1/scale overflows for scales below
+    # 10⁻³⁰⁸ (the deviations of a map of 10⁻³⁰⁰)
+    centre, divisor = dtype(centre), dtype(scale)
     s1 = s2 = s3 = s4 = 0.0
     for piece in pieces:
         d, d2 = deviation[: piece.size], square[: piece.size]
         np.subtract(piece, centre, out=d.reshape(piece.shape))
         if scale != 1.0:
-            d *= factor
+            d /= divisor
         np.multiply(d, d, out=d2)
         s1 += float(np.dot(d, ones[: piece.size]))
         s2 += float(np.add.reduce(d2))  # pairwise: dot(d, d) biases m2 by ~3e-7 in float32
