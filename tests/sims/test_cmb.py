@@ -98,7 +98,9 @@ def test_camb_runs_once_per_cosmology_and_its_spectrum_stays_intact(cmb_spectrum
     # from a file kept between runs)
     computed = compute_cmb_spectrum(study_settings.cosmology)
     assert compute_cmb_spectrum(study_settings.cosmology) is computed
-    np.testing.assert_array_equal(computed.cl_tt, cmb_spectrum.cl_tt)
+    # CAMB's result moves by ~1e-11 after other CAMB runs in the same process (its
+    # Fortran state), as under bench/mutation.sh, where other cosmologies come first
+    np.testing.assert_allclose(computed.cl_tt, cmb_spectrum.cl_tt, rtol=1e-10, atol=0)
     with pytest.raises(ValueError, match="read-only"):
         computed.cl_tt[100] = 0.0  # shared by every later caller
     first = simulate("cmb", 5, {"map": {"n_pixels": 64}}, spectrum=cmb_spectrum)
