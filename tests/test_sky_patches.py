@@ -235,13 +235,12 @@ def test_without_healpy_or_ducc0_the_sky_says_what_to_install(monkeypatch):
     import sys
 
     monkeypatch.setitem(sys.modules, "healpy", None)  # import healpy now fails
-    with pytest.raises(
-        ImportError, match=re.escape("sky maps need healpy: pip install -e '.[sky]'")
-    ):
+    message = "sky maps need healpy: pip install -e '.[sky]' (or pip install healpy)"
+    with pytest.raises(ImportError, match=f"^{re.escape(message)}$"):
         sky.healpix_alm(np.zeros(12))
     monkeypatch.setitem(sys.modules, "ducc0", None)
     message = "harmonic resampling needs ducc0: pip install -e '.[sky]' (or pip install ducc0)"
-    with pytest.raises(ImportError, match=re.escape(message)):
+    with pytest.raises(ImportError, match=f"^{re.escape(message)}$"):
         sky._synthesis(np.zeros(3, complex), np.zeros(1), np.zeros(1), 1)
 
 
@@ -376,7 +375,7 @@ def test_patches_are_each_analysed_through_their_mask_and_combined_by_stouffer()
     images = [rng.standard_normal((64, 64)) for _ in range(3)]
     observed = np.ones((64, 64), dtype=bool)
     observed[:, :20] = False
-    masks = [np.ones((64, 64), dtype=bool), observed, np.ones((64, 64), dtype=bool)]
+    masks = [np.ones((64, 64), dtype=bool), observed, observed]
     patches = [
         sky.Patch(10.0 * k, -5.0 * k, np.where(m, im, 0.0), m)
         for k, (im, m) in enumerate(zip(images, masks, strict=True))
@@ -408,7 +407,7 @@ def test_patches_are_each_analysed_through_their_mask_and_combined_by_stouffer()
     assert list(per_patch["patch"]) == [0] * n_bands + [1] * n_bands + [2] * n_bands
     assert list(per_patch["lat"][::n_bands]) == [0.0, -5.0, -10.0]
     assert list(per_patch["lon"][::n_bands]) == [0.0, 10.0, 20.0]
-    assert list(per_patch["observed_fraction"][::n_bands]) == [1.0, 44 / 64, 1.0]
+    assert list(per_patch["observed_fraction"][::n_bands]) == [1.0, 44 / 64, 44 / 64]
     for index, table in enumerate(tables):
         rows = per_patch[per_patch["patch"] == index]
         np.testing.assert_array_equal(rows["kurtosis"], table["kurtosis"])
@@ -420,9 +419,14 @@ def test_patches_are_each_analysed_through_their_mask_and_combined_by_stouffer()
     # a band the mask leaves too few coefficients has no kurtosis in that patch: the
     # combination is over the patches that have one
     counts = np.isfinite(kurtosis).sum(axis=0)
-    assert list(combined["n_patches"]) == list(counts) and counts.min() == 2 < counts.max()
+    assert list(combined["n_patches"]) == list(counts) and counts.min() == 1 < counts.max()
     np.testing.assert_allclose(combined["kurtosis"], np.nanmean(kurtosis, axis=0), rtol=1e-12)
-    scatter = np.nanstd(kurtosis, axis=0, ddof=1)
+    scatter = np.array(
+        [
+            np.std(k[np.isfinite(k)], ddof=1) if np.isfinite(k).sum() > 1 else np.nan
+            for k in kurtosis.T
+        ]
+    )
     np.testing.assert_allclose(combined["kurtosis_error"], scatter / np.sqrt(counts), rtol=1e-12)
     stouffer = np.nansum(normalised, axis=0) / np.sqrt(np.isfinite(normalised).sum(axis=0))
     np.testing.assert_allclose(combined["combined_normalised_kurtosis"], stouffer, rtol=1e-12)
@@ -430,3 +434,23 @@ def test_patches_are_each_analysed_through_their_mask_and_combined_by_stouffer()
     assert list(alone["patch"].unique()) == [0]  # without a progress
     with pytest.raises(ValueError, match="^no patch is observed enough: lower the minimum"):
         sky.analyse_patches([], 3, np.random.default_rng(0))
+
+
+def test_the_harmonic_synthesis_is_one_threads_bits():
+    # ducc0's general synthesis differs in its last bits between thread counts: the
+    # patches use one thread, so that every machine gives the same bytes
+    import ducc0
+
+    values = _sky()
+    alm = sky.healpix_alm(values)
+    patch = sky.healpix_patch(values, 40.0, 30.0, 64, 15.0, alm=alm)
+    theta, phi = healpy.vec2ang(_directions(40.0, 30.0, 64, 15.0).reshape(3, -1).T)
+    location = np.stack([theta, phi], axis=1)
+    one, two = (
+        ducc0.sht.synthesis_general(
+            alm=alm[None], spin=0, lmax=3 * NSIDE - 1, loc=location, epsilon=1e-10, nthreads=n
+        )[0].reshape(64, 64)
+        for n in (1, 2)
+    )
+    assert not np.array_equal(one, two)  # what the test tells apart
+    np.testing.assert_array_equal(patch.image, one)
