@@ -103,5 +103,6 @@ def test_camb_runs_once_per_cosmology_and_its_spectrum_stays_intact(cmb_spectrum
     np.testing.assert_allclose(computed.cl_tt, cmb_spectrum.cl_tt, rtol=1e-10, atol=0)
     with pytest.raises(ValueError, match="read-only"):
         computed.cl_tt[100] = 0.0  # shared by every later caller
-    first = simulate("cmb", 5, {"map": {"n_pixels": 64}}, spectrum=cmb_spectrum)
+    # without a spectrum, simulate takes the one computed once (the same object)
+    first = simulate("cmb", 5, {"map": {"n_pixels": 64}}, spectrum=computed)
     np.testing.assert_array_equal(simulate("cmb", 5, {"map": {"n_pixels": 64}}), first)
