@@ -298,3 +298,11 @@ def test_the_twins_of_a_masked_map_are_drawn_from_the_settings_fill():
     twin = gaussian_twin(fill_masked(image, mask, "mean"), generator)
     expected = analyse_map(twin, mean_fill, ["atrous"], mask=mask)["kurtosis"]
     np.testing.assert_array_equal(bands["twin_kurtosis_mean"], expected)
+
+
+def test_null_maps_all_alike_have_no_scatter_and_no_largest_value():
+    image, null = _maps(2, 14)
+    bands, _ = analyse_against_null(image, [null, null.copy(), null.copy()], SETTINGS, ["atrous"])
+    assert bands["null_kurtosis_std"].eq(0).all() and bands["null_tail"].eq(0).all()
+    assert np.isnan(bands.attrs["null_largest"]).all()  # not a warning, not -inf
+    assert bands.attrs["null_false_alarm_rate"] == 0.0

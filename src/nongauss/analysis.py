@@ -445,7 +445,10 @@ def analyse_against_null(
     own = own_values > threshold
     table["null_tail"] = own.mean(axis=0)
     # the largest |𝒦| over the bands of each null map: the map-level null distribution
-    largest = np.nanmax(np.where(np.isfinite(own_values), own_values, np.nan), axis=1)
+    # (NaN for a map with none finite: null maps all alike leave no scatter)
+    finite = np.isfinite(own_values)
+    peak = np.max(np.where(finite, own_values, -np.inf), axis=1, initial=-np.inf)
+    largest = np.where(finite.any(axis=1), peak, np.nan)
     products = kurtosis_products(
         table[["transform", "band"]], table["null_normalised_kurtosis"].to_numpy()
     ).drop(columns="error")
