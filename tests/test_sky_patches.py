@@ -4,6 +4,7 @@ centres, the tiled cut of a masked HEALPix sky and the patches' combination."""
 
 from __future__ import annotations
 
+import os
 import re
 
 import numpy as np
@@ -452,5 +453,7 @@ def test_the_harmonic_synthesis_is_one_threads_bits():
         )[0].reshape(64, 64)
         for n in (1, 2)
     )
-    assert not np.array_equal(one, two)  # what the test tells apart
+    # two threads give other last bits, unless the environment holds ducc0 to one
+    # thread (OMP_NUM_THREADS=1, as bench/mutation.sh sets)
+    assert not np.array_equal(one, two) or os.environ.get("OMP_NUM_THREADS") == "1"
     np.testing.assert_array_equal(patch.image, one)

@@ -29,9 +29,11 @@ import numpy as np
 from nongauss.flatsky import pixel_radians, pixel_window
 from nongauss.parameters import Cosmology
 from nongauss.sims.spectrum import (
+    UNREADABLE_CACHE,
     _camb_params,
     cache_folder,
     compute_cmb_spectrum,
+    read_cache_file,
     write_cache_file,
 )
 
@@ -114,12 +116,8 @@ def cached_lensing_spectra(cosmology: Cosmology, folder: Path | None = None) -> 
     path = _cache_path(cosmology, folder)
     fields = ("ell", "cl_tt_unlensed", "cl_tt_lensed", "cl_pp", "cl_tp")
     try:
-        with np.load(path) as stored:
-            arrays = {name: np.array(stored[name]) for name in fields}
-        for array in arrays.values():
-            array.flags.writeable = False
-        return LensingSpectra(**arrays)
-    except (OSError, KeyError, ValueError):
+        return LensingSpectra(**read_cache_file(path, fields))
+    except UNREADABLE_CACHE:
         pass
     spectra = compute_lensing_spectra(cosmology)
     write_cache_file(path, {name: getattr(spectra, name) for name in fields})

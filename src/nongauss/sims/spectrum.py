@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import zipfile
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -14,9 +15,11 @@ from nongauss.parameters import Cosmology
 __all__ = [
     "CACHE_VARIABLE",
     "CMBSpectrum",
+    "UNREADABLE_CACHE",
     "cache_folder",
     "cached_cmb_spectrum",
     "compute_cmb_spectrum",
+    "read_cache_file",
     "write_cache_file",
 ]
 
@@ -88,6 +91,16 @@ def compute_cmb_spectrum(cosmology: Cosmology) -> CMBSpectrum:
     )
 
 
+#: What reading a cache file that is not what was written raises (truncated, another
+#: layout, not a .npz at all): the file is computed and written again.
+UNREADABLE_CACHE: tuple[type[Exception], ...] = (
+    OSError,
+    KeyError,
+    ValueError,
+    EOFError,
+    zipfile.BadZipFile,
+)
+
 #: Environment variable: the folder of the CAMB spectra cached on disk.
 CACHE_VARIABLE = "NONGAUSS_CACHE"
 
@@ -130,12 +143,10 @@ def cached_cmb_spectrum(
     folder = cache_folder() if folder is None else Path(folder)
     path = _cache_path(cosmology, folder)
     try:
-        with np.load(path) as stored:
-            ell, cl_tt = np.array(stored["ell"]), np.array(stored["cl_tt"])
-            amplitude, sigma8 = float(stored["scalar_amplitude"]), float(stored["sigma8"])
-        ell.flags.writeable = cl_tt.flags.writeable = False
-        return CMBSpectrum(ell, cl_tt, amplitude, sigma8), path, True
-    except (OSError, KeyError, ValueError):
+        stored = read_cache_file(path, ("ell", "cl_tt", "scalar_amplitude", "sigma8"))
+        amplitude, sigma8 = float(stored["scalar_amplitude"]), float(stored["sigma8"])
+        return CMBSpectrum(stored["ell"], stored["cl_tt"], amplitude, sigma8), path, True
+    except UNREADABLE_CACHE:
         pass
     spectrum = compute_cmb_spectrum(cosmology)
     arrays = {
@@ -147,6 +158,21 @@ def cached_cmb_spectrum(
     if not write_cache_file(path, arrays):  # a read-only home: the spectrum all the same
         return spectrum, None, False
     return spectrum, path, False
+
+
+def read_cache_file(path: Path, names: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """The arrays ``names`` of the .npz cache file ``path``, read-only; raises one of
+    :data:`UNREADABLE_CACHE` when the file is missing or not what was written (the file
+    is closed whatever it holds)."""
+    with open(path, "rb") as handle:
+        stored = np.load(handle, allow_pickle=False)
+        if not isinstance(stored, np.lib.npyio.NpzFile):  # a lone .npy array
+            raise ValueError(f"{path} is not an .npz archive")
+        with stored:
+            arrays = {name: np.array(stored[name]) for name in names}
+    for array in arrays.values():
+        array.flags.writeable = False
+    return arrays
 
 
 def write_cache_file(path: Path, arrays: dict) -> bool:
