@@ -88,6 +88,10 @@ def test_the_null_tail_counts_only_beyond_the_threshold():
     at = float(np.sort(own.ravel())[len(own.ravel()) // 2])  # a value the null reaches
     on, _ = analyse_against_null(image, null, SETTINGS, ["atrous"], threshold=at)
     np.testing.assert_array_equal(on["null_tail"], (own > at).mean(axis=0))  # not ≥
+    # the false-alarm rate: the share of null maps with any band beyond the threshold
+    middle = float(np.median(own.max(axis=1)))  # one map above, one at, one below
+    rate = analyse_against_null(image, null, SETTINGS, ["atrous"], threshold=middle)[0]
+    assert rate.attrs["null_false_alarm_rate"] == pytest.approx(1 / 3)
     assert bands.attrs["null_threshold"] == 3.0  # the default
 
 
@@ -306,3 +310,10 @@ def test_null_maps_all_alike_have_no_scatter_and_no_largest_value():
     assert bands["null_kurtosis_std"].eq(0).all() and bands["null_tail"].eq(0).all()
     assert np.isnan(bands.attrs["null_largest"]).all()  # not a warning, not -inf
     assert bands.attrs["null_false_alarm_rate"] == 0.0
+
+
+def test_the_largest_finite_value_of_each_null_map_skips_the_undefined_bands():
+    from nongauss.analysis import largest_finite
+
+    values = np.array([[1.0, np.nan, 3.0], [np.nan, np.nan, np.nan], [np.inf, 2.0, 0.0]])
+    np.testing.assert_array_equal(largest_finite(values), [3.0, np.nan, 2.0])

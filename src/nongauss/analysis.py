@@ -39,6 +39,7 @@ __all__ = [
     "analyse_against_twins",
     "analyse_map",
     "estimate_cost",
+    "largest_finite",
     "leave_one_out_normalised",
     "run_transforms",
 ]
@@ -368,6 +369,18 @@ def leave_one_out_normalised(kurtosis: np.ndarray) -> np.ndarray:
         return (kurtosis - others_mean) / np.sqrt(others_var)
 
 
+def largest_finite(values: np.ndarray) -> np.ndarray:
+    """The largest finite value of each row of ``values`` (NaN for a row with none: null
+    maps all alike leave no scatter, so no finite 𝒦), without numpy's All-NaN warning.
+
+    >>> largest_finite(np.array([[1.0, np.nan, 3.0], [np.nan, np.inf, np.nan]]))
+    array([ 3., nan])
+    """
+    finite = np.isfinite(values)
+    peak = np.max(np.where(finite, values, -np.inf), axis=1)
+    return np.where(finite.any(axis=1), peak, np.nan)
+
+
 def analyse_against_null(
     image: Any,
     null_maps: NullSimulations | Sequence[np.ndarray],
@@ -444,11 +457,7 @@ def analyse_against_null(
     own_values = np.abs(leave_one_out_normalised(kurtosis))
     own = own_values > threshold
     table["null_tail"] = own.mean(axis=0)
-    # the largest |𝒦| over the bands of each null map: the map-level null distribution
-    # (NaN for a map with none finite: null maps all alike leave no scatter)
-    finite = np.isfinite(own_values)
-    peak = np.max(np.where(finite, own_values, -np.inf), axis=1, initial=-np.inf)
-    largest = np.where(finite.any(axis=1), peak, np.nan)
+    largest = largest_finite(own_values)  # each null map's: the map-level null
     products = kurtosis_products(
         table[["transform", "band"]], table["null_normalised_kurtosis"].to_numpy()
     ).drop(columns="error")
