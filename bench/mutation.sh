@@ -46,6 +46,9 @@ sed -i \
 # CAMB's spectrum once for the whole run, not once per mutant; failing property tests
 # unshrunk (tests/conftest.py); one BLAS thread per child, as the workflow's jobs.
 export NONGAUSS_TEST_SPECTRUM_CACHE="$work/.spectrum-cache"
+# and the command line's and workflow's cache there too: a mutant never writes into the
+# user's ~/.cache (a mutated CAMB setting would be kept under the true key)
+export NONGAUSS_CACHE="$work/.cache"
 export NONGAUSS_HYPOTHESIS_PROFILE=mutation
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 start=$(date +%s)

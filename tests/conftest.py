@@ -124,9 +124,25 @@ def cmb_spectrum(study_settings):
     return compute_cmb_spectrum(study_settings.cosmology)
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _session_cache(tmp_path_factory):
+    """The CAMB spectra cached by the command line and the workflow's jobs (the session
+    fixtures' studies too) go to the session's folder: the tests never read nor write
+    the user's ~/.cache."""
+    from nongauss.sims.spectrum import CACHE_VARIABLE
+
+    before = os.environ.get(CACHE_VARIABLE)
+    os.environ[CACHE_VARIABLE] = str(tmp_path_factory.getbasetemp() / "cache")
+    yield
+    if before is None:
+        os.environ.pop(CACHE_VARIABLE, None)
+    else:
+        os.environ[CACHE_VARIABLE] = before
+
+
 @pytest.fixture(autouse=True)
 def _private_cache(tmp_path_factory, monkeypatch):
-    """The CAMB spectra the command line caches go to the session's folder, not ~/.cache."""
+    """The same folder for each test, whatever a test before it set."""
     from nongauss.sims.spectrum import CACHE_VARIABLE
 
     monkeypatch.setenv(CACHE_VARIABLE, str(tmp_path_factory.getbasetemp() / "cache"))

@@ -22,7 +22,8 @@ COSMOLOGY = Cosmology(
 
 @pytest.fixture
 def camb_runs(monkeypatch) -> list[Cosmology]:
-    """The cosmologies the stand-in for CAMB was run for, in order."""
+    """The cosmologies the stand-in for CAMB was run for, in order; the fresh process
+    it runs in is this one (its own test is below)."""
     runs: list[Cosmology] = []
 
     def compute(cosmology: Cosmology) -> spectra.CMBSpectrum:
@@ -31,7 +32,13 @@ def camb_runs(monkeypatch) -> list[Cosmology]:
         cl_tt = 1.0 / (1.0 + ell) ** 2 * cosmology.sigma8 + np.pi * 1e-17  # all 53 bits
         return spectra.CMBSpectrum(ell, cl_tt, 2.1e-9 * cosmology.sigma8, cosmology.sigma8)
 
+    def in_this_process(target, cosmology, path, fields):
+        assert target == "nongauss.sims.spectrum:compute_cmb_spectrum"
+        result = compute(cosmology)
+        return spectra.write_cache_file(path, {f: getattr(result, f) for f in fields})
+
     monkeypatch.setattr(spectra, "compute_cmb_spectrum", compute)
+    monkeypatch.setattr(spectra, "compute_in_fresh_process", in_this_process)
     return runs
 
 
@@ -112,3 +119,22 @@ def test_the_cache_folder_is_the_variable_then_xdg_then_home(monkeypatch, tmp_pa
 def _tiny(cosmology: Cosmology) -> spectra.CMBSpectrum:
     ell = np.arange(4.0)
     return spectra.CMBSpectrum(ell, ell.copy(), 1.0, cosmology.sigma8)
+
+
+def test_a_fresh_process_writes_the_targets_fields_or_says_why_not(tmp_path):
+    # targets that need no CAMB: the child imports the module and calls the function
+    fields = ("h", "sigma8")
+    path = tmp_path / "copy.npz"
+    assert spectra.compute_in_fresh_process("dataclasses:replace", COSMOLOGY, path, fields)
+    stored = spectra.read_cache_file(path, fields)
+    assert (float(stored["h"]), float(stored["sigma8"])) == (0.7, 0.9)
+    blocked = tmp_path / "a file"
+    blocked.write_text("")
+    unwritable = blocked / "copy.npz"
+    assert not spectra.compute_in_fresh_process(
+        "dataclasses:replace", COSMOLOGY, unwritable, fields
+    )
+    with pytest.raises(
+        RuntimeError, match=r"^dataclasses:fields failed for Cosmology\(.*\): AttributeError"
+    ):
+        spectra.compute_in_fresh_process("dataclasses:fields", COSMOLOGY, path, fields)

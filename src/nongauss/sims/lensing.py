@@ -33,8 +33,9 @@ from nongauss.sims.spectrum import (
     _camb_params,
     cache_folder,
     compute_cmb_spectrum,
+    compute_in_fresh_process,
     read_cache_file,
-    write_cache_file,
+    writable_folder,
 )
 
 __all__ = [
@@ -102,7 +103,8 @@ def _cache_path(cosmology: Cosmology, folder: Path) -> Path:
     import camb
 
     key = json.dumps(
-        {"cosmology": dataclasses.asdict(cosmology), "camb": camb.__version__, "lensing": 2},
+        # lensing 3: written by a fresh process (compute_in_fresh_process)
+        {"cosmology": dataclasses.asdict(cosmology), "camb": camb.__version__, "lensing": 3},
         sort_keys=True,
     )
     return folder / f"lensing-spectra-{hashlib.sha256(key.encode()).hexdigest()[:16]}.npz"
@@ -119,9 +121,11 @@ def cached_lensing_spectra(cosmology: Cosmology, folder: Path | None = None) -> 
         return LensingSpectra(**read_cache_file(path, fields))
     except UNREADABLE_CACHE:
         pass
-    spectra = compute_lensing_spectra(cosmology)
-    write_cache_file(path, {name: getattr(spectra, name) for name in fields})
-    return spectra
+    # in a fresh process: the same bits whatever CAMB ran here before
+    target = f"{__name__}:compute_lensing_spectra"
+    if writable_folder(folder) and compute_in_fresh_process(target, cosmology, path, fields):
+        return LensingSpectra(**read_cache_file(path, fields))
+    return compute_lensing_spectra(cosmology)  # a read-only cache folder: no file
 
 
 def _fine_multipoles(n_fine: int, fine_dx: float) -> tuple[np.ndarray, np.ndarray]:

@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import json
+import os
+import subprocess
+import sys
 import zipfile
 from dataclasses import dataclass
 from functools import cache
@@ -19,7 +25,9 @@ __all__ = [
     "cache_folder",
     "cached_cmb_spectrum",
     "compute_cmb_spectrum",
+    "compute_in_fresh_process",
     "read_cache_file",
+    "writable_folder",
     "write_cache_file",
 ]
 
@@ -108,7 +116,6 @@ CACHE_VARIABLE = "NONGAUSS_CACHE"
 def cache_folder() -> Path:
     """``$NONGAUSS_CACHE``, else the user's cache folder: ``$XDG_CACHE_HOME/nongauss``
     or ``~/.cache/nongauss``."""
-    import os
 
     if os.environ.get(CACHE_VARIABLE):
         return Path(os.environ[CACHE_VARIABLE])
@@ -117,14 +124,13 @@ def cache_folder() -> Path:
 
 
 def _cache_path(cosmology: Cosmology, folder: Path) -> Path:
-    import dataclasses
-    import hashlib
-    import json
-
     import camb
 
     key = json.dumps(
-        {"cosmology": dataclasses.asdict(cosmology), "camb": camb.__version__}, sort_keys=True
+        # "fresh": written by a fresh process (compute_in_fresh_process); files of before
+        # may hold a spectrum moved by earlier CAMB runs in their process
+        {"cosmology": dataclasses.asdict(cosmology), "camb": camb.__version__, "fresh": 1},
+        sort_keys=True,
     )
     return folder / f"cmb-spectrum-{hashlib.sha256(key.encode()).hexdigest()[:16]}.npz"
 
@@ -142,22 +148,67 @@ def cached_cmb_spectrum(
     """
     folder = cache_folder() if folder is None else Path(folder)
     path = _cache_path(cosmology, folder)
+    fields = ("ell", "cl_tt", "scalar_amplitude", "sigma8")
     try:
-        stored = read_cache_file(path, ("ell", "cl_tt", "scalar_amplitude", "sigma8"))
-        amplitude, sigma8 = float(stored["scalar_amplitude"]), float(stored["sigma8"])
-        return CMBSpectrum(stored["ell"], stored["cl_tt"], amplitude, sigma8), path, True
+        return _spectrum_of(read_cache_file(path, fields)), path, True
     except UNREADABLE_CACHE:
         pass
-    spectrum = compute_cmb_spectrum(cosmology)
-    arrays = {
-        "ell": spectrum.ell,
-        "cl_tt": spectrum.cl_tt,
-        "scalar_amplitude": spectrum.scalar_amplitude,
-        "sigma8": spectrum.sigma8,
-    }
-    if not write_cache_file(path, arrays):  # a read-only home: the spectrum all the same
-        return spectrum, None, False
-    return spectrum, path, False
+    target = f"{__name__}:compute_cmb_spectrum"
+    if writable_folder(folder) and compute_in_fresh_process(target, cosmology, path, fields):
+        return _spectrum_of(read_cache_file(path, fields)), path, False
+    return compute_cmb_spectrum(cosmology), None, False  # a read-only home: no file
+
+
+def writable_folder(folder: Path) -> bool:
+    """Whether cache files can be written in ``folder`` (made if missing): not a file,
+    not read-only."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return False
+    return os.access(folder, os.W_OK)
+
+
+def _spectrum_of(stored: dict[str, np.ndarray]) -> CMBSpectrum:
+    amplitude, sigma8 = float(stored["scalar_amplitude"]), float(stored["sigma8"])
+    return CMBSpectrum(stored["ell"], stored["cl_tt"], amplitude, sigma8)
+
+
+#: What the fresh process of :func:`compute_in_fresh_process` runs: the target of a
+#: cosmology, its fields written to the cache file (exit status 3: cannot write there).
+_FRESH_PROCESS_CODE = """
+import importlib, json, sys
+from pathlib import Path
+from nongauss.parameters import Cosmology
+from nongauss.sims.spectrum import write_cache_file
+target, cosmology, path, fields = sys.argv[1:]
+module, _, name = target.partition(":")
+result = getattr(importlib.import_module(module), name)(Cosmology(**json.loads(cosmology)))
+arrays = {field: getattr(result, field) for field in fields.split(",")}
+sys.exit(0 if write_cache_file(Path(path), arrays) else 3)
+"""
+
+
+def compute_in_fresh_process(
+    target: str, cosmology: Cosmology, path: Path, fields: tuple[str, ...]
+) -> bool:
+    """Run ``target`` ("module:function" of a cosmology: CAMB) in a new Python process and
+    write the ``fields`` of its result to the cache file ``path``; False when that file
+    cannot be written.
+
+    CAMB's C_ℓ move by ~10⁻¹¹ after other CAMB runs in the same process (its Fortran
+    state): computed in a fresh process, every cache file of a cosmology has the same
+    bits, whichever program asked first, so the study's tables do too (docs/costs.md).
+    """
+    command = [sys.executable, "-c", _FRESH_PROCESS_CODE, target]
+    command += [json.dumps(dataclasses.asdict(cosmology)), str(path), ",".join(fields)]
+    result = subprocess.run(command, capture_output=True, text=True, check=False)
+    if result.returncode == 3:
+        return False
+    if result.returncode != 0:
+        last = (result.stderr.strip().splitlines() or ["no message"])[-1]
+        raise RuntimeError(f"{target} failed for {cosmology}: {last}")
+    return True
 
 
 def read_cache_file(path: Path, names: tuple[str, ...]) -> dict[str, np.ndarray]:
