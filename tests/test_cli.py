@@ -358,10 +358,12 @@ def test_simulate_cmb_caches_the_camb_spectrum_on_disk(tmp_path, monkeypatch, ca
     from nongauss.sims import spectrum as spectrum_module
 
     monkeypatch.setenv(spectrum_module.CACHE_VARIABLE, str(tmp_path / "cache"))
-    calls = []
-    real = spectrum_module.compute_cmb_spectrum
+    calls = []  # CAMB runs in a fresh process, which writes the cache (the same bits)
+    real = spectrum_module.compute_in_fresh_process
     monkeypatch.setattr(
-        spectrum_module, "compute_cmb_spectrum", lambda c: calls.append(c) or real(c)
+        spectrum_module,
+        "compute_in_fresh_process",
+        lambda target, c, *rest: calls.append(c) or real(target, c, *rest),
     )
     config = tmp_path / "small.yaml"
     config.write_text("map: {n_pixels: 64}\n")
