@@ -110,18 +110,17 @@ def study_settings():
 
 
 #: A folder where the session's CAMB spectrum is kept between test runs (bench/mutation.sh
-#: sets it: each mutant's run would otherwise call CAMB again, 5 s). Unset: computed.
+#: sets it: each mutant's run would otherwise call CAMB again, 5 s). Unset: the session's
+#: cache folder, which the command line and the workflow's jobs then read too.
 SPECTRUM_CACHE_VARIABLE = "NONGAUSS_TEST_SPECTRUM_CACHE"
 
 
 @pytest.fixture(scope="session")
-def cmb_spectrum(study_settings):
-    from nongauss.sims.spectrum import cached_cmb_spectrum, compute_cmb_spectrum
+def cmb_spectrum(study_settings, tmp_path_factory):
+    from nongauss.sims.spectrum import cached_cmb_spectrum
 
-    folder = os.environ.get(SPECTRUM_CACHE_VARIABLE)
-    if folder:
-        return cached_cmb_spectrum(study_settings.cosmology, Path(folder))[0]
-    return compute_cmb_spectrum(study_settings.cosmology)
+    folder = os.environ.get(SPECTRUM_CACHE_VARIABLE) or tmp_path_factory.getbasetemp() / "cache"
+    return cached_cmb_spectrum(study_settings.cosmology, Path(folder))[0]
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -354,17 +354,21 @@ def test_a_map_too_small_for_some_transforms_names_those_that_fit(tmp_path, caps
     capsys.readouterr()
 
 
-def test_simulate_cmb_caches_the_camb_spectrum_on_disk(tmp_path, monkeypatch, capsys):
+def test_simulate_cmb_caches_the_camb_spectrum_on_disk(tmp_path, monkeypatch, capsys, cmb_spectrum):
     from nongauss.sims import spectrum as spectrum_module
 
     monkeypatch.setenv(spectrum_module.CACHE_VARIABLE, str(tmp_path / "cache"))
-    calls = []  # CAMB runs in a fresh process, which writes the cache (the same bits)
-    real = spectrum_module.compute_in_fresh_process
-    monkeypatch.setattr(
-        spectrum_module,
-        "compute_in_fresh_process",
-        lambda target, c, *rest: calls.append(c) or real(target, c, *rest),
-    )
+    # CAMB runs in a fresh process, which writes the cache: here a stand-in that writes
+    # the session's CAMB spectrum (the real child: tests/sims/test_spectrum_cache.py)
+    calls = []
+
+    def fresh_process(target, cosmology, path, fields):
+        calls.append(cosmology)
+        return spectrum_module.write_cache_file(
+            path, {field: getattr(cmb_spectrum, field) for field in fields}
+        )
+
+    monkeypatch.setattr(spectrum_module, "compute_in_fresh_process", fresh_process)
     config = tmp_path / "small.yaml"
     config.write_text("map: {n_pixels: 64}\n")
     maps = []

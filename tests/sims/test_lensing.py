@@ -15,9 +15,9 @@ from nongauss.sims.lensing import (
 
 @pytest.fixture(scope="module")
 def lensing_spectra(study_settings):
-    from nongauss.sims.lensing import compute_lensing_spectra
+    from nongauss.sims.lensing import cached_lensing_spectra
 
-    return compute_lensing_spectra(study_settings.cosmology)
+    return cached_lensing_spectra(study_settings.cosmology)  # the session's cache folder
 
 
 def _band_limited_field(n, rng):

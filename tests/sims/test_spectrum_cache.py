@@ -33,11 +33,11 @@ def camb_runs(monkeypatch) -> list[Cosmology]:
         return spectra.CMBSpectrum(ell, cl_tt, 2.1e-9 * cosmology.sigma8, cosmology.sigma8)
 
     def in_this_process(target, cosmology, path, fields):
-        assert target == "nongauss.sims.spectrum:compute_cmb_spectrum"
+        assert target == "nongauss.sims.spectrum:run_camb"
         result = compute(cosmology)
         return spectra.write_cache_file(path, {f: getattr(result, f) for f in fields})
 
-    monkeypatch.setattr(spectra, "compute_cmb_spectrum", compute)
+    monkeypatch.setattr(spectra, "run_camb", compute)
     monkeypatch.setattr(spectra, "compute_in_fresh_process", in_this_process)
     return runs
 
@@ -99,7 +99,7 @@ def test_a_cache_folder_that_cannot_be_written_gives_the_spectrum_without_a_file
         np.testing.assert_array_equal(stored["a"], np.arange(3.0))
 
 
-def test_the_cache_folder_is_the_variable_then_xdg_then_home(monkeypatch, tmp_path):
+def test_the_cache_folder_is_the_variable_then_xdg_then_home(monkeypatch, tmp_path, camb_runs):
     monkeypatch.setenv(spectra.CACHE_VARIABLE, str(tmp_path / "mine"))
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
     assert spectra.cache_folder() == tmp_path / "mine"
@@ -111,14 +111,8 @@ def test_the_cache_folder_is_the_variable_then_xdg_then_home(monkeypatch, tmp_pa
     assert spectra.cache_folder() == Path(tmp_path / "home" / ".cache" / "nongauss")
     # no folder given: the cache folder
     monkeypatch.setenv(spectra.CACHE_VARIABLE, str(tmp_path / "mine"))
-    monkeypatch.setattr(spectra, "compute_cmb_spectrum", lambda c: _tiny(c))
     _, path, _ = spectra.cached_cmb_spectrum(COSMOLOGY)
     assert path.parent == tmp_path / "mine"
-
-
-def _tiny(cosmology: Cosmology) -> spectra.CMBSpectrum:
-    ell = np.arange(4.0)
-    return spectra.CMBSpectrum(ell, ell.copy(), 1.0, cosmology.sigma8)
 
 
 def test_a_fresh_process_writes_the_targets_fields_or_says_why_not(tmp_path):

@@ -27,6 +27,7 @@ __all__ = [
     "compute_cmb_spectrum",
     "compute_in_fresh_process",
     "read_cache_file",
+    "run_camb",
     "writable_folder",
     "write_cache_file",
 ]
@@ -73,12 +74,20 @@ def _camb_params(cosmology: Cosmology, scalar_amplitude: float):
 
 @cache
 def compute_cmb_spectrum(cosmology: Cosmology) -> CMBSpectrum:
-    """Run CAMB for ``cosmology`` with A_s tuned so that σ8 equals ``cosmology.sigma8``.
+    """CAMB's C_ℓ^TT for ``cosmology``, A_s tuned so that σ8 equals ``cosmology.sigma8``.
 
-    Unlensed scalar C_ℓ by default, lensed when ``cosmology.lensed``; μK². Computed
-    once per cosmology in a process (CAMB takes seconds: ``simulate("cmb", i)`` in a
-    loop would pay it at every map); the arrays are read-only, being shared.
+    Unlensed scalar C_ℓ by default, lensed when ``cosmology.lensed``; μK². Read from
+    the cache folder, or run by CAMB in a fresh process and kept there
+    (:func:`cached_cmb_spectrum`), so that every program on a machine has the same bits;
+    once per cosmology in a process (``simulate("cmb", i)`` in a loop pays nothing
+    after the first map). The arrays are read-only, being shared.
     """
+    return cached_cmb_spectrum(cosmology)[0]
+
+
+def run_camb(cosmology: Cosmology) -> CMBSpectrum:
+    """Run CAMB for ``cosmology`` here (:func:`compute_cmb_spectrum` without its caches:
+    in the fresh process that writes the cache file, or where none can be written)."""
     import camb
 
     trial = camb.get_results(_camb_params(cosmology, _PIVOT_AS))
@@ -153,10 +162,10 @@ def cached_cmb_spectrum(
         return _spectrum_of(read_cache_file(path, fields)), path, True
     except UNREADABLE_CACHE:
         pass
-    target = f"{__name__}:compute_cmb_spectrum"
+    target = f"{__name__}:run_camb"
     if writable_folder(folder) and compute_in_fresh_process(target, cosmology, path, fields):
         return _spectrum_of(read_cache_file(path, fields)), path, False
-    return compute_cmb_spectrum(cosmology), None, False  # a read-only home: no file
+    return run_camb(cosmology), None, False  # a read-only home: no file
 
 
 def writable_folder(folder: Path) -> bool:
