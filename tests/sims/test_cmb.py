@@ -32,6 +32,20 @@ def test_spectrum_is_the_wmap1_model(cmb_spectrum, study_settings):
     assert variance == pytest.approx(10459, abs=20)
 
 
+def test_camb_run_here_is_the_cached_spectrum_of_a_fresh_process(cmb_spectrum, study_settings):
+    # The cache holds what a fresh process computed; CAMB run in this one (after other
+    # runs: its Fortran state) agrees to ~1e-11. A changed CAMB setting moves far more.
+    from nongauss.sims.spectrum import run_camb
+
+    here = run_camb(study_settings.cosmology)
+    np.testing.assert_allclose(here.cl_tt, cmb_spectrum.cl_tt, rtol=1e-9, atol=0)
+    np.testing.assert_array_equal(here.ell, cmb_spectrum.ell)
+    assert here.scalar_amplitude == pytest.approx(cmb_spectrum.scalar_amplitude, rel=1e-12)
+    assert here.sigma8 == pytest.approx(cmb_spectrum.sigma8, rel=1e-9)
+    assert not here.cl_tt.flags.writeable and not here.ell.flags.writeable
+    assert len(here.cl_tt) == study_settings.cosmology.lmax + 1
+
+
 def test_pixel_averaged_variance_equals_averaging_a_finer_sky(cmb_spectrum):
     # Independent method: the sky sampled on a grid 4x finer, then averaged over 4x4
     # blocks (a real-space pixel average), has variance Σ C(|k|) |D(k)|² over the fine

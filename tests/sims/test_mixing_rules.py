@@ -1,0 +1,97 @@
+"""The mixtures' and the instrument's rules at their edges, each refusal named whole:
+D1-D3 against their definitions at α = 0 and 1, the string normalisation's inputs, and
+the beam and noise of `observe` against their own pieces (small values included)."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+from nongauss.sims.instrument import observe
+from nongauss.sims.mixtures import mix, string_normalisation
+from nongauss.sims.noise import synthesise_noise
+
+
+def _maps(seed: int = 0, shape: tuple[int, int] = (32, 32)) -> list[np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return [rng.standard_normal(shape) for _ in range(3)]
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.3, 1.0])
+def test_the_mixtures_are_their_definitions_at_every_alpha_the_range_allows(alpha):
+    cmb, ksz, strings = _maps()
+    np.testing.assert_array_equal(mix("d1", cmb, ksz), cmb + ksz)
+    d2 = math.sqrt(alpha) * cmb + math.sqrt(1 - alpha) * strings
+    np.testing.assert_array_equal(mix("d2", cmb, strings=strings, alpha=alpha), d2)
+    np.testing.assert_array_equal(mix("d3", cmb, ksz, strings, alpha), d2 + ksz)
+    integer = mix("d2", cmb.astype(np.float32), strings=strings, alpha=alpha)
+    assert integer.dtype == np.float64
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        (("d1",), "d1 needs the ksz map"),
+        (("d4", "ksz"), "mixture must be 'd1', 'd2' or 'd3', got 'd4'"),
+        (("d2", None, "strings", None), "d2 needs the string map and alpha"),
+        (("d2", None, None, 0.5), "d2 needs the string map and alpha"),
+        (("d3", None, "strings", 1.5), "alpha must lie in [0, 1], got 1.5"),
+        (("d3", None, "strings", -0.1), "alpha must lie in [0, 1], got -0.1"),
+        (("d3", None, "strings", 0.5), "d3 needs the ksz map"),
+    ],
+)
+def test_a_mixture_missing_a_map_or_out_of_range_is_refused_in_words(arguments, message):
+    cmb, ksz, strings = _maps()
+    named = {"ksz": ksz, "strings": strings}
+    mixture, *rest = arguments
+    values = [named.get(v, v) if isinstance(v, str) else v for v in rest]
+    with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+        mix(mixture, cmb, *values)
+
+
+def test_the_string_factor_takes_the_ensembles_mean_variance_and_refuses_bad_ones():
+    # an empty map (variance 0) counts in the mean like any other
+    assert string_normalisation(np.array([1.0, 3.0, 0.0, 4.0]), 8.0) == pytest.approx(2.0)
+    assert string_normalisation([2, 2], 8) == pytest.approx(2.0)  # integers read as numbers
+    for variances, message in (
+        ([], "string normalisation needs at least one string map"),
+        ([1.0, -1.0], "string map variances must be finite and >= 0, got [ 1. -1.]"),
+        ([1.0, np.nan], "string map variances must be finite and >= 0, got [ 1. nan]"),
+        ([0.0, 0.0], "every string map is empty (variance 0): nothing to normalise"),
+    ):
+        with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+            string_normalisation(np.array(variances), 1.0)
+
+
+def test_observing_is_the_beams_transfer_then_the_noise_of_the_same_generator():
+    (image, *_) = _maps(1, (33, 33))  # odd: the inverse FFT needs the map's own shape
+    pixel = 1.5
+    for beam in (0.5, 4.0):  # below one arcminute too
+        seen = observe(image, pixel, beam, 0.0)
+        ell = 2 * np.pi * np.hypot(*np.meshgrid(np.fft.fftfreq(33), np.fft.fftfreq(33)))
+        ell /= math.radians(pixel / 60)
+        sigma = math.radians(beam / 60) / math.sqrt(8 * math.log(2))
+        expected = np.fft.ifft2(np.fft.fft2(image) * np.exp(-0.5 * (ell * sigma) ** 2)).real
+        np.testing.assert_allclose(seen, expected, atol=1e-12)
+    hits = np.linspace(0.5, 1.5, 33 * 33).reshape(33, 33)
+    for noise in (0.5, 20.0):  # below one μK·arcmin too
+        seen = observe(image, pixel, 0.0, noise, np.random.default_rng(3), 300.0, 2.5, hits)
+        drawn = synthesise_noise(33, pixel, noise, np.random.default_rng(3), 300.0, 2.5, hits)
+        np.testing.assert_array_equal(seen, image + drawn)
+    np.testing.assert_array_equal(observe(image, pixel, 0.0, 0.0), image)
+    white = observe(image, pixel, 0.0, 20.0, np.random.default_rng(4))  # no knee by default
+    drawn = synthesise_noise(33, pixel, 20.0, np.random.default_rng(4), 0.0, 0.0, None)
+    np.testing.assert_array_equal(white, image + drawn)
+
+
+def test_noise_without_a_generator_or_on_a_rectangle_is_refused_in_words():
+    (image, *_) = _maps(2, (32, 48))
+    with pytest.raises(ValueError, match="^noise needs a random generator \\(rng\\)$"):
+        observe(image[:, :32], 1.5, 0.0, 5.0)
+    with pytest.raises(ValueError, match=re.escape("noise needs a square map, got (32, 48)")):
+        observe(image, 1.5, 0.0, 5.0, np.random.default_rng(0))
+    with pytest.raises(ValueError, match=re.escape("noise needs a square map, got (48, 32)")):
+        observe(image.T, 1.5, 0.0, 5.0, np.random.default_rng(0))
