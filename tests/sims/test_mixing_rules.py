@@ -95,3 +95,33 @@ def test_noise_without_a_generator_or_on_a_rectangle_is_refused_in_words():
         observe(image, 1.5, 0.0, 5.0, np.random.default_rng(0))
     with pytest.raises(ValueError, match=re.escape("noise needs a square map, got (48, 32)")):
         observe(image.T, 1.5, 0.0, 5.0, np.random.default_rng(0))
+
+
+def test_the_study_factor_is_the_ensembles_or_one_and_names_the_key_to_change():
+    from nongauss.sims.mixtures import study_string_factor
+
+    variances = np.array([1.0, 3.0])
+    assert study_string_factor(variances, 8.0, "cmb_variance", 10) == pytest.approx(2.0)
+    assert study_string_factor(variances, 8.0, "g_mu", 10) == 1.0
+    message = (
+        "every string map is empty (variance 0): nothing to normalise; "
+        "strings.per_hubble_volume = 0.5 draws no string on these maps: raise it, or set "
+        "strings.normalisation: g_mu"
+    )
+    with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+        study_string_factor(np.zeros(3), 8.0, "cmb_variance", 0.5)
+    assert study_string_factor(np.zeros(3), 8.0, "g_mu", 0.5) == 1.0  # the maps as drawn
+
+
+def test_the_string_tension_of_a_mixture_is_its_strings_share_of_the_normalised_maps():
+    from nongauss.sims.mixtures import string_tension
+
+    # Gμ = √(1 − α)·factor·g_mu: α = 0.82 with a factor of 0.5 of maps made at 10⁻⁶
+    assert string_tension(0.82, 0.5, 1e-6) == pytest.approx(math.sqrt(0.18) * 0.5e-6)
+    np.testing.assert_allclose(
+        string_tension(np.array([1.0, 0.75, 0.0]), 2.0, 3e-7), [0.0, 3e-7, 6e-7], rtol=1e-12
+    )
+    for factor, g_mu in ((0.0, 1e-6), (1.0, 0.0), (-1.0, 1e-6), (np.nan, 1e-6)):
+        message = f"factor and g_mu must be > 0, got {factor!r} and {g_mu!r}"
+        with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+            string_tension(0.5, factor, g_mu)
