@@ -151,9 +151,11 @@ def cached_cmb_spectrum(
     the cache file is None when it could not be written (the folder is a file or
     read-only).
 
-    CAMB takes 6-16 s; the command line calls it once per cosmology and CAMB version
-    (the file's key: both) and reads the file afterwards. A file that does not read back
-    (truncated, another layout) is computed and written again; the write is atomic.
+    CAMB takes 3-16 s; it runs once per cosmology and CAMB version (the file's key:
+    both), in a fresh process that writes the file (:func:`compute_in_fresh_process`),
+    and every program reads the file afterwards. A file that does not read back
+    (truncated, another layout, not an .npz) is computed and written again; the write
+    is atomic. Where no file can be written, CAMB runs here (:func:`run_camb`).
     """
     folder = cache_folder() if folder is None else Path(folder)
     path = _cache_path(cosmology, folder)
