@@ -297,3 +297,33 @@ def test_a_map_without_any_cluster_is_empty_and_says_so():
         image = simulate("ksz", 0, config)
     assert image.dtype == np.float64
     assert not image.any()
+
+
+def test_the_one_halo_sum_scales_as_the_gas_fraction_squared_and_converges_in_its_cells(
+    model, study_settings
+):
+    # Analytic properties of C_ℓ = (1/Ω) Σ λ (T σ_v/c)² (∫τ dΩ)² u²(ℓθ_c): τ ∝ f_gas
+    # (the core radius does not depend on it), u(0) = 1 and u falls with ℓθ_c, and the
+    # Limber sum over the cells' midpoints converges as the points a cell grow.
+    import dataclasses
+
+    solid_angle = (N_PIXELS * PIXEL) ** 2
+    ell = np.array([1.0, 300.0, 3000.0, 10000.0, 30000.0])
+    base = one_halo_spectrum(model, study_settings.ksz, ell, solid_angle)
+    doubled = dataclasses.replace(
+        study_settings.ksz, gas_fraction=2 * study_settings.ksz.gas_fraction
+    )
+    np.testing.assert_allclose(
+        one_halo_spectrum(model, doubled, ell, solid_angle), 4 * base, rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        one_halo_spectrum(model, study_settings.ksz, ell, 2 * solid_angle), base / 2, rtol=1e-12
+    )
+    assert np.all(np.diff(base) < 0) and base[-1] < 0.1 * base[0]
+    # from the map's fundamental (ℓ ≈ 290) up; at ℓ → 0 the rarest, heaviest clusters'
+    # cells dominate and three points a cell are 38 % off (no map holds that ℓ)
+    finer = one_halo_spectrum(model, study_settings.ksz, ell, solid_angle, points_per_cell=6)
+    np.testing.assert_allclose(finer[1:], base[1:], rtol=0.02)
+    assert base.shape == ell.shape
+    grid = one_halo_spectrum(model, study_settings.ksz, ell.reshape(1, 5), solid_angle)
+    np.testing.assert_array_equal(grid.reshape(5), base)
