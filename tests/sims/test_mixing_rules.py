@@ -125,3 +125,36 @@ def test_the_string_tension_of_a_mixture_is_its_strings_share_of_the_normalised_
         message = f"factor and g_mu must be > 0, got {factor!r} and {g_mu!r}"
         with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
             string_tension(0.5, factor, g_mu)
+
+
+def test_the_study_observes_with_its_presets_beam_noise_knee_and_depth_map():
+    from nongauss.settings import settings_from_config
+    from nongauss.sims.instrument import observe_study
+    from nongauss.sims.noise import instrument_preset, smooth_hits
+
+    settings = settings_from_config(
+        {"map": {"n_pixels": 64}, "instrument": {"preset": "act_dr6", "hits": "smooth"}},
+        check_map_size=False,
+    )
+    preset = instrument_preset("act_dr6")
+    (image, *_) = _maps(5, (64, 64))
+    seen = observe_study(image, settings, np.random.default_rng(8))
+    expected = observe(
+        image, 1.5, preset.beam_fwhm_arcmin, preset.noise_uk_arcmin, np.random.default_rng(8),
+        preset.knee_ell, preset.knee_index, smooth_hits(64),
+    )  # fmt: skip
+    assert preset.knee_ell > 0 and preset.beam_fwhm_arcmin > 0  # each piece is exercised
+    np.testing.assert_array_equal(seen, expected)
+
+
+def test_the_study_source_cut_is_its_own_then_its_presets_then_none():
+    from nongauss.settings import settings_from_config
+    from nongauss.sims.instrument import source_flux_cut_mjy
+    from nongauss.sims.noise import instrument_preset
+
+    def cut(config):
+        return source_flux_cut_mjy(settings_from_config(config, check_map_size=False))
+
+    assert cut({"sources": {"flux_cut_mjy": 7.0}, "instrument": {"preset": "act_dr6"}}) == 7.0
+    assert cut({"instrument": {"preset": "act_dr6"}}) == instrument_preset("act_dr6").flux_cut_mjy
+    assert cut({}) is None
