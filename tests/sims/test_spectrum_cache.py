@@ -132,3 +132,17 @@ def test_a_fresh_process_writes_the_targets_fields_or_says_why_not(tmp_path):
         RuntimeError, match=r"^dataclasses:fields failed for Cosmology\(.*\): AttributeError"
     ):
         spectra.compute_in_fresh_process("dataclasses:fields", COSMOLOGY, path, fields)
+
+
+def test_the_fresh_process_imports_from_where_this_process_does(tmp_path, monkeypatch):
+    # a program that put a folder on sys.path (not on PYTHONPATH): its child finds it too
+    folder = tmp_path / "modules"
+    folder.mkdir()
+    (folder / "own_target.py").write_text(
+        "import dataclasses\ndef copy(cosmology):\n    return dataclasses.replace(cosmology)\n"
+    )
+    monkeypatch.syspath_prepend(str(folder))
+    monkeypatch.delenv("PYTHONPATH", raising=False)
+    path = tmp_path / "copy.npz"
+    assert spectra.compute_in_fresh_process("own_target:copy", COSMOLOGY, path, ("h",))
+    assert float(spectra.read_cache_file(path, ("h",))["h"]) == 0.7

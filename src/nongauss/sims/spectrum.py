@@ -125,7 +125,6 @@ CACHE_VARIABLE = "NONGAUSS_CACHE"
 def cache_folder() -> Path:
     """``$NONGAUSS_CACHE``, else the user's cache folder: ``$XDG_CACHE_HOME/nongauss``
     or ``~/.cache/nongauss``."""
-
     if os.environ.get(CACHE_VARIABLE):
         return Path(os.environ[CACHE_VARIABLE])
     base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
@@ -213,7 +212,9 @@ def compute_in_fresh_process(
     """
     command = [sys.executable, "-c", _FRESH_PROCESS_CODE, target]
     command += [json.dumps(dataclasses.asdict(cosmology)), str(path), ",".join(fields)]
-    result = subprocess.run(command, capture_output=True, text=True, check=False)
+    # the child finds nongauss where this process did (installed, or on a path it added)
+    environment = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    result = subprocess.run(command, capture_output=True, text=True, check=False, env=environment)
     if result.returncode == 3:
         return False
     if result.returncode != 0:
