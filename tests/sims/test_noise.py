@@ -114,3 +114,35 @@ def test_the_computed_flux_cuts_of_the_presets_are_the_matched_filters(study_set
     for name in ("so_lat", "cmb_s4"):
         assert instrument_preset(name).flux_cut_mjy == pytest.approx(cut(name), rel=0.03)
     assert cut("planck_143") == pytest.approx(177, rel=0.15)
+
+
+def test_the_depth_map_of_a_section_is_none_the_smooth_pattern_or_its_file(tmp_path):
+    from nongauss.sims.noise import hits_of
+
+    assert hits_of({}, 16) is None
+    assert hits_of({"hits": "uniform"}, 16) is None
+    np.testing.assert_array_equal(hits_of({"hits": "smooth"}, 16), smooth_hits(16))
+    depth = np.arange(1, 257, dtype=np.int32).reshape(16, 16)
+    path = tmp_path / "depth.npy"
+    np.save(path, depth)
+    read = hits_of({"hits": str(path)}, 16)
+    assert read.dtype == np.float64
+    np.testing.assert_array_equal(read, depth)
+    with pytest.raises(ValueError, match=rf"^{path}: a depth map of shape \(8, 8\) expected"):
+        hits_of({"hits": str(path)}, 8)
+
+
+def test_a_depth_map_with_a_few_bad_pixels_is_refused_by_count_and_name():
+    hits = np.ones((6, 6))
+    hits[0, :3] = 0.0
+    hits[5, 5] = -1.0
+    with pytest.raises(ValueError, match=r"^depth: the depth map has 4 pixels <= 0 \(no hits\)"):
+        check_hits(hits, (6, 6), "depth")
+    hits = np.ones((6, 6))
+    hits[2, 2] = np.inf
+    with pytest.raises(ValueError, match="^depth: the depth map has NaN or infinite pixels"):
+        check_hits(hits, (6, 6), "depth")
+    # exactly the checked array: float64, the same values
+    good = np.full((6, 6), 3, dtype=np.int16)
+    checked = check_hits(good, (6, 6))
+    assert checked.dtype == np.float64 and np.all(checked == 3)

@@ -146,3 +146,51 @@ def test_a_flux_cut_below_the_faintest_drawn_source_is_refused():
 
     with pytest.raises(ConfigError, match=r"sources.flux_cut_mjy \(0.05\) must be above"):
         settings_from_config({"sources": {"enabled": True, "flux_cut_mjy": 0.05}})
+
+
+def test_the_source_sky_is_its_counts_map_and_holes_drawn_by_hand():
+    """synthesise_source_sky against the same draw made step by step: the section's
+    two scales on their own populations, its faintest flux, every source up to
+    FLUX_MAX_JY, and the holes of the sources at or above the cut."""
+    from nongauss.parameters import SourceParameters
+    from nongauss.sims.sources import FLUX_MAX_JY, synthesise_source_sky
+
+    parameters = SourceParameters(
+        enabled=True, flux_cut_mjy=5.0, flux_min_mjy=0.5, radio_scale=2.0, dusty_scale=0.3
+    )
+    n, pixel = 96, 1.5
+    image, observed = synthesise_source_sky(
+        parameters, 150.0, 5.0, 3.0, n, pixel, T_CMB, np.random.default_rng(7)
+    )
+    counts = [source_counts("radio", 150.0, 2.0), source_counts("dusty", 150.0, 0.3)]
+    by_hand, catalogue = synthesise_sources(
+        counts, n, pixel, T_CMB, np.random.default_rng(7), 5e-4, FLUX_MAX_JY
+    )
+    np.testing.assert_array_equal(image, by_hand)
+    np.testing.assert_array_equal(observed, source_holes(catalogue, 5e-3, 3.0, n, pixel))
+    assert (catalogue.flux_jy >= 5e-3).sum() > 0 and not observed.all()
+
+
+def test_a_source_sky_without_a_cut_or_below_it_has_no_holes():
+    from nongauss.parameters import SourceParameters
+    from nongauss.sims.sources import synthesise_source_sky
+
+    parameters = SourceParameters(enabled=True, flux_min_mjy=0.5)
+    counts = [source_counts(name, 150.0) for name in POPULATIONS]
+    n, pixel = 96, 1.5
+    uncut, no_mask = synthesise_source_sky(
+        parameters, 150.0, None, 3.0, n, pixel, T_CMB, np.random.default_rng(4)
+    )
+    assert no_mask is None
+    by_hand, _ = synthesise_sources(counts, n, pixel, T_CMB, np.random.default_rng(4), 5e-4, 10.0)
+    np.testing.assert_array_equal(uncut, by_hand)
+    # below the cut only: the sources up to the cut, and no holes
+    below, no_holes = synthesise_source_sky(
+        parameters, 150.0, 5.0, 3.0, n, pixel, T_CMB, np.random.default_rng(4), below_cut_only=True
+    )
+    assert no_holes is None
+    by_hand, catalogue = synthesise_sources(
+        counts, n, pixel, T_CMB, np.random.default_rng(4), 5e-4, 5e-3
+    )
+    np.testing.assert_array_equal(below, by_hand)
+    assert catalogue.flux_jy.max() < 5e-3
