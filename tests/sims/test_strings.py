@@ -388,6 +388,54 @@ def test_the_painter_by_lines_equals_the_painter_by_windows():
         )
 
 
+def _narrow_segments():
+    """Segments narrower than two pixels across (the window painter's), in three slices:
+    along the axes and the diagonal, random ones, three clipped at the map's edges."""
+    rng = np.random.default_rng(11)
+    angles = np.concatenate([[0.0, np.pi / 2, np.pi / 4], rng.uniform(0, np.pi, 21)])
+    centre = rng.uniform(0, 48, (24, 2))
+    centre[-3:] = [[-3.0, 20.0], [47.5, 50.0], [10.0, 47.9]]
+    wraps = np.ones(24, bool)
+    wraps[-3:] = False
+    return Segments(
+        slice_of=rng.integers(0, 3, 24),
+        centre=centre,
+        along=np.stack([np.cos(angles), np.sin(angles)], axis=1),
+        half_length=rng.uniform(0.3, 12, 24),
+        half_width=rng.uniform(0.5, 1.9, 24),
+        amplitude=rng.normal(0, 50, 24),
+        wraps=wraps,
+    )
+
+
+def test_narrow_segments_are_their_pixel_average_in_batches_of_any_size(monkeypatch):
+    # Against 64² point samples a pixel: 1.3-1.6 % rms, from the corners' product of
+    # averages, a larger share of a segment narrower than two pixels (32² samples: 1.4 %).
+    from nongauss.sims import string_painting
+
+    segments = _narrow_segments()
+    painted, reference = paint_segments(segments, 48), supersampled(segments, 48, 64)
+    error = painted - reference
+    assert np.sqrt((error**2).sum() / (reference**2).sum()) < 0.02
+    assert np.abs(error).max() < 0.03 * np.abs(reference).max()
+    # one segment a batch, or all in one: the same map
+    monkeypatch.setattr(string_painting, "_MAX_STAMP_ELEMENTS", 1)
+    np.testing.assert_allclose(paint_segments(segments, 48), painted, rtol=0, atol=1e-9)
+    monkeypatch.setattr(string_painting, "_MAX_STAMP_ELEMENTS", 10**9)
+    np.testing.assert_allclose(paint_segments(segments, 48), painted, rtol=0, atol=1e-9)
+
+
+def test_wide_and_narrow_segments_go_to_their_own_painters():
+    from nongauss.sims.string_painting import _paint_sparse, _paint_windows
+
+    wide, narrow = _mixed_segments(), _narrow_segments()
+    fields = Segments.__dataclass_fields__
+    both = Segments(*(np.concatenate([getattr(wide, f), getattr(narrow, f)]) for f in fields))
+    np.testing.assert_allclose(
+        paint_segments(both, 48), _paint_sparse(wide, 48) + _paint_windows(narrow, 48), atol=1e-9
+    )
+
+
 def test_overlapping_windows_of_one_batch_add_up_and_wrap():
     once = paint_segments(_segments([(10.3, 40.7)], (0.6, 0.8), 9.0, 12.0), 48)
     thrice = paint_segments(_segments([(10.3, 40.7)] * 3, (0.6, 0.8), 9.0, 12.0), 48)
