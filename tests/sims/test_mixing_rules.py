@@ -158,3 +158,52 @@ def test_the_study_source_cut_is_its_own_then_its_presets_then_none():
     assert cut({"sources": {"flux_cut_mjy": 7.0}, "instrument": {"preset": "act_dr6"}}) == 7.0
     assert cut({"instrument": {"preset": "act_dr6"}}) == instrument_preset("act_dr6").flux_cut_mjy
     assert cut({}) is None
+
+
+def test_the_study_sources_are_drawn_at_the_presets_frequency_with_holes_of_its_beams():
+    from nongauss.settings import settings_from_config
+    from nongauss.sims.instrument import synthesise_study_sources
+    from nongauss.sims.noise import instrument_preset
+    from nongauss.sims.sources import synthesise_source_sky
+
+    config = {
+        "map": {"n_pixels": 64},
+        "instrument": {"preset": "planck_143"},
+        "sources": {"enabled": True, "flux_min_mjy": 0.5, "hole_radius_beams": 0.5},
+    }
+    settings = settings_from_config(config, check_map_size=False)
+    preset = instrument_preset("planck_143")
+    assert preset.frequency_ghz != 150.0 and preset.flux_cut_mjy is not None
+    for below_cut_only in (False, True):
+        image, observed = synthesise_study_sources(
+            settings, np.random.default_rng(3), below_cut_only
+        )
+        expected_image, expected_observed = synthesise_source_sky(
+            settings.sources, preset.frequency_ghz, preset.flux_cut_mjy,
+            0.5 * preset.beam_fwhm_arcmin, 64, 1.5, settings.cosmology.t_cmb,
+            np.random.default_rng(3), below_cut_only,
+        )  # fmt: skip
+        np.testing.assert_array_equal(image, expected_image)
+        if below_cut_only:
+            assert observed is None and expected_observed is None
+        else:
+            np.testing.assert_array_equal(observed, expected_observed)
+
+
+def test_the_study_tsz_is_taken_at_the_instruments_frequency():
+    from nongauss.settings import settings_from_config
+    from nongauss.sims.instrument import synthesise_study_tsz
+    from nongauss.sims.ksz import tsz_spectral_factor
+
+    def tsz(instrument):
+        config = {"map": {"n_pixels": 64}, "tsz": {"residual": 0.1}, "instrument": instrument}
+        settings = settings_from_config(config, check_map_size=False)
+        return synthesise_study_tsz(settings, np.random.default_rng(6)), settings
+
+    at_150, settings = tsz({})
+    at_143, _ = tsz({"preset": "planck_143"})
+    ratio = tsz_spectral_factor(143.0, settings.cosmology.t_cmb) / tsz_spectral_factor(
+        150.0, settings.cosmology.t_cmb
+    )
+    assert at_150.min() < 0 and ratio != pytest.approx(1.0, abs=1e-3)
+    np.testing.assert_allclose(at_143, ratio * at_150, rtol=1e-12)
