@@ -130,3 +130,49 @@ def test_lensed_spectrum_of_32_maps_equals_cambs(lensing_spectra):
     assert np.all(np.abs(ratios.mean(axis=0) - signature)[low] < 0.003 + 3 * ratio_error[low])
     # and lensing is seen: the ratio departs from 1 by more than its error somewhere
     assert np.any(np.abs(signature[low] - 1) > 5 * ratio_error[low])
+
+
+def test_the_band_limit_keeps_the_modes_within_it_and_is_checked():
+    # two modes: index (2, 3) within a band limit of 4, (6, -1) beyond it along axis 0
+    n = 32
+    x = np.arange(n)
+    low = np.cos(2 * np.pi * (2 * x[:, None] + 3 * x[None, :]) / n)
+    high = np.sin(2 * np.pi * (6 * x[:, None] - 1 * x[None, :]) / n)
+    shift_0, shift_1 = np.full((n, n), 0.4), np.full((n, n), -0.7)
+    modes = np.fft.rfft2(low + high)
+    moved_low = np.cos(2 * np.pi * (2 * (x[:, None] + 0.4) + 3 * (x[None, :] - 0.7)) / n)
+    moved_high = np.sin(2 * np.pi * (6 * (x[:, None] + 0.4) - 1 * (x[None, :] - 0.7)) / n)
+    for limit, expected in ((4, moved_low), (6, moved_low + moved_high), (15, None)):
+        lensed = lens_band_limited(modes, shift_0, shift_1, 1.0, band_limit=limit)
+        expected = moved_low + moved_high if expected is None else expected
+        np.testing.assert_allclose(lensed, expected, atol=1e-6)
+    # the same along axis 1: (1, 6) is beyond a band limit of 5
+    across = np.cos(2 * np.pi * (1 * x[:, None] + 6 * x[None, :]) / n)
+    lensed = lens_band_limited(np.fft.rfft2(across), shift_0, shift_1, 1.0, band_limit=5)
+    assert np.abs(lensed).max() < 1e-6
+    for limit in (-1, 16):
+        with pytest.raises(ValueError, match=rf"^band_limit must lie in \[0, 15\], got {limit}$"):
+            lens_band_limited(modes, shift_0, shift_1, 1.0, band_limit=limit)
+
+
+def test_the_deflection_is_in_radians_on_a_grid_of_any_spacing():
+    # a shift of 0.4 grid steps along axis 0 is 0.4·fine_dx radians
+    n, fine_dx = 32, 2.2e-4
+    x = np.arange(n)
+    mode = np.cos(2 * np.pi * (3 * x[:, None] + 5 * x[None, :]) / n)
+    shift_0, shift_1 = np.full((n, n), 0.4 * fine_dx), np.full((n, n), -1.3 * fine_dx)
+    lensed = lens_band_limited(np.fft.rfft2(mode), shift_0, shift_1, fine_dx)
+    expected = np.cos(2 * np.pi * (3 * (x[:, None] + 0.4) + 5 * (x[None, :] - 1.3)) / n)
+    np.testing.assert_allclose(lensed, expected, atol=1e-6)
+
+
+def test_the_rms_deflection_is_the_sum_over_multipoles_by_hand(lensing_spectra):
+    # one multipole: (2ℓ + 1)/4π · ℓ(ℓ + 1) · C_ℓ^φφ, in arcmin
+    ell = lensing_spectra.ell
+    for single in (2, 700):
+        cl_pp = np.where(ell == single, 3e-9, 0.0)
+        variance = (2 * single + 1) / (4 * np.pi) * single * (single + 1) * 3e-9
+        expected = np.degrees(np.sqrt(variance)) * 60
+        assert rms_deflection_arcmin(replace(lensing_spectra, cl_pp=cl_pp)) == pytest.approx(
+            expected, rel=1e-12
+        )
