@@ -5,6 +5,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from scipy import stats
 
 from nongauss import simulate
 from nongauss.flatsky import binned_power_spectrum
@@ -490,3 +491,36 @@ def test_a_network_too_sparse_for_the_map_paints_an_empty_map():
     image = simulate("cs", 0, config)
     assert image.shape == (128, 128) and image.dtype == np.float64
     assert not image.any()
+
+
+def test_the_segments_steps_and_directions_have_the_models_distributions(study_settings):
+    # ŝ isotropic and v̂ uniform in the plane ⊥ ŝ: (v̂ × ŝ)_z averages to 0, its square
+    # to 1/3, and given ŝ_⊥ to ŝ_⊥²/2 (E[A²·ŝ_⊥²] = K²·E[ŝ_⊥⁴]/2 = 4K²/15); the
+    # projected direction's angle is uniform; the centres uniform over the map.
+    from nongauss.seeds import generator
+    from nongauss.sims.strings import _draw_segments
+
+    strings = study_settings.strings
+    slices = string_slices(study_settings.cosmology, strings, MAP_SOLID_ANGLE)
+    dx = math.radians(1.5 / 60)
+    draws = [
+        _draw_segments(slices, strings, 500, dx, 2.725e6, generator(1, "cs", i)) for i in range(4)
+    ]
+    amplitude = np.concatenate([d.amplitude for d in draws])
+    s_perp = np.concatenate([2 * d.half_length / (strings.segment_length * 2 * d.half_width)
+                             for d in draws])  # fmt: skip
+    peak = 8 * math.pi * strings.g_mu * strings.gamma_v * 2.725e6
+    unit = amplitude / peak
+    n = unit.size
+    assert n > 20_000 and np.abs(unit).max() <= 1
+    assert abs(unit.mean()) < 4 * math.sqrt(1 / 3 / n)
+    # the variances of A² and A²s⊥²: E[x⁴] of (v̂ × ŝ)_z is 1/5
+    assert unit.var() == pytest.approx(1 / 3, abs=4 * math.sqrt((1 / 5 - 1 / 9) / n))
+    weighted = unit**2 * s_perp**2
+    assert weighted.mean() == pytest.approx(4 / 15, abs=4 * weighted.std() / math.sqrt(n))
+    along = np.concatenate([d.along for d in draws])
+    np.testing.assert_allclose(np.hypot(along[:, 0], along[:, 1]), 1.0, rtol=1e-12)
+    angle = np.mod(np.arctan2(along[:, 1], along[:, 0]), 2 * np.pi)
+    assert stats.kstest(angle / (2 * np.pi), "uniform").pvalue > 1e-3
+    wrapping = np.concatenate([d.centre[d.wraps] for d in draws])
+    assert stats.kstest(wrapping.ravel() / 500, "uniform").pvalue > 1e-3
