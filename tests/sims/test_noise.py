@@ -146,3 +146,60 @@ def test_a_depth_map_with_a_few_bad_pixels_is_refused_by_count_and_name():
     good = np.full((6, 6), 3, dtype=np.int16)
     checked = check_hits(good, (6, 6))
     assert checked.dtype == np.float64 and np.all(checked == 3)
+
+
+def _instrument(beam, noise, knee_ell=0.0, knee_index=0.0, frequency=150.0):
+    from nongauss.sims.noise import Instrument
+
+    return Instrument("toy", "a toy", "", beam, noise, knee_ell, knee_index, None, None, frequency)
+
+
+def test_the_matched_filter_threshold_is_its_sum_in_closed_form():
+    # No beam, white noise N and no sky: Σ_{ℓ=2}^{L} ℓ/(2πN) = (L(L + 1)/2 − 1)/(2πN).
+    from nongauss.sims.noise import point_source_threshold_mjy
+    from nongauss.sims.sources import jansky_per_kelvin
+
+    noise = (10.0 * np.radians(1 / 60)) ** 2
+    for lmax, significance, frequency in ((1000, 3.0, 150.0), (4000, 5.0, 95.0)):
+        information = (lmax * (lmax + 1) / 2 - 1) / (2 * np.pi * noise)
+        expected = significance * 1e-6 / np.sqrt(information)
+        expected *= jansky_per_kelvin(frequency, 2.7255) * 1e3
+        toy = _instrument(0.0, 10.0, frequency=frequency)
+        got = point_source_threshold_mjy(
+            toy, lambda ell: 0 * ell, significance=significance, lmax=lmax
+        )
+        assert got == pytest.approx(expected, rel=1e-12)
+    # A Gaussian beam of σ_b: Σ ℓ e^(−ℓ²σ_b²) → 1/(2σ_b²) (to ~σ_b², 10⁻⁷); a flat sky
+    # power C adds to N/B² under the sum: C = N, no beam, halves the information.
+    sigma = np.radians(2.0 / 60) / np.sqrt(8 * np.log(2))
+    information = 1 / (2 * sigma**2) / (2 * np.pi * noise)
+    expected = 5e-6 / np.sqrt(information) * jansky_per_kelvin(150.0, 2.7255) * 1e3
+    beamed = point_source_threshold_mjy(_instrument(2.0, 10.0), lambda ell: 0 * ell, lmax=60_000)
+    assert beamed == pytest.approx(expected, rel=1e-5)
+    flat = point_source_threshold_mjy(_instrument(0.0, 10.0), lambda ell: 0 * ell + noise)
+    half = point_source_threshold_mjy(_instrument(0.0, 10.0), lambda ell: 0 * ell)
+    assert flat == pytest.approx(np.sqrt(2) * half, rel=1e-12)
+    # the atmosphere's 1/f adds to N: a knee raises the threshold
+    knee = point_source_threshold_mjy(_instrument(0.0, 10.0, 3000.0, 3.5), lambda ell: 0 * ell)
+    assert knee > half
+    confused = point_source_threshold_mjy(
+        _instrument(0.0, 10.0), lambda ell: 0 * ell, confusion_power=noise
+    )
+    assert confused == pytest.approx(flat, rel=1e-12)
+
+
+def test_the_detection_cut_is_the_fixed_point_of_its_own_confusion():
+    from nongauss.sims.noise import point_source_threshold_mjy
+    from nongauss.sims.sources import POPULATIONS, poisson_power, source_counts
+
+    toy = _instrument(1.4, 15.0)
+    sky = lambda ell: 1e3 / (1 + (ell / 300.0) ** 2)  # noqa: E731
+    assert detection_flux_cut_mjy(toy, sky, []) == pytest.approx(
+        point_source_threshold_mjy(toy, sky), rel=1e-12
+    )
+    counts = [source_counts(p, 150.0) for p in POPULATIONS]
+    cut = detection_flux_cut_mjy(toy, sky, counts, significance=4.0)
+    confusion = poisson_power(counts, cut * 1e-3, 150.0, 2.7255)
+    again = point_source_threshold_mjy(toy, sky, significance=4.0, confusion_power=confusion)
+    assert confusion > 0 and again == pytest.approx(cut, rel=2e-4)
+    assert cut > point_source_threshold_mjy(toy, sky, significance=4.0)
