@@ -1,6 +1,7 @@
 """Point sources against their known answers (docs/simulations.md, "Point sources")."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -194,3 +195,74 @@ def test_a_source_sky_without_a_cut_or_below_it_has_no_holes():
     )
     np.testing.assert_array_equal(below, by_hand)
     assert catalogue.flux_jy.max() < 5e-3
+
+
+def _power_law_counts(slope, low=1e-3, high=1.0, points=5):
+    """dN/dS = 100·(S/low)^−slope per Jy per sr on [low, high]: a table of one power law."""
+    from nongauss.sims.sources import SourceCounts
+
+    flux = np.geomspace(low, high, points)
+    return SourceCounts("radio", 150.0, flux, 100.0 * (flux / low) ** -slope)
+
+
+@pytest.mark.parametrize("slope", [1.0, 2.0, 2.5])
+def test_a_power_law_table_draws_and_integrates_as_its_closed_form(slope):
+    # slope 1 (∫ S^0 dN/dS at the exponent 0: the logarithms) and 2 (the S² moment's)
+    # take the exact branches of the power integrals
+    from nongauss.sims.sources import flux_moment
+
+    counts = _power_law_counts(slope)
+    low, high = 1e-3, 1.0
+
+    def closed_form(moment, a, b):
+        e = moment + 1 - slope
+        if e == 0:
+            return 100.0 * low**slope * np.log(b / a)
+        return 100.0 * low**slope * (b**e - a**e) / e
+
+    for moment in (0, 1, 2):
+        for a, b in ((low, high), (2e-3, 0.3), (1e-4, 5.0)):  # the last beyond the table
+            expected = closed_form(moment, max(a, low), min(b, high))
+            got = flux_moment(counts, moment, a, b)
+            assert got == pytest.approx(expected, rel=1e-10), (moment, a, b)
+    # the drawn fluxes: their CDF is N(<S)/N, (S^e − low^e)/(high^e − low^e) or logs
+    catalogue = draw_sources([counts], low, high, 200.0, 64, np.random.default_rng(5))
+    e = 1 - slope
+    if e == 0:
+        u = np.log(catalogue.flux_jy / low) / np.log(high / low)
+    else:
+        u = (catalogue.flux_jy**e - low**e) / (high**e - low**e)
+    expected_number = closed_form(0, low, high) * 200.0
+    assert abs(u.size - expected_number) < 4 * np.sqrt(expected_number)
+    assert stats.kstest(u, "uniform").pvalue > 1e-3
+    assert catalogue.flux_jy.min() >= low and catalogue.flux_jy.max() < high
+    assert np.all(catalogue.population == 0)
+    assert (catalogue.x.min() >= 0) and (catalogue.x.max() < 64) and (catalogue.y.max() < 64)
+    assert stats.kstest(np.concatenate([catalogue.x, catalogue.y]) / 64, "uniform").pvalue > 1e-3
+
+
+def test_the_counts_are_zero_outside_their_table_and_the_table_at_its_points():
+    counts = source_counts("dusty", 150.0)
+    np.testing.assert_allclose(counts.at(counts.flux_jy), counts.dn_ds, rtol=1e-12)
+    outside = counts.at(np.array([counts.flux_jy[0] / 2, counts.flux_jy[-1] * 2]))
+    np.testing.assert_array_equal(outside, [0.0, 0.0])
+    # the dusty population's index is 1, and a hole's radius is at least one pixel
+    catalogue = draw_sources([counts], 0.05, 1.0, 0.05, 32, np.random.default_rng(1))
+    assert catalogue.flux_jy.size > 0 and np.all(catalogue.population == 1)
+    bright = type(catalogue)(np.array([1.0]), np.array([10.5]), np.array([20.5]), np.array([0]))
+    holes = ~source_holes(bright, 0.5, 0.1, 32, 1.5)
+    assert holes.sum() == 5 and holes[10, 20]  # a disc of one pixel: the pixel, 4 neighbours
+    assert source_holes(bright, 2.0, 0.1, 32, 1.5).all()  # below the cut: none
+    assert (~source_holes(bright, 1.0, 4.5, 32, 1.5)).sum() > 1  # at the cut: cut out
+
+
+def test_the_fluxes_must_run_from_above_zero_to_above_the_minimum_and_share_a_frequency():
+    counts = [source_counts("radio", 150.0)]
+    rng = np.random.default_rng(0)
+    for low, high in ((0.0, 1.0), (1.0, 1.0), (2.0, 1.0)):
+        message = f"0 < min < max, got {low!r} and {high!r}"
+        with pytest.raises(ValueError, match=re.escape(message)):
+            synthesise_sources(counts, 16, 1.5, T_CMB, rng, low, high)
+    mixed = [source_counts("radio", 150.0), source_counts("dusty", 143.0)]
+    with pytest.raises(ValueError, match=r"different frequencies: \[143\.0, 150\.0\]"):
+        synthesise_sources(mixed, 16, 1.5, T_CMB, rng)
