@@ -1,11 +1,14 @@
 """Every mutant of a kept mutmut run that was not killed, with the line(s) it changed.
 
-    python bench/mutation_report.py FOLDER [--equivalent docs/mutation_equivalent.txt]
+    python bench/mutation_report.py FOLDER [FOLDER ...] [--equivalent docs/mutation_equivalent.txt]
 
-FOLDER is a run kept by ``MUTMUT_KEEP=FOLDER bash bench/mutation.sh <package>``. Prints
+FOLDER is a run kept by ``MUTMUT_KEEP=FOLDER bash bench/mutation.sh <package> [pattern]``;
+several folders (runs of one package by parts, e.g. one module each) are scored as one
+run, each mutant by the last folder that ran it. Prints
 a Markdown table (mutant, outcome, the original and the mutated line) and the score
 twice: killed / all, and killed / (all − the mutants listed as equivalent in the
-``--equivalent`` file, one "name: reason" a line, each checked to be a survivor). The
+``--equivalent`` file, one "name: reason" a line, each that was run checked to be a
+survivor). The
 diffs are read from mutmut's own mutated sources (each mutant is a function beside the
 original), so no ``mutmut show`` is needed.
 """
@@ -22,7 +25,15 @@ from collections import Counter
 from pathlib import Path
 
 #: mutmut's exit codes in its .meta files.
-OUTCOMES = {1: "killed", 0: "survived", 33: "no tests", 34: "skipped", 36: "timeout"}
+#: −24: the child killed by its CPU limit (SIGXCPU), mutmut's timeout.
+OUTCOMES = {
+    1: "killed",
+    0: "survived",
+    33: "no tests",
+    34: "skipped",
+    36: "timeout",
+    -24: "timeout",
+}
 
 
 def outcomes(folder: Path) -> dict[str, str]:
@@ -82,18 +93,22 @@ def _cell(text: str) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("folder", type=Path)
+    parser.add_argument("folders", type=Path, nargs="+", metavar="folder")
     parser.add_argument("--equivalent", type=Path, help="file of 'mutant: reason' lines")
     args = parser.parse_args()
-    if not (args.folder / "mutants").is_dir():
-        parser.error(f"{args.folder}: no mutants/ folder (keep a run with MUTMUT_KEEP=folder)")
-    found = outcomes(args.folder)
-    # the listed mutants of the package(s) of this run
-    packages = {name.split(".")[1] for name in found}
+    found: dict[str, str] = {}
+    folder_of: dict[str, Path] = {}
+    for folder in args.folders:
+        if not (folder / "mutants").is_dir():
+            parser.error(f"{folder}: no mutants/ folder (keep a run with MUTMUT_KEEP=folder)")
+        for mutant, outcome in outcomes(folder).items():
+            if outcome != "not run" or mutant not in found:
+                found[mutant], folder_of[mutant] = outcome, folder
+    # the listed mutants that these runs ran (a run of one module leaves the rest unrun)
     equivalent = {
         name: reason
         for name, reason in read_equivalent(args.equivalent).items()
-        if name.split(".")[1] in packages
+        if found.get(name, "not run") != "not run"
     }
     wrong = [name for name in equivalent if found.get(name) != "survived"]
     if wrong:
@@ -102,17 +117,21 @@ def main() -> None:
     print("| mutant | outcome | original | mutated | equivalent because |")
     print("|---|---|---|---|---|")
     for mutant, outcome in found.items():
-        if outcome in ("killed", "not run"):
+        if outcome in ("killed", "not run", "timeout"):
             continue
-        removed, added = changed_lines(args.folder, mutant, cache)
+        removed, added = changed_lines(folder_of[mutant], mutant, cache)
         reason = equivalent.get(mutant, "")
         print(f"| {mutant} | {outcome} | {_cell(removed)} | {_cell(added)} | {reason} |")
     counts = Counter(found.values())
     decided = sum(n for outcome, n in counts.items() if outcome != "not run")
-    killed = counts["killed"]
+    # a timeout is caught: the tests of such a mutant never pass
+    killed = counts["killed"] + counts["timeout"]
     print()
     print("counts: " + ", ".join(f"{k} {v}" for k, v in counts.most_common()))
-    print(f"score: {killed}/{decided} = {100 * killed / max(decided, 1):.1f} % of all run")
+    print(
+        f"score (killed or timed out): {killed}/{decided} = "
+        f"{100 * killed / max(decided, 1):.1f} % of all run"
+    )
     if equivalent:
         rest = decided - len(equivalent)
         print(
