@@ -109,8 +109,9 @@ def study_settings():
     return settings_from_config()
 
 
-#: A folder where the session's CAMB spectrum is kept between test runs (bench/mutation.sh
-#: sets it: each mutant's run would otherwise call CAMB again, 5 s). Unset: the session's
+#: A folder where the session's CAMB spectra are kept between test runs (bench/mutation.sh
+#: sets it: each mutant's run would otherwise call CAMB again, 5 s, and 10 s with the
+#: lensing potential, past mutmut's time limit of the fast tests). Unset: the session's
 #: cache folder, which the command line and the workflow's jobs then read too.
 SPECTRUM_CACHE_VARIABLE = "NONGAUSS_TEST_SPECTRUM_CACHE"
 
@@ -119,8 +120,20 @@ SPECTRUM_CACHE_VARIABLE = "NONGAUSS_TEST_SPECTRUM_CACHE"
 def cmb_spectrum(study_settings, tmp_path_factory):
     from nongauss.sims.spectrum import cached_cmb_spectrum
 
-    folder = os.environ.get(SPECTRUM_CACHE_VARIABLE) or tmp_path_factory.getbasetemp() / "cache"
-    return cached_cmb_spectrum(study_settings.cosmology, Path(folder))[0]
+    return cached_cmb_spectrum(study_settings.cosmology, _spectrum_folder(tmp_path_factory))[0]
+
+
+@pytest.fixture(scope="session")
+def lensing_spectra(study_settings, tmp_path_factory):
+    """CAMB's lensed and unlensed spectra and the lensing potential's (~10 s), kept where
+    the CMB spectrum is."""
+    from nongauss.sims.lensing import cached_lensing_spectra
+
+    return cached_lensing_spectra(study_settings.cosmology, _spectrum_folder(tmp_path_factory))
+
+
+def _spectrum_folder(tmp_path_factory) -> Path:
+    return Path(os.environ.get(SPECTRUM_CACHE_VARIABLE) or tmp_path_factory.getbasetemp() / "cache")
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -13,13 +13,6 @@ from nongauss.sims.lensing import (
 )
 
 
-@pytest.fixture(scope="module")
-def lensing_spectra(study_settings):
-    from nongauss.sims.lensing import cached_lensing_spectra
-
-    return cached_lensing_spectra(study_settings.cosmology)  # the session's cache folder
-
-
 def _band_limited_field(n, rng):
     """A random real field on an n² grid with no power at the Nyquist index."""
     modes = np.fft.rfft2(rng.standard_normal((n, n)))

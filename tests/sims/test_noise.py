@@ -98,13 +98,12 @@ def test_an_unknown_instrument_is_refused_with_the_known_ones():
         instrument_preset("bicep")
 
 
-def test_the_computed_flux_cuts_of_the_presets_are_the_matched_filters(study_settings):
+def test_the_computed_flux_cuts_of_the_presets_are_the_matched_filters(lensing_spectra):
     """SO and CMB-S4's cuts are our 5σ matched-filter thresholds with confusion; Planck's
     published 90 % completeness (177 mJy) lies near its 5σ threshold."""
-    from nongauss.sims.lensing import cached_lensing_spectra
     from nongauss.sims.sources import POPULATIONS, source_counts
 
-    spectra = cached_lensing_spectra(study_settings.cosmology)
+    spectra = lensing_spectra
 
     def cut(name):
         preset = instrument_preset(name)
