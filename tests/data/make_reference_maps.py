@@ -15,7 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
+from nongauss.seeds import generator
 from nongauss.settings import settings_from_config
+from nongauss.sims.lensing import compute_lensing_spectra, synthesise_lensed_cmb
 from nongauss.sims.mixtures import mix
 from nongauss.sims.spectrum import compute_cmb_spectrum
 from nongauss.study import simulate
@@ -35,12 +37,19 @@ def summary(image: np.ndarray) -> np.ndarray:
     return np.array([image.sum(), (image**2).sum(), (image**3).sum(), *image[rows, cols].ravel()])
 
 
-def reference_maps(spectrum=None) -> dict[str, np.ndarray]:
-    """{component or mixture: its map} for :data:`SEED` (``spectrum``: CAMB's, or run)."""
+def reference_maps(spectrum=None, lensing=None) -> dict[str, np.ndarray]:
+    """{component or mixture: its map} for :data:`SEED` (``spectrum``, ``lensing``:
+    CAMB's spectra, or run). "lensed_cmb" is the CMB map of ``cmb.lensed: true``, from
+    the same generator as "cmb"."""
     settings = settings_from_config(CONFIG, check_map_size=False)
     spectrum = spectrum if spectrum is not None else compute_cmb_spectrum(settings.cosmology)
+    lensing = lensing if lensing is not None else compute_lensing_spectra(settings.cosmology)
+    geometry = (settings.map.n_pixels, settings.map.pixel_arcmin)
     maps = {
         "cmb": simulate("cmb", SEED, settings, spectrum=spectrum),
+        "lensed_cmb": synthesise_lensed_cmb(
+            lensing, *geometry, generator(settings.root_seed, "cmb", SEED)
+        ),
         "ksz": simulate("ksz", SEED, settings),
         "cs": simulate("cs", SEED, settings),
     }

@@ -327,3 +327,36 @@ def test_the_one_halo_sum_scales_as_the_gas_fraction_squared_and_converges_in_it
     assert base.shape == ell.shape
     grid = one_halo_spectrum(model, study_settings.ksz, ell.reshape(1, 5), solid_angle)
     np.testing.assert_array_equal(grid.reshape(5), base)
+
+
+def test_the_one_halo_sum_with_one_point_a_cell_is_the_sum_over_the_cell_midpoints(
+    model, study_settings
+):
+    # C_ℓ = (1/Ω) Σ_cells λ (T_CMB σ_v/c · ∫τ dΩ)² u²(ℓθ_c) at each cell's midpoint in
+    # (z, ln M), written out from the cluster tables; the default is three points a cell
+    import nongauss.sims.cosmo as constants
+    from nongauss.sims.ksz import cluster_profiles
+
+    solid_angle = (N_PIXELS * PIXEL) ** 2
+    parameters = study_settings.ksz
+    ell = np.array([300.0, 3000.0, 10000.0])
+    z_mid = 0.5 * (model.z_edges[1:] + model.z_edges[:-1])
+    ln_mass_mid = 0.5 * (model.ln_mass_edges[1:] + model.ln_mass_edges[:-1])
+    z, mass = (a.ravel() for a in np.meshgrid(z_mid, np.exp(ln_mass_mid), indexing="ij"))
+    core, tau = cluster_profiles(model, parameters, mass, z)
+    signal = model.t_cmb_uk * velocity_dispersion(model, mass, z) / constants.C_KM_S * tau
+    u = profile_transform(ell[:, None] * core[None, :], parameters.core_ratio)
+    by_hand = (u**2 * (model.expected_counts.ravel() * signal**2)).sum(axis=1) / solid_angle
+    one_point = one_halo_spectrum(model, parameters, ell, solid_angle, points_per_cell=1)
+    np.testing.assert_allclose(one_point, by_hand, rtol=1e-12)
+    np.testing.assert_array_equal(
+        one_halo_spectrum(model, parameters, ell, solid_angle),
+        one_halo_spectrum(model, parameters, ell, solid_angle, points_per_cell=3),
+    )
+    assert one_halo_spectrum(model, parameters, ell.reshape(3, 1), solid_angle).shape == (3, 1)
+
+
+def test_the_profile_transform_is_one_below_its_table_and_zero_beyond():
+    # u(q) = 1 as q → 0 and 0 beyond q = 3000 (where it has fallen below 1e-5)
+    values = profile_transform(np.array([0.0, 1e-4, 3.1e3, 1e5]), 5.0)
+    np.testing.assert_array_equal(values, [1.0, 1.0, 0.0, 0.0])

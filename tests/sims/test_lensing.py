@@ -146,6 +146,13 @@ def test_the_band_limit_keeps_the_modes_within_it_and_is_checked():
     for limit in (-1, 16):
         with pytest.raises(ValueError, match=rf"^band_limit must lie in \[0, 15\], got {limit}$"):
             lens_band_limited(modes, shift_0, shift_1, 1.0, band_limit=limit)
+    # a band limit of 0 keeps the mean alone, wherever the points move
+    constant = lens_band_limited(np.fft.rfft2(low + high + 2.5), shift_0, shift_1, 1.0, 0)
+    np.testing.assert_allclose(constant, 2.5, atol=1e-6)
+    # on a grid of odd side the range is [0, n // 2 − 1] too (no Nyquist index)
+    odd = np.fft.rfft2(np.ones((33, 33)))
+    with pytest.raises(ValueError, match=r"^band_limit must lie in \[0, 15\], got 16$"):
+        lens_band_limited(odd, np.zeros((33, 33)), np.zeros((33, 33)), 1.0, band_limit=16)
 
 
 def test_the_deflection_is_in_radians_on_a_grid_of_any_spacing():

@@ -166,28 +166,36 @@ def test_the_study_sources_are_drawn_at_the_presets_frequency_with_holes_of_its_
     from nongauss.sims.noise import instrument_preset
     from nongauss.sims.sources import synthesise_source_sky
 
+    # a cut of 2 mJy: a few bright sources on a 1.6° map, each in a hole of half the
+    # preset's beam (7.3′ at 143 GHz)
     config = {
         "map": {"n_pixels": 64},
         "instrument": {"preset": "planck_143"},
-        "sources": {"enabled": True, "flux_min_mjy": 0.5, "hole_radius_beams": 0.5},
-    }
+        "sources": {
+            "enabled": True, "flux_min_mjy": 0.5, "hole_radius_beams": 0.5, "flux_cut_mjy": 2.0,
+        },
+    }  # fmt: skip
     settings = settings_from_config(config, check_map_size=False)
     preset = instrument_preset("planck_143")
-    assert preset.frequency_ghz != 150.0 and preset.flux_cut_mjy is not None
+    assert preset.frequency_ghz != 150.0
     for below_cut_only in (False, True):
-        image, observed = synthesise_study_sources(
-            settings, np.random.default_rng(3), below_cut_only
+        rng = np.random.default_rng(3)
+        image, observed = (
+            synthesise_study_sources(settings, rng, True)
+            if below_cut_only
+            else synthesise_study_sources(settings, rng)  # the default: every source
         )
         expected_image, expected_observed = synthesise_source_sky(
-            settings.sources, preset.frequency_ghz, preset.flux_cut_mjy,
-            0.5 * preset.beam_fwhm_arcmin, 64, 1.5, settings.cosmology.t_cmb,
-            np.random.default_rng(3), below_cut_only,
+            settings.sources, preset.frequency_ghz, 2.0, 0.5 * preset.beam_fwhm_arcmin, 64,
+            1.5, settings.cosmology.t_cmb, np.random.default_rng(3), below_cut_only,
         )  # fmt: skip
         np.testing.assert_array_equal(image, expected_image)
         if below_cut_only:
             assert observed is None and expected_observed is None
         else:
             np.testing.assert_array_equal(observed, expected_observed)
+            # holes of a few pixels' radius (3.65′ / 1.5′), not of a fraction of one
+            assert 20 < (~observed).sum() < 0.5 * observed.size
 
 
 def test_the_study_tsz_is_taken_at_the_instruments_frequency():
@@ -207,3 +215,10 @@ def test_the_study_tsz_is_taken_at_the_instruments_frequency():
     )
     assert at_150.min() < 0 and ratio != pytest.approx(1.0, abs=1e-3)
     np.testing.assert_allclose(at_143, ratio * at_150, rtol=1e-12)
+
+
+def test_an_image_observed_by_nothing_is_itself_in_float64():
+    image = np.arange(16).reshape(4, 4)
+    observed = observe(image, 1.5, 0.0, 0.0)
+    assert observed.dtype == np.float64
+    np.testing.assert_array_equal(observed, image)

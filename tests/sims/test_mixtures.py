@@ -76,3 +76,42 @@ def _kurt(values):
 def test_alpha_outside_unit_interval_names_the_key():
     with pytest.raises(ConfigError, match=r"'alphas\[1\]'"):
         settings_from_config({"alphas": [0.82, 1.01]})
+
+
+class _Draws:
+    """A stand-in generator whose white-noise map is the one given, times ``scale``."""
+
+    def __init__(self, draws: np.ndarray, scale: float = 1.0):
+        self.draws, self.scale = draws, scale
+
+    def standard_normal(self, shape):
+        assert shape == self.draws.shape
+        return self.scale * self.draws
+
+
+def test_the_twin_is_the_maps_moduli_with_the_draws_phases():
+    # rfft2(G) = |rfft2(D)|·N/|N| (N the draws' transform) and G's mean is D's; on a map
+    # of odd side, and the same twin from draws 100 times fainter (phases only)
+    image, draws = np.random.default_rng(12).standard_normal((2, 33, 33))
+    image += 4.0
+    twin = gaussian_twin(image, _Draws(draws))
+    noise = np.fft.rfft2(draws)
+    expected = np.abs(np.fft.rfft2(image)) * noise / np.abs(noise)
+    expected[0, 0] = np.fft.rfft2(image)[0, 0]
+    assert twin.shape == (33, 33)
+    np.testing.assert_allclose(np.fft.rfft2(twin), expected, atol=1e-10 * np.abs(expected).max())
+    np.testing.assert_allclose(
+        gaussian_twin(image, _Draws(draws, 0.01)), twin, atol=1e-12 * np.abs(twin).max()
+    )
+
+
+def test_a_draw_with_zero_coefficients_gives_them_zero_phase():
+    # draws of zeros: every coefficient is 0, and there the twin takes the map's modulus
+    # as it is (phase 0), never 0/0
+    image = np.random.default_rng(13).standard_normal((16, 16))
+    twin = gaussian_twin(image, _Draws(np.zeros((16, 16))))
+    expected = np.abs(np.fft.rfft2(image)).astype(complex)
+    expected[0, 0] = np.fft.rfft2(image)[0, 0]
+    np.testing.assert_allclose(
+        twin, np.fft.irfft2(expected, s=(16, 16)), atol=1e-12 * np.abs(twin).max()
+    )

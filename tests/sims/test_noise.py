@@ -202,3 +202,51 @@ def test_the_detection_cut_is_the_fixed_point_of_its_own_confusion():
     again = point_source_threshold_mjy(toy, sky, significance=4.0, confusion_power=confusion)
     assert confusion > 0 and again == pytest.approx(cut, rel=2e-4)
     assert cut > point_source_threshold_mjy(toy, sky, significance=4.0)
+
+
+def test_the_noise_power_is_white_without_a_knee_and_an_index_and_at_ell_0():
+    from nongauss.sims.noise import noise_power
+
+    ell = np.array([0.0, 50.0, 3000.0])
+    white = (7.0 * np.radians(1 / 60)) ** 2
+    for knee_ell, knee_index in ((0.0, 0.0), (1000.0, 0.0), (0.0, 2.0)):
+        np.testing.assert_array_equal(noise_power(ell, 7.0, knee_ell, knee_index), white)
+    # a knee and an index below 1 still colour it; ℓ = 0 keeps the white level
+    expected = white * (1 + np.array([0.0, (0.5 / 50) ** 0.5, (0.5 / 3000) ** 0.5]))
+    np.testing.assert_allclose(noise_power(ell, 7.0, 0.5, 0.5), expected, rtol=1e-12)
+
+
+def test_the_atmosphere_colours_the_same_white_draws_by_its_power_law():
+    # one seed with and without the 1/f: the ratio of the two maps' Fourier moduli is
+    # sqrt(1 + (ℓ_knee/ℓ)^α) at every mode (1 at ℓ = 0); a knee without an index, or
+    # an index without a knee, draws the white map itself, bit for bit
+    n, pixel = 33, 1.5
+    white = synthesise_noise(n, pixel, 10.0, np.random.default_rng(3))
+    frequencies = 2 * np.pi / np.radians(pixel / 60)
+    ell = np.hypot(
+        frequencies * np.fft.fftfreq(n)[:, None], frequencies * np.fft.rfftfreq(n)[None, :]
+    )
+    for knee_ell, knee_index in ((0.5, 0.5), (2000.0, 3.5)):
+        coloured = synthesise_noise(n, pixel, 10.0, np.random.default_rng(3), knee_ell, knee_index)
+        ratio = np.abs(np.fft.rfft2(coloured)) / np.abs(np.fft.rfft2(white))
+        atmosphere = np.where(ell > 0, (knee_ell / np.where(ell > 0, ell, 1.0)) ** knee_index, 0)
+        np.testing.assert_allclose(ratio, np.sqrt(1 + atmosphere), rtol=1e-9)
+    for knee_ell, knee_index in ((2000.0, 0.0), (0.0, 2.0)):
+        again = synthesise_noise(n, pixel, 10.0, np.random.default_rng(3), knee_ell, knee_index)
+        np.testing.assert_array_equal(again, white)
+
+
+def test_a_cut_dominated_by_confusion_is_its_fixed_point_after_several_steps():
+    # a faint sky and a deep survey: the sources below the cut dominate its noise, and
+    # the first step moves the cut by 39 %, the next ones by 0.7 % and less
+    from nongauss.sims.noise import point_source_threshold_mjy
+    from nongauss.sims.sources import POPULATIONS, poisson_power, source_counts
+
+    deep = _instrument(5.0, 0.5)
+    sky = lambda ell: np.full_like(ell, 1e-5)  # noqa: E731
+    counts = [source_counts(p, 150.0) for p in POPULATIONS]
+    cut = detection_flux_cut_mjy(deep, sky, counts, significance=4.0)
+    confusion = poisson_power(counts, cut * 1e-3, 150.0, 2.7255)
+    again = point_source_threshold_mjy(deep, sky, significance=4.0, confusion_power=confusion)
+    assert again == pytest.approx(cut, rel=2e-4)
+    assert cut > 1.3 * point_source_threshold_mjy(deep, sky, significance=4.0)

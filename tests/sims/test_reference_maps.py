@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-NAMES = ["cmb", "ksz", "cs", "d1", "d2", "d3"]
+NAMES = ["cmb", "lensed_cmb", "ksz", "cs", "d1", "d2", "d3"]
 
 
 @pytest.fixture(scope="module")
@@ -18,8 +18,8 @@ def maker(data_module):
 
 
 @pytest.fixture(scope="module")
-def maps(maker, cmb_spectrum):
-    return maker.reference_maps(cmb_spectrum)
+def maps(maker, cmb_spectrum, lensing_spectra):
+    return maker.reference_maps(cmb_spectrum, lensing_spectra)
 
 
 @pytest.fixture(scope="module")
@@ -28,24 +28,34 @@ def pinned(repo):
         return {name: numbers[name] for name in NAMES}
 
 
-def _differences(image: np.ndarray, pinned: np.ndarray, maker) -> np.ndarray:
-    """|ours − pinned| of each number in units of what rounding may move it by: 1e-9 of
-    the map's scale (other machines' FFTs and CAMB round at ~1e-12; a wrong sign or
-    seed moves the pixels by ~1 of the scale)."""
+#: What rounding may move a map's numbers by, in units of its scale: 1e-9 (other
+#: machines' FFTs and CAMB round at ~1e-12), and for the lensed CMB the NUFFT's own
+#: tolerance (1e-7: another finufft build may approximate within it). A wrong sign or
+#: seed moves the pixels by ~1 of the scale.
+ROUNDING = {"lensed_cmb": 1e-6}
+
+
+def _differences(image: np.ndarray, pinned: np.ndarray, maker, name: str) -> np.ndarray:
+    """|ours − pinned| of each number in units of what rounding may move it by."""
     numbers = maker.summary(image)
     rms = np.sqrt(pinned[1] / image.size)
     scale = np.array([rms, rms**2, rms**3]) * image.size
-    return np.abs(numbers - pinned) / np.concatenate([scale, np.full(numbers.size - 3, rms)]) / 1e-9
+    rounding = ROUNDING.get(name, 1e-9)
+    return (
+        np.abs(numbers - pinned)
+        / np.concatenate([scale, np.full(numbers.size - 3, rms)])
+        / rounding
+    )
 
 
 @pytest.mark.parametrize("name", NAMES)
 def test_the_map_of_a_fixed_seed_is_the_pinned_one(name, maps, pinned, maker):
-    assert _differences(maps[name], pinned[name], maker).max() <= 1.0
+    assert _differences(maps[name], pinned[name], maker, name).max() <= 1.0
 
 
 @pytest.mark.parametrize("name", NAMES)
 def test_the_pinned_numbers_see_a_flipped_sign(name, maps, pinned, maker):
     # What the file is for: the map with its sign flipped (same power, same kurtosis)
     # does not pass, in its third moment and in most of its sampled pixels.
-    differences = _differences(-maps[name], pinned[name], maker)
+    differences = _differences(-maps[name], pinned[name], maker, name)
     assert differences[2] > 1e3 and np.mean(differences[3:] > 1.0) > 0.5

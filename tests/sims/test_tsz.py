@@ -48,3 +48,45 @@ def test_virial_temperatures_are_those_of_clusters(study_settings):
     # a Coma-like 10^15 Msun/h cluster is 5-8 keV, a group of 10^14 1-2 keV
     assert 5 < kev[0] < 8 and 1 < kev[1] < 2.2
     assert kev[0] / kev[1] == pytest.approx(10 ** (2 / 3), rel=1e-6)  # T ∝ M^(2/3)
+
+
+def _tsz_inputs(study_settings, n_pixels=64):
+    from nongauss.sims.ksz import cluster_model, map_solid_angle
+
+    model = cluster_model(
+        study_settings.cosmology, study_settings.ksz, map_solid_angle(n_pixels, 1.5)
+    )
+    return (study_settings.cosmology, study_settings.ksz, n_pixels, 1.5), model
+
+
+def test_the_tsz_map_holds_each_clusters_integrated_compton_signal(study_settings):
+    # the painter conserves every cluster's ∫ΔT dΩ = residual·T_CMB·g(ν)·kT/(m_e c²)·∫τ dΩ:
+    # the map's sum times the pixel's solid angle is their sum over the catalogue
+    from nongauss.sims.ksz import draw_clusters, synthesise_tsz, virial_temperature_kev
+
+    (cosmology, parameters, n, pixel), model = _tsz_inputs(study_settings)
+    tsz = synthesise_tsz(
+        cosmology, parameters, n, pixel, np.random.default_rng(8), 0.3, 90.0, model
+    )
+    clusters = draw_clusters(model, parameters, n, np.random.default_rng(8))
+    kev = virial_temperature_kev(model, parameters, clusters.mass, clusters.z)
+    g = tsz_spectral_factor(90.0, cosmology.t_cmb)
+    expected = 0.3 * model.t_cmb_uk * g * np.sum(kev / 510.99895 * clusters.tau_integral)
+    assert tsz.sum() * np.radians(pixel / 60) ** 2 == pytest.approx(expected, rel=1e-10)
+
+
+def test_the_tsz_residual_must_lie_in_0_to_1(study_settings):
+    from nongauss.sims.ksz import synthesise_tsz
+
+    (cosmology, parameters, n, pixel), model = _tsz_inputs(study_settings)
+
+    def tsz(residual):
+        rng = np.random.default_rng(8)
+        return synthesise_tsz(cosmology, parameters, n, pixel, rng, residual, 150.0, model)
+
+    assert not tsz(0.0).any() and tsz(1.0).min() < 0
+    for residual in (-0.1, 1.5):
+        with pytest.raises(
+            ValueError, match=rf"^tsz.residual must lie in \[0, 1\], got {residual}$"
+        ):
+            tsz(residual)
