@@ -250,3 +250,17 @@ def test_a_cut_dominated_by_confusion_is_its_fixed_point_after_several_steps():
     again = point_source_threshold_mjy(deep, sky, significance=4.0, confusion_power=confusion)
     assert again == pytest.approx(cut, rel=2e-4)
     assert cut > 1.3 * point_source_threshold_mjy(deep, sky, significance=4.0)
+
+
+def test_an_instrument_given_by_its_keys_is_the_custom_one_of_those_keys():
+    from nongauss.sims.noise import Instrument, instrument_of
+
+    keys = {"beam_fwhm_arcmin": 1.4, "noise_uk_arcmin": 6, "knee_ell": 2000, "knee_index": 3.5}
+    title = "the config's beam and noise"
+    assert instrument_of({**keys, "frequency_ghz": 90}) == Instrument(
+        "custom", title, "", 1.4, 6.0, 2000.0, 3.5, None, None, 90.0
+    )
+    assert instrument_of({}) == Instrument(
+        "custom", title, "", 0.0, 0.0, 0.0, 0.0, None, None, 150.0
+    )
+    assert instrument_of({"preset": None, **keys}).beam_fwhm_arcmin == 1.4
