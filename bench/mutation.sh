@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Mutation testing of one package against its own quick tests (docs/mutation.md).
 #
-#   bash bench/mutation.sh stats|transforms|sims|masks|sky|analysis|tables|paper [pattern]
+#   bash bench/mutation.sh stats|transforms|sims|masks|sky|analysis|tables|paper [pattern ...]
 #
 # mutmut (configured in pyproject.toml) runs in a temporary copy of the committed tree,
 # mutating src/nongauss/<package> (or the module <package>.py) and running, for each mutant, the tests of that
@@ -11,9 +11,13 @@
 # MUTMUT_KEEP=folder keeps the run (its mutants and results) in that folder.
 # Not in CI: a package takes hours.
 set -euo pipefail
-usage="bash bench/mutation.sh stats|transforms|sims|masks|sky|analysis|tables|paper [mutant pattern]"
+usage="bash bench/mutation.sh stats|transforms|sims|masks|sky|analysis|tables|paper [mutant pattern ...]"
 package=${1:?usage: $usage}
-pattern=${2:-nongauss.$package.*}
+# the mutants run: those of the patterns given (e.g. one module's, or a few functions'),
+# else the whole package's
+patterns=("${@:2}")
+[ ${#patterns[@]} -gt 0 ] || patterns=("nongauss.$package.*")
+pattern="${patterns[*]}"
 # what is mutated (a package's folder, or one module) and the quick tests run against it
 source_glob="src/nongauss/$package/*"
 case $package in
@@ -52,7 +56,7 @@ export NONGAUSS_CACHE="$work/.cache"
 export NONGAUSS_HYPOTHESIS_PROFILE=mutation
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 start=$(date +%s)
-mutmut run --max-children "${MUTMUT_CHILDREN:-$(nproc)}" "$pattern" > mutmut.log 2>&1 || {
+mutmut run --max-children "${MUTMUT_CHILDREN:-$(nproc)}" "${patterns[@]}" > mutmut.log 2>&1 || {
     tail -40 mutmut.log >&2
     exit 1
 }
