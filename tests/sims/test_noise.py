@@ -61,9 +61,9 @@ def test_the_smooth_depth_map_is_deepest_at_the_centre_and_never_empty():
 @pytest.mark.parametrize(
     ("hits", "message"),
     [
-        (np.ones((10, 12)), r"shape \(10, 10\) expected, got \(10, 12\)"),
-        (np.zeros((10, 10)), "100 pixels <= 0"),
-        (np.full((10, 10), np.nan), "NaN or infinite"),
+        (np.ones((10, 12)), r"^hits: a depth map of shape \(10, 10\) expected, got \(10, 12\)$"),
+        (np.zeros((10, 10)), r"^hits: .* 100 pixels <= 0 \(no hits\): mask them instead$"),
+        (np.full((10, 10), np.nan), "^hits: the depth map has NaN or infinite pixels$"),
     ],
 )
 def test_a_bad_depth_map_is_refused_in_one_line(hits, message):
