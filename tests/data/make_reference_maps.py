@@ -37,28 +37,45 @@ def summary(image: np.ndarray) -> np.ndarray:
     return np.array([image.sum(), (image**2).sum(), (image**3).sum(), *image[rows, cols].ravel()])
 
 
-def reference_maps(spectrum=None, lensing=None) -> dict[str, np.ndarray]:
-    """{component or mixture: its map} for :data:`SEED` (``spectrum``, ``lensing``:
-    CAMB's spectra, or run). "lensed_cmb" is the CMB map of ``cmb.lensed: true``, from
-    the same generator as "cmb"."""
+#: The maps pinned, components then mixtures.
+NAMES = ("cmb", "lensed_cmb", "ksz", "cs", "d1", "d2", "d3")
+
+
+def reference_maps(spectrum=None, lensing=None, names=NAMES) -> dict[str, np.ndarray]:
+    """{component or mixture: its map} for :data:`SEED`, of ``names`` and only what they
+    need (``spectrum``, ``lensing``: CAMB's spectra, or run when needed). "lensed_cmb" is
+    the CMB map of ``cmb.lensed: true``, from the same generator as "cmb"."""
     settings = settings_from_config(CONFIG, check_map_size=False)
-    spectrum = spectrum if spectrum is not None else compute_cmb_spectrum(settings.cosmology)
-    lensing = lensing if lensing is not None else compute_lensing_spectra(settings.cosmology)
     geometry = (settings.map.n_pixels, settings.map.pixel_arcmin)
-    maps = {
-        "cmb": simulate("cmb", SEED, settings, spectrum=spectrum),
-        "lensed_cmb": synthesise_lensed_cmb(
-            lensing, *geometry, generator(settings.root_seed, "cmb", SEED)
-        ),
-        "ksz": simulate("ksz", SEED, settings),
-        "cs": simulate("cs", SEED, settings),
+
+    def cmb():
+        known = spectrum if spectrum is not None else compute_cmb_spectrum(settings.cosmology)
+        return simulate("cmb", SEED, settings, spectrum=known)
+
+    def lensed_cmb():
+        known = lensing if lensing is not None else compute_lensing_spectra(settings.cosmology)
+        return synthesise_lensed_cmb(known, *geometry, generator(settings.root_seed, "cmb", SEED))
+
+    def strings():  # at unit variance, as the study's normalisation leaves them on average
+        return made("cs") / made("cs").std()
+
+    makers = {
+        "cmb": cmb,
+        "lensed_cmb": lensed_cmb,
+        "ksz": lambda: simulate("ksz", SEED, settings),
+        "cs": lambda: simulate("cs", SEED, settings),
+        "d1": lambda: mix("d1", made("cmb"), made("ksz")),
+        "d2": lambda: mix("d2", made("cmb"), strings=strings(), alpha=ALPHA),
+        "d3": lambda: mix("d3", made("cmb"), made("ksz"), strings(), ALPHA),
     }
-    # The strings at unit variance, as the study's normalisation leaves them on average.
-    strings = maps["cs"] / maps["cs"].std()
-    maps["d1"] = mix("d1", maps["cmb"], maps["ksz"])
-    maps["d2"] = mix("d2", maps["cmb"], strings=strings, alpha=ALPHA)
-    maps["d3"] = mix("d3", maps["cmb"], maps["ksz"], strings, ALPHA)
-    return maps
+    maps: dict[str, np.ndarray] = {}
+
+    def made(name: str) -> np.ndarray:
+        if name not in maps:
+            maps[name] = makers[name]()
+        return maps[name]
+
+    return {name: made(name) for name in names}
 
 
 if __name__ == "__main__":

@@ -360,3 +360,42 @@ def test_the_profile_transform_is_one_below_its_table_and_zero_beyond():
     # u(q) = 1 as q → 0 and 0 beyond q = 3000 (where it has fallen below 1e-5)
     values = profile_transform(np.array([0.0, 1e-4, 3.1e3, 1e5]), 5.0)
     np.testing.assert_array_equal(values, [1.0, 1.0, 0.0, 0.0])
+
+
+def test_a_500_pixel_map_of_1_5_arcmin_covers_12_5_degrees_squared():
+    from nongauss.sims.ksz import map_solid_angle
+
+    assert map_solid_angle(500, 1.5) == pytest.approx(np.radians(12.5) ** 2, rel=1e-14)
+
+
+def test_the_ksz_map_holds_each_clusters_integrated_doppler_signal(study_settings):
+    # ∫ΔT dΩ = −T_CMB (v_r/c) ∫τ dΩ a cluster (receding: a decrement): the map's sum
+    # times the pixel's solid angle is their sum over the catalogue of the same draws
+    import nongauss.sims.cosmo as constants
+    from nongauss.sims.ksz import map_solid_angle, synthesise_ksz
+
+    parameters, n = study_settings.ksz, 64
+    small = cluster_model(study_settings.cosmology, parameters, map_solid_angle(n, 1.5))
+    image = synthesise_ksz(
+        study_settings.cosmology, parameters, n, 1.5, np.random.default_rng(5), small
+    )
+    clusters = draw_clusters(small, parameters, n, np.random.default_rng(5))
+    doppler = -small.t_cmb_uk * clusters.velocity / constants.C_KM_S * clusters.tau_integral
+    assert image.sum() * PIXEL**2 == pytest.approx(doppler.sum(), rel=1e-9)
+    assert abs(doppler.sum()) > 0.01 * np.abs(doppler).sum()  # a flipped sign would show
+
+
+def test_clusters_are_uniform_in_z_and_ln_m_within_their_cells(model, study_settings):
+    # each cluster's position within its cell, (z − z_low)/Δz and (ln M − ln M_low)/Δln M,
+    # is uniform on [0, 1): a Kolmogorov-Smirnov test of a map's clusters
+    from scipy import stats
+
+    clusters = draw_clusters(model, study_settings.ksz, N_PIXELS, np.random.default_rng(6))
+    for values, edges in (
+        (clusters.z, model.z_edges),
+        (np.log(clusters.mass), model.ln_mass_edges),
+    ):
+        cell = np.clip(np.searchsorted(edges, values, side="right") - 1, 0, edges.size - 2)
+        fraction = (values - edges[cell]) / np.diff(edges)[cell]
+        assert values.size > 1000
+        assert stats.kstest(fraction, "uniform").pvalue > 1e-3

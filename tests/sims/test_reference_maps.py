@@ -6,10 +6,18 @@ maps regenerates the file with tests/data/make_reference_maps.py."""
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
 NAMES = ["cmb", "lensed_cmb", "ksz", "cs", "d1", "d2", "d3"]
+
+
+def _scope(fixture_name: str, config) -> str:
+    # Under mutmut, per test: its coverage run then sees each map's test reach the code
+    # that makes that map (made once for the module, only the first test would).
+    return "function" if os.environ.get("MUTANT_UNDER_TEST") else "module"
 
 
 @pytest.fixture(scope="module")
@@ -17,9 +25,21 @@ def maker(data_module):
     return data_module("make_reference_maps")
 
 
-@pytest.fixture(scope="module")
+class _Maps(dict):
+    """The maps, each made when first asked for (a test makes only what it needs)."""
+
+    def __init__(self, maker, spectrum, lensing):
+        super().__init__()
+        self.make = lambda name: maker.reference_maps(spectrum, lensing, (name,))[name]
+
+    def __missing__(self, name):
+        self[name] = self.make(name)
+        return self[name]
+
+
+@pytest.fixture(scope=_scope)
 def maps(maker, cmb_spectrum, lensing_spectra):
-    return maker.reference_maps(cmb_spectrum, lensing_spectra)
+    return _Maps(maker, cmb_spectrum, lensing_spectra)
 
 
 @pytest.fixture(scope="module")
