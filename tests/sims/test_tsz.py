@@ -90,3 +90,31 @@ def test_the_tsz_residual_must_lie_in_0_to_1(study_settings):
             ValueError, match=rf"^tsz.residual must lie in \[0, 1\], got {residual}$"
         ):
             tsz(residual)
+
+
+def test_the_virial_temperature_is_mu_m_p_g_m_over_2_r_vir_by_hand(study_settings):
+    # at two redshifts of the model's table: R_vir from M = (4π/3) Δ_c ρ_c R³ with
+    # Bryan & Norman's Δ_c = 18π² + 82x − 39x² (x = Ω_m(z) − 1), then kT = μ m_p G M/(2R)
+    import nongauss.sims.cosmo as constants
+    from nongauss.sims.ksz import cluster_model, map_solid_angle, virial_temperature_kev
+
+    model = cluster_model(study_settings.cosmology, study_settings.ksz, map_solid_angle(500, 1.5))
+    index = np.array([10, 1500])
+    z, mass = model.z_table[index], np.array([3e14, 3e14])
+    x = model.omega_m[index] - 1
+    delta = 18 * np.pi**2 + 82 * x - 39 * x**2
+    rho_crit = 3 * model.hubble[index] ** 2 / (8 * np.pi * constants.G_MPC_KMS2_MSUN)
+    radius = np.cbrt(3 * (mass / model.h) / (4 * np.pi * delta * rho_crit))  # Mpc
+    joules = 0.59 * constants.PROTON_MASS_KG * constants.G_MPC_KMS2_MSUN * (mass / model.h)
+    expected = joules / radius * 1e6 / 2 / 1.602176634e-16
+    kev = virial_temperature_kev(model, study_settings.ksz, mass, z)
+    np.testing.assert_allclose(kev, expected, rtol=1e-9)
+    assert z[1] > 1 and kev[1] > 1.5 * kev[0]  # denser and hotter at high z
+
+
+def test_the_tsz_spectral_factor_is_x_coth_x_over_2_less_4():
+    h, k = 6.62607015e-34, 1.380649e-23  # SI, exact since 2019
+    for frequency in (30.0, 150.0, 353.0):
+        x = h * frequency * 1e9 / (k * 2.7255)
+        expected = x * np.cosh(x / 2) / np.sinh(x / 2) - 4
+        assert tsz_spectral_factor(frequency, 2.7255) == pytest.approx(expected, rel=1e-13)
