@@ -80,6 +80,14 @@ def _cases():
                 _one(centre, (np.cos(angle), np.sin(angle)), 40.0, 3.4, 20.0 + 3 * k, False),
             )
         )
+    # clipped, steep across the top edge, centred just off it: the edge lattices' rows
+    # beyond the map, whose far ends are in it, and the owners of their edges
+    for k, (centre, along, half_length, half_width) in enumerate(
+        [((-0.91, 24.26), (-0.902, 0.431), 31.0, 2.64), ((-3.46, 5.43), (-0.975, 0.221), 4.8, 2.78)]
+    ):
+        cases.append(
+            (f"clipped steep {k}", _one(centre, along, half_length, half_width, 30.0, False))
+        )
     return cases
 
 
