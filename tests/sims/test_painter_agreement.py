@@ -114,3 +114,38 @@ def test_the_short_segments_are_shorter_than_their_ends_strips():
     reach = [0.5 * np.abs(s.along[0]).sum() for s in short]
     below = [s.half_length[0] < r for s, r in zip(short, reach, strict=True)]
     assert any(below) and not all(below)
+
+
+def _random_segments(count: int, seed: int = 5):
+    """``count`` single segments of random direction (a fifth along an axis or a
+    diagonal), length (below 3 pixels or up to 60), width (2 to 8) and place, half
+    wrapped (fitting the torus) and half clipped (centred up to 10 pixels off the map),
+    each reaching the map."""
+    rng = np.random.default_rng(seed)
+    found = []
+    while len(found) < count:
+        angle = rng.uniform(0, np.pi)
+        if len(found) % 5 == 0:
+            angle = rng.choice([0, np.pi / 2, np.pi / 4, np.pi, 3 * np.pi / 4])
+        wraps = bool(rng.random() < 0.5)
+        centre = rng.uniform(0, 45, 2) if wraps else rng.uniform(-10, 55, 2)
+        length = rng.choice([rng.uniform(0.2, 3), rng.uniform(3, 60)])
+        segment = _one(
+            centre, (np.cos(angle), np.sin(angle)), length, rng.uniform(2, 8), 1.0, wraps
+        )
+        if wraps and 2 * (length + segment.half_width[0]) + 4 > N_PIXELS:
+            continue
+        if np.abs(_paint_windows(segment, N_PIXELS)).max() < 0.05:
+            continue
+        found.append(segment)
+    return found
+
+
+def test_the_two_painters_agree_on_random_segments():
+    for k, segment in enumerate(_random_segments(150)):
+        np.testing.assert_allclose(
+            _paint_sparse(segment, N_PIXELS),
+            _paint_windows(segment, N_PIXELS),
+            atol=1e-5,
+            err_msg=f"random segment {k}",
+        )
