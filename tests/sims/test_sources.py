@@ -9,7 +9,9 @@ from scipy import stats
 
 from nongauss.flatsky import binned_power_spectrum, pixel_radians
 from nongauss.sims.sources import (
+    FREQUENCY_RANGE_GHZ,
     POPULATIONS,
+    SourceCatalogue,
     draw_sources,
     jansky_per_kelvin,
     poisson_power,
@@ -239,6 +241,60 @@ def test_a_power_law_table_draws_and_integrates_as_its_closed_form(slope):
     assert np.all(catalogue.population == 0)
     assert (catalogue.x.min() >= 0) and (catalogue.x.max() < 64) and (catalogue.y.max() < 64)
     assert stats.kstest(np.concatenate([catalogue.x, catalogue.y]) / 64, "uniform").pvalue > 1e-3
+
+
+@pytest.mark.parametrize("slope", [0.5, 1.0, 2.5])
+def test_the_fluxes_of_one_power_law_over_three_decades_follow_its_cdf(slope):
+    # one table segment from 1 mJy to 1 Jy, ~2,000 sources: the drawn fluxes' CDF is
+    # (S^e − low^e)/(high^e − low^e), e = 1 − slope (0.5, and −1.5), or the logarithms'
+    # at e = 0; a uniform or a log-uniform draw in its place is far off over 3 decades
+    from nongauss.sims.sources import flux_moment
+
+    low, high = 1e-3, 1.0
+    counts = _power_law_counts(slope, low, high, points=2)
+    solid_angle = 2000.0 / flux_moment(counts, 0, low, high)
+    catalogue = draw_sources([counts], low, high, solid_angle, 64, np.random.default_rng(9))
+    e = 1 - slope
+    if e == 0:
+        u = np.log(catalogue.flux_jy / low) / np.log(high / low)
+    else:
+        u = (catalogue.flux_jy**e - low**e) / (high**e - low**e)
+    assert abs(u.size - 2000) < 4 * np.sqrt(2000)
+    assert stats.kstest(u, "uniform").pvalue > 1e-3
+
+
+def test_no_populations_draw_an_empty_catalogue():
+    catalogue = draw_sources([], 1e-3, 1.0, 1.0, 64, np.random.default_rng(0))
+    assert catalogue.flux_jy.size == catalogue.x.size == catalogue.population.size == 0
+    assert catalogue.population.dtype == np.int8
+
+
+def test_the_counts_default_to_150_ghz_and_take_their_ranges_ends():
+    np.testing.assert_array_equal(
+        source_counts("radio").flux_jy, source_counts("radio", 150.0).flux_jy
+    )
+    for frequency in FREQUENCY_RANGE_GHZ:
+        assert source_counts("dusty", frequency).frequency_ghz == frequency
+
+
+def test_a_hole_of_three_pixels_radius_is_the_29_pixels_within_it():
+    # a bright source on pixel (20, 30)'s centre (pixel i spans [i, i + 1)), 4.5′ holes on
+    # 1.5′ pixels: the pixels whose centres lie within 3 of it, 29 of them (by rows from
+    # −3 to 3: 1, 5, 5, 7, 5, 5, 1); the faint source makes no hole
+    catalogue = SourceCatalogue(
+        np.array([2.0, 0.001]), np.array([20.5, 5.0]), np.array([30.5, 5.0]), np.zeros(2, np.int8)
+    )
+    observed = source_holes(catalogue, 1.0, 4.5, 64, 1.5)
+    rows, cols = np.nonzero(~observed)
+    assert rows.size == 29
+    assert np.all((rows - 20) ** 2 + (cols - 30) ** 2 <= 9)
+
+
+def test_the_default_flux_range_is_from_0_1_mjy_to_10_jy():
+    counts = [source_counts(p, 150.0) for p in POPULATIONS]
+    default = synthesise_sources(counts, 32, 1.5, 2.7255, np.random.default_rng(4))
+    explicit = synthesise_sources(counts, 32, 1.5, 2.7255, np.random.default_rng(4), 1e-4, 10.0)
+    np.testing.assert_array_equal(default[0], explicit[0])
 
 
 def test_the_counts_are_zero_outside_their_table_and_the_table_at_its_points():

@@ -200,10 +200,11 @@ def draw_sources(
         )
         fluxes.append(lower[segment] * t)
         populations.append(np.full(segment.size, POPULATIONS.index(counts_.population)))
-    flux = np.concatenate(fluxes) if fluxes else np.zeros(0)
+    flux = np.concatenate(fluxes) if fluxes else np.zeros(0)  # no population: no source
+    population = np.concatenate(populations) if populations else np.zeros(0)
     x = rng.random(flux.size) * n_pixels
     y = rng.random(flux.size) * n_pixels
-    return SourceCatalogue(flux, x, y, np.concatenate(populations).astype(np.int8))
+    return SourceCatalogue(flux, x, y, population.astype(np.int8))
 
 
 def paint_sources(
