@@ -264,3 +264,26 @@ def test_an_instrument_given_by_its_keys_is_the_custom_one_of_those_keys():
         "custom", title, "", 0.0, 0.0, 0.0, 0.0, None, None, 150.0
     )
     assert instrument_of({"preset": None, **keys}).beam_fwhm_arcmin == 1.4
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "message"),
+    [
+        ("noise_uk_arcmin", -1.0, r"^instrument 'toy': noise_uk_arcmin must be >= 0$"),
+        ("knee_index", float("nan"), r"^instrument 'toy': knee_index must be >= 0$"),
+        ("area_deg2", 0.0, r"^instrument 'toy': area_deg2 must be > 0 or None$"),
+        ("flux_cut_mjy", -5.0, r"^instrument 'toy': flux_cut_mjy must be > 0 or None$"),
+    ],
+)
+def test_an_instrument_out_of_range_is_refused_by_name_and_key(field, value, message):
+    import dataclasses
+
+    with pytest.raises(ValueError, match=message):
+        dataclasses.replace(_instrument(1.4, 6.0), **{field: value})
+
+
+def test_an_instrument_takes_a_survey_below_a_square_degree_and_a_cut_below_1_mjy():
+    import dataclasses
+
+    small = dataclasses.replace(_instrument(1.4, 6.0), area_deg2=0.5, flux_cut_mjy=0.3)
+    assert (small.area_deg2, small.flux_cut_mjy) == (0.5, 0.3)

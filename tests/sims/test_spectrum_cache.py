@@ -146,3 +146,12 @@ def test_the_fresh_process_imports_from_where_this_process_does(tmp_path, monkey
     path = tmp_path / "copy.npz"
     assert spectra.compute_in_fresh_process("own_target:copy", COSMOLOGY, path, ("h",))
     assert float(spectra.read_cache_file(path, ("h",))["h"]) == 0.7
+
+
+def test_a_cache_file_is_written_into_folders_made_for_it(tmp_path):
+    from nongauss.sims.spectrum import write_cache_file
+
+    path = tmp_path / "a" / "b" / "spectrum.npz"
+    assert write_cache_file(path, {"ell": np.arange(3.0)})
+    with np.load(path) as numbers:
+        np.testing.assert_array_equal(numbers["ell"], [0.0, 1.0, 2.0])
