@@ -399,3 +399,18 @@ def test_clusters_are_uniform_in_z_and_ln_m_within_their_cells(model, study_sett
         fraction = (values - edges[cell]) / np.diff(edges)[cell]
         assert values.size > 1000
         assert stats.kstest(fraction, "uniform").pvalue > 1e-3
+
+
+def test_clusters_smaller_than_a_twentieth_of_a_pixel_are_points_in_their_pixel():
+    # truncated within 0.05 pixel of their centre: all of a cluster's weight in the pixel
+    # that holds it (pixel i spans [i − ½, i + ½)), wrapped at the map's edges, added up
+    x = np.array([10.4, 10.6, 63.7, 10.4, 30.0])
+    y = np.array([5.2, 5.2, 20.0, 5.2, 63.6])
+    weights = np.array([1.0, 2.0, 4.0, 8.0, 16.0])
+    image = paint_profiles((64, 64), x, y, np.full(5, 0.009), weights, core_ratio=5.0)
+    expected = np.zeros((64, 64))
+    expected[10, 5] = 9.0
+    expected[11, 5] = 2.0
+    expected[0, 20] = 4.0
+    expected[30, 0] = 16.0
+    np.testing.assert_array_equal(image, expected)
